@@ -1,0 +1,76 @@
+#pragma once
+// Shared pieces of the `stewart` subcommands: registration, number parsing,
+// JSON output, progress lines. Exit codes: 0 success, 1 a job failed or FK did
+// not converge, 2 bad usage or bad input.
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "engine/jobs/run.hpp"
+#include "engine/project/project.hpp"
+
+namespace stewart::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailed = 1;
+inline constexpr int kExitBadInput = 2;
+
+// A registered subcommand and what to run once the command line is parsed.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+Command addValidateCommand(CLI::App& root);
+Command addDescribeCommand(CLI::App& root);
+Command addIkCommand(CLI::App& root);
+Command addFkCommand(CLI::App& root);
+Command addWorkspaceCommand(CLI::App& root);
+Command addRunCommand(CLI::App& root);
+
+// Adds the repeatable `--set PATH=VALUE` option.
+void addOverrideOption(CLI::App& app, std::vector<std::string>& overrides);
+
+// Loads a project with overrides; a missing file is an InputError naming it.
+Project loadProjectChecked(const std::filesystem::path& path, const std::vector<std::string>& overrides);
+
+// Parses `expected` numbers separated by spaces or commas from an option value.
+// Throws InputError naming the option, what was expected and what was given.
+std::vector<double> parseNumbers(const std::string& text, const std::string& option, std::size_t expected,
+                                 const std::string& meaning);
+
+// Serial-axis angles from --axes ("q7 q8"), one per serial axis of the model;
+// empty text gives zeros.
+std::vector<double> parseAxisAngles(const Model& model, const std::string& text, bool degrees);
+
+// JSON with a two-space indent; arrays of scalars stay on one line.
+std::string prettyJson(const nlohmann::json& document);
+
+// Prints prettyJson(document) and a newline on stdout.
+void printJson(const nlohmann::json& document);
+
+double degToRad(double degrees);
+
+// Progress on stderr as a self-overwriting "\r<label> 42%" line, only when
+// stderr is a terminal and only once a job has run for a moment, so that
+// scripts and tests see clean output. finish() ends the line.
+class ProgressLine {
+ public:
+  explicit ProgressLine(std::string label);
+  void update(double fraction);
+  void finish();
+
+ private:
+  std::string label_;
+  bool tty_;
+  bool shown_ = false;
+  int last_percent_ = -1;
+  double started_;
+};
+
+}  // namespace stewart::cli

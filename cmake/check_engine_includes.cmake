@@ -1,0 +1,15 @@
+# Fails when any engine source includes a GL, GLFW, OSMesa or ImGui header.
+# Run as: cmake -DENGINE_DIR=<dir> -P check_engine_includes.cmake
+file(GLOB_RECURSE _files ${ENGINE_DIR}/*.cpp ${ENGINE_DIR}/*.hpp ${ENGINE_DIR}/*.h)
+set(_bad "")
+foreach(_f IN LISTS _files)
+  file(STRINGS ${_f} _hits REGEX "#[ \t]*include[ \t]*[<\"](GL/|GLFW/|imgui|backends/|osmesa|GL/osmesa)")
+  if(_hits)
+    list(APPEND _bad "${_f}: ${_hits}")
+  endif()
+endforeach()
+if(_bad)
+  message(FATAL_ERROR "engine/ includes graphics or GUI headers:\n${_bad}")
+endif()
+list(LENGTH _files _n)
+message(STATUS "engine include boundary ok: ${_n} files checked")

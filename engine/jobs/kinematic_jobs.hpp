@@ -1,0 +1,30 @@
+#pragma once
+// Internal to the job runner (engine/jobs/run.cpp): the ik and workspace jobs.
+
+#include <filesystem>
+
+#include "engine/jobs/run.hpp"
+
+namespace stewart {
+
+struct JobContext {
+  const Project& project;
+  const JobSpec& job;
+  const std::filesystem::path& out_dir;
+  const ProgressFn& progress;
+
+  void report(double fraction) const {
+    if (progress) progress(job.name, fraction);
+  }
+  // Path of an output file in out_dir; throws InputError if it is one of the
+  // project's inputs, so a run can never overwrite what it reads.
+  std::filesystem::path outputFile(const std::string& file_name) const;
+};
+
+// IK over the job's poses: <job>_ik.csv and pose/limit/velocity metrics.
+void runIkJob(const JobContext& context, const IkJobSpec& spec, JobOutcome& outcome);
+
+// Position or orientation workspace: <job>_workspace.csv and volume/box/limit metrics.
+void runWorkspaceJob(const JobContext& context, const WorkspaceJobSpec& spec, JobOutcome& outcome);
+
+}  // namespace stewart

@@ -1,0 +1,127 @@
+#include "engine/jobs/run.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <fstream>
+#include <system_error>
+
+#include "engine/core/error.hpp"
+#include "engine/jobs/kinematic_jobs.hpp"
+
+namespace stewart {
+
+JobOutcome runJob(const Project& project, const JobSpec& job, const std::filesystem::path& out_dir,
+                  const ProgressFn& progress) {
+  JobOutcome outcome;
+  outcome.name = job.name;
+  outcome.kind = job.kind;
+  const auto start = std::chrono::steady_clock::now();
+  const JobContext context{project, job, out_dir, progress};
+  try {
+    if (const auto* ik = std::get_if<IkJobSpec>(&job.spec)) {
+      runIkJob(context, *ik, outcome);
+    } else if (const auto* ws = std::get_if<WorkspaceJobSpec>(&job.spec)) {
+      runWorkspaceJob(context, *ws, outcome);
+    } else {
+      throw InputError("job '" + job.name + "': kind '" + job.kind + "' cannot be run yet");
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // A solver bug or resource failure: report it as this job's failure so the
+    // other jobs of the run still produce their results.
+    outcome.status = "failed";
+    outcome.message = std::string("error: ") + e.what();
+  }
+  outcome.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return outcome;
+}
+
+std::vector<const JobSpec*> selectJobs(const Project& project, const std::vector<std::string>& names) {
+  std::vector<const JobSpec*> selected;
+  for (const std::string& name : names) {
+    bool found = false;
+    for (const JobSpec& job : project.jobs) found = found || job.name == name;
+    if (!found) {
+      std::string list;
+      for (const JobSpec& job : project.jobs) list += (list.empty() ? "" : ", ") + job.name;
+      throw InputError("project '" + project.path.string() + "' has no job '" + name + "'; its jobs are: " +
+                       (list.empty() ? "(none)" : list));
+    }
+  }
+  for (const JobSpec& job : project.jobs) {
+    bool wanted = names.empty();
+    for (const std::string& name : names) wanted = wanted || job.name == name;
+    if (wanted) selected.push_back(&job);
+  }
+  return selected;
+}
+
+std::string fileStemForJob(const std::string& job_name) {
+  std::string stem = job_name;
+  for (char& c : stem) {
+    const bool safe = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+                      c == '_' || c == '-';
+    if (!safe) c = '_';
+  }
+  if (stem.empty() || stem[0] == '.') stem.insert(stem.begin(), '_');
+  return stem;
+}
+
+bool ProjectRun::ok() const {
+  for (const JobOutcome& job : jobs)
+    if (!job.ok()) return false;
+  return true;
+}
+
+nlohmann::json outcomeToJson(const JobOutcome& o) {
+  return nlohmann::json{{"name", o.name},       {"kind", o.kind},       {"status", o.status},
+                        {"message", o.message}, {"wall_time_s", o.wall_time_s}, {"metrics", o.metrics},
+                        {"units", o.units},     {"files", o.files}};
+}
+
+nlohmann::json resultsDocument(const ProjectRun& run) {
+  nlohmann::json jobs = nlohmann::json::array();
+  for (const JobOutcome& o : run.jobs) jobs.push_back(outcomeToJson(o));
+  nlohmann::json doc;
+  doc["project"] = run.project_name;
+  doc["project_file"] = run.project_file.string();
+  doc["software"] = softwareInfo();
+  doc["started_utc"] = run.started_utc;
+  doc["overrides"] = run.overrides;
+  doc["status"] = run.ok() ? "ok" : "failed";
+  doc["jobs"] = jobs;
+  return doc;
+}
+
+nlohmann::json softwareInfo() { return nlohmann::json{{"name", "stewart"}, {"version", STEWART_VERSION}}; }
+
+std::string utcTimestampNow() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+void writeJsonFileAtomically(const nlohmann::json& document, const std::filesystem::path& path) {
+  std::filesystem::path temporary = path;
+  temporary += ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError("cannot write '" + temporary.string() + "'");
+    out << document.dump(2) << '\n';
+    out.flush();
+    if (!out) throw InputError("failed writing '" + temporary.string() + "'");
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    std::filesystem::remove(temporary, ec);
+    throw InputError("cannot replace '" + path.string() + "': " + why);
+  }
+}
+
+}  // namespace stewart

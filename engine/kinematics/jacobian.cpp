@@ -1,0 +1,91 @@
+// Jacobians, condition numbers and singularity measures.
+
+#include <Eigen/SVD>
+#include <cmath>
+#include <limits>
+
+#include "engine/kinematics/kinematics.hpp"
+#include "engine/kinematics/leg_closure.hpp"
+
+namespace stewart {
+
+MatN6 actuatorJacobian(const Model& model, const Pose& pose, const VecN& q) {
+  VecN r;
+  MatN6 J;
+  // Rows of the closure derivative are [s_hat, (R p) x s_hat]: the rate of the
+  // leg/rod length per unit twist.
+  detail::closureResiduals(model, pose, q, r, &J);
+  if (!model.isRotary()) return J;
+  // Rotary: d|P - c(q)| = 0 gives qdot = s_hat . Pdot / (s_hat . dc/dq).
+  const Mat3 R = rotationOf(pose);
+  for (int i = 0; i < model.legCount(); ++i) {
+    const Leg& leg = model.legs[i];
+    const Vec3 s_hat = (pose.head<3>() + R * leg.platform - crankTip(leg, q[i])).normalized();
+    J.row(i) /= s_hat.dot(detail::crankTipRate(leg, q[i]));
+  }
+  return J;
+}
+
+namespace {
+
+using MatSmall = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 6>;
+
+double inverseCondition(const MatSmall& M) {
+  // The homogenised Jacobians are square (dof == legs), so no QR preconditioning is needed.
+  const Eigen::JacobiSVD<MatSmall, Eigen::NoQRPreconditioner> svd(M);
+  const auto& sv = svd.singularValues();
+  if (sv.size() == 0 || !(sv[0] > 0)) return 0.0;
+  return sv[sv.size() - 1] / sv[0];
+}
+
+}  // namespace
+
+JacobianReport analyzeJacobian(const Model& model, const Pose& pose) {
+  JacobianReport report;
+  const int n = model.legCount();
+  VecN q;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!actuatorCoordinates(model, pose, q)) {
+    report.jacobian = MatN6::Constant(n, 6, nan);
+    report.dof_jacobian = Eigen::MatrixXd::Constant(n, model.dof(), nan);
+    report.condition_number = std::numeric_limits<double>::infinity();
+    report.parallel_proximity = report.serial_proximity = 0.0;
+    return report;
+  }
+  report.jacobian = actuatorJacobian(model, pose, q);
+  const auto B = detail::freeCoordinateBasis(model, pose);
+  report.dof_jacobian = report.jacobian * B;
+
+  // Homogenise: angular motion as the velocity of a point at the characteristic
+  // length, rotary actuator rates as crank-tip speeds. For full 6-DOF models
+  // the twist itself is the basis, so Euler-angle artefacts do not count.
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> basis = B;
+  if (model.dof() == 6) basis = Mat6::Identity();
+  for (int k = 0; k < basis.cols(); ++k)
+    if (basis.col(k).tail<3>().norm() > 0 && basis.col(k).head<3>().norm() == 0)
+      basis.col(k) /= model.characteristic_length;
+  MatSmall Jh = report.jacobian * basis;
+  if (model.isRotary())
+    for (int i = 0; i < n; ++i) Jh.row(i) *= model.legs[i].crank_length;
+  const double ic = inverseCondition(Jh);
+  report.condition_number = ic > 0 ? 1.0 / ic : std::numeric_limits<double>::infinity();
+
+  VecN r;
+  MatN6 A;
+  detail::closureResiduals(model, pose, q, r, &A);
+  report.parallel_proximity = inverseCondition(A * basis);
+
+  report.serial_proximity = 1.0;
+  if (model.isRotary()) {
+    const Mat3 R = rotationOf(pose);
+    for (int i = 0; i < n; ++i) {
+      const Leg& leg = model.legs[i];
+      const Vec3 s_hat = (pose.head<3>() + R * leg.platform - crankTip(leg, q[i])).normalized();
+      const Vec3 tip_dir = detail::crankTipRate(leg, q[i]).normalized();
+      report.serial_proximity = std::min(report.serial_proximity, std::abs(s_hat.dot(tip_dir)));
+    }
+  }
+  return report;
+}
+
+}  // namespace stewart

@@ -1,0 +1,166 @@
+#include "engine/project/job_parser.hpp"
+
+#include <array>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <string>
+
+#include "engine/project/pose_table.hpp"
+
+namespace stewart::project_detail {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+using JobVariant = decltype(JobSpec::spec);
+
+struct JobContext {
+  const Model& model;
+  const std::filesystem::path& base_dir;
+};
+
+// --- "ik" -------------------------------------------------------------------
+
+void parseInlinePoses(const json& poses, const Location& at, IkJobSpec& spec) {
+  requireArray(poses, at, 1, std::numeric_limits<std::size_t>::max(),
+               "pose objects {\"t\", \"position\", \"orientation_deg\"}");
+  bool timed = false;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    ObjectReader p(poses[i], at.child(i));
+    const json* t = p.optional("t");
+    if (i == 0) timed = t != nullptr;
+    if ((t != nullptr) != timed)
+      failWithout(p.at("t"), timed ? "missing while earlier poses have times" : "given while the first pose has none",
+                  "\"t\" on every pose or on none");
+    if (t) {
+      const double time = readNumber(*t, p.at("t"), anyNumber("s"));
+      if (!spec.times.empty() && !(time > spec.times.back()))
+        fail(p.at("t"), "not after the previous pose's time (" + formatNumber(spec.times.back()) + " s)", *t,
+             "a number > " + formatNumber(spec.times.back()) + " (s)");
+      spec.times.push_back(time);
+    }
+    Pose pose;
+    pose.head<3>() = p.vec3("position", anyNumber("m"));
+    pose.tail<3>() = p.vec3("orientation_deg", Vec3::Zero(), closedRange(-360, 360, "deg")) * kDeg;
+    p.finish();
+    spec.poses.push_back(pose);
+  }
+}
+
+JobVariant parseIkJob(ObjectReader& job, const JobContext& context) {
+  IkJobSpec spec;
+  const bool inline_poses = job.has("poses"), from_file = job.has("poses_file");
+  if (inline_poses == from_file)
+    failWithout(job.at(inline_poses ? "poses_file" : "poses"),
+                inline_poses ? "poses and poses_file are alternatives" : "missing required key",
+                "exactly one of \"poses\" (inline array) and \"poses_file\" (pose table path)");
+  if (inline_poses) {
+    parseInlinePoses(*job.optional("poses"), job.at("poses"), spec);
+    return spec;
+  }
+  const std::string file = job.string("poses_file");
+  if (file.empty()) fail(job.at("poses_file"), "empty", file, "a path to a pose table");
+  spec.source_file = context.base_dir / file;
+  try {
+    PoseTable table = readPoseTable(spec.source_file);
+    spec.times = std::move(table.times);
+    spec.poses = std::move(table.poses);
+  } catch (const InputError& e) {
+    // Keep the pose table's own position and say which job asked for it.
+    throw InputError(job.at("poses_file").source + ": " + job.at("poses_file").pointer + ": " + e.what());
+  }
+  return spec;
+}
+
+// --- "workspace" ---------------------------------------------------------------
+
+WorkspaceGrid parseGrid(ObjectReader g, bool position) {
+  const char* lower_key = position ? "lower" : "lower_deg";
+  const char* upper_key = position ? "upper" : "upper_deg";
+  const NumberRule rule = position ? anyNumber("m") : closedRange(-360, 360, "deg");
+  const double scale = position ? 1.0 : kDeg;
+  const Vec3 lower = g.vec3(lower_key, rule), upper = g.vec3(upper_key, rule);
+  const json& samples = requireArray(g.required("samples", "an array of 3 integers"), g.at("samples"), 3, 3,
+                                     "integers (samples along each axis)");
+  WorkspaceGrid grid;
+  for (int k = 0; k < 3; ++k) {
+    grid.counts[k] = readInteger(samples[k], g.at("samples").child(k), 1, 1001);
+    grid.lower[k] = lower[k] * scale;
+    grid.upper[k] = upper[k] * scale;
+    const bool ok = grid.counts[k] == 1 ? upper[k] >= lower[k] : upper[k] > lower[k];
+    if (!ok)
+      fail(g.at(upper_key).child(k), "must not be below the lower bound (" + formatNumber(lower[k]) + ")",
+           upper[k], (grid.counts[k] == 1 ? "a number >= " : "a number > ") + formatNumber(lower[k]));
+  }
+  g.finish();
+  return grid;
+}
+
+JobVariant parseWorkspaceJob(ObjectReader& job, const JobContext& context) {
+  WorkspaceJobSpec spec;
+  static constexpr std::array<std::string_view, 2> kModes{"position", "orientation"};
+  const bool position = job.choice("mode", "position", kModes) == "position";
+  spec.mode = position ? WorkspaceResult::Mode::Position : WorkspaceResult::Mode::Orientation;
+  if (position)
+    spec.fixed = job.vec3("orientation_deg", Vec3::Zero(), closedRange(-360, 360, "deg")) * kDeg;
+  else
+    spec.fixed = job.vec3("position", Vec3(context.model.home.head<3>()), anyNumber("m"));
+  if (auto grid = job.optionalObject("grid")) {
+    spec.grid = parseGrid(*grid, position);
+    if (job.has("samples_per_axis"))
+      fail(job.at("samples_per_axis"), "only used for automatic bounds, but a grid is given",
+           *job.optional("samples_per_axis"), "either \"grid\" or \"samples_per_axis\"");
+  } else {
+    spec.samples_per_axis = job.integer("samples_per_axis", 41, 2, 1001);
+  }
+  return spec;
+}
+
+// --- Registry --------------------------------------------------------------------
+
+using JobKindParser = JobVariant (*)(ObjectReader&, const JobContext&);
+
+const std::map<std::string, JobKindParser>& jobKinds() {
+  static const std::map<std::string, JobKindParser> kinds{{"ik", parseIkJob}, {"workspace", parseWorkspaceJob}};
+  return kinds;
+}
+
+std::string knownKinds() {
+  std::string text = "one of ";
+  bool first = true;
+  for (const auto& [kind, parser] : jobKinds()) {
+    text += (first ? "\"" : ", \"") + kind + "\"";
+    first = false;
+  }
+  return text;
+}
+
+}  // namespace
+
+std::vector<JobSpec> parseJobs(const json& jobs, const Location& at, const Model& model,
+                               const std::filesystem::path& base_dir) {
+  requireArray(jobs, at, 0, std::numeric_limits<std::size_t>::max(), "job objects {\"name\", \"kind\", ...}");
+  const JobContext context{model, base_dir};
+  std::vector<JobSpec> specs;
+  std::map<std::string, std::size_t> names;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    ObjectReader job(jobs[i], at.child(i));
+    JobSpec spec;
+    spec.name = job.string("name");
+    if (spec.name.empty()) fail(job.at("name"), "empty", spec.name, "a non-empty job name");
+    if (const auto [it, inserted] = names.emplace(spec.name, i); !inserted)
+      fail(job.at("name"), "duplicate job name (also at " + at.child(it->second).where() + ")", spec.name,
+           "a name unique within the project");
+    spec.kind = job.string("kind");
+    const auto parser = jobKinds().find(spec.kind);
+    if (parser == jobKinds().end()) fail(job.at("kind"), "unknown job kind", spec.kind, knownKinds());
+    spec.spec = parser->second(job, context);
+    job.finish();
+    specs.push_back(std::move(spec));
+  }
+  return specs;
+}
+
+}  // namespace stewart::project_detail

@@ -1,0 +1,19 @@
+#pragma once
+// The "jobs" array of a project file -> JobSpecs (internal to engine/project).
+// Each job kind has its own parse function, registered in job_parser.cpp.
+
+#include <filesystem>
+#include <vector>
+
+#include "engine/jobs/job_spec.hpp"
+#include "engine/model/model.hpp"
+#include "engine/project/json_reader.hpp"
+
+namespace stewart::project_detail {
+
+// Validates the jobs array (unique names, known kinds) against the compiled
+// model; relative file paths resolve against base_dir.
+std::vector<JobSpec> parseJobs(const json& jobs, const Location& at, const Model& model,
+                               const std::filesystem::path& base_dir);
+
+}  // namespace stewart::project_detail

@@ -1,0 +1,56 @@
+#pragma once
+// Project files: JSON with a format version, loaded -> validated -> compiled
+// into a Model plus job specifications. Every error names the file, the JSON
+// pointer of the field, the value and what was expected (InputError).
+// The format is documented in docs/PROJECT_FORMAT.md.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.hpp"
+#include "engine/jobs/job_spec.hpp"
+#include "engine/model/model.hpp"
+
+namespace stewart {
+
+inline constexpr int kProjectFormatVersion = 1;
+
+struct Project {
+  std::filesystem::path path;      // file it was loaded from; empty if parsed from memory
+  std::string name;
+  std::string description;
+  nlohmann::json document;         // the document as validated (overrides applied)
+  Model model;
+  std::vector<JobSpec> jobs;
+};
+
+// Reads and parses JSON; a syntax error names the file, line and column.
+nlohmann::json readJsonFile(const std::filesystem::path& path);
+
+// Applies "PATH=VALUE": PATH is a JSON pointer ("/platform/stroke/max") or a
+// dotted path ("platform.stroke.max", array indices as numbers); VALUE is JSON
+// (a number, true, [1,2,3], "text") or else taken as a string. The parent of
+// PATH must exist. Throws InputError naming the assignment.
+void applyOverride(nlohmann::json& document, const std::string& assignment);
+
+// Validates and compiles a document. `source` names it in error messages (a
+// file path); relative file paths in jobs resolve against `base_dir`.
+Project parseProject(const nlohmann::json& document, const std::string& source,
+                     const std::filesystem::path& base_dir);
+
+// readJsonFile + applyOverride for each override + parseProject.
+Project loadProject(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+
+// Canonical text of a document: keys sorted, two-space indent, trailing newline,
+// numbers in shortest round-trip form. Saving a loaded document twice gives
+// byte-identical files.
+std::string serializeProject(const nlohmann::json& document);
+
+// Writes the canonical text to a temporary file beside `path`, flushes it to
+// disk and renames it over `path`, so a crash never leaves a half-written file.
+void saveProjectAtomically(const nlohmann::json& document, const std::filesystem::path& path);
+
+}  // namespace stewart

@@ -1,0 +1,84 @@
+# Tests (GoogleTest through ctest), benchmarks (Google Benchmark, not run by
+# ctest) and libFuzzer targets. Test sources mirror the sources they test:
+# engine/kinematics/ik.cpp <-> tests/engine/kinematics/ik_test.cpp.
+
+set(STEWART_TEST_OUTPUT_DIR ${CMAKE_BINARY_DIR}/test-output)
+# ../shared/data beside the repository holds real recordings (PROVENANCE.md there).
+cmake_path(GET PROJECT_SOURCE_DIR PARENT_PATH _stewart_parent_dir)
+set(STEWART_SHARED_DATA_DIR ${_stewart_parent_dir}/shared/data)
+
+if(STEWART_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(MAKE_DIRECTORY ${STEWART_TEST_OUTPUT_DIR})
+
+  set(_test_definitions
+    STEWART_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    STEWART_TEST_OUTPUT_DIR="${STEWART_TEST_OUTPUT_DIR}")
+
+  file(GLOB_RECURSE STEWART_ENGINE_TEST_SOURCES CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/engine/*_test.cpp)
+  if(STEWART_ENGINE_TEST_SOURCES)
+    add_executable(stewart_engine_tests ${STEWART_ENGINE_TEST_SOURCES})
+    target_link_libraries(stewart_engine_tests PRIVATE stewart_engine GTest::gtest GTest::gmock GTest::gtest_main)
+    target_compile_definitions(stewart_engine_tests PRIVATE ${_test_definitions})
+    gtest_discover_tests(stewart_engine_tests
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+      DISCOVERY_TIMEOUT 60)
+  endif()
+
+  # CLI tests run the real `stewart` binary; app/ is added before tests/, so
+  # the target is known here whenever the app is part of the build.
+  file(GLOB STEWART_APP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp)
+  if(STEWART_APP_TEST_SOURCES AND TARGET stewart)
+    add_executable(stewart_app_tests ${STEWART_APP_TEST_SOURCES})
+    target_link_libraries(stewart_app_tests PRIVATE stewart_engine GTest::gtest GTest::gmock GTest::gtest_main)
+    target_compile_definitions(stewart_app_tests PRIVATE ${_test_definitions}
+      STEWART_CLI="$<TARGET_FILE:stewart>")
+    add_dependencies(stewart_app_tests stewart)
+    gtest_discover_tests(stewart_app_tests
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+      DISCOVERY_TIMEOUT 60)
+  elseif(STEWART_APP_TEST_SOURCES)
+    message(STATUS "tests/app: no `stewart` target in this build, CLI tests not built")
+  endif()
+
+  add_test(NAME engine_include_boundary
+    COMMAND ${CMAKE_COMMAND} -DENGINE_DIR=${PROJECT_SOURCE_DIR}/engine
+            -P ${PROJECT_SOURCE_DIR}/cmake/check_engine_includes.cmake)
+
+  # Outside CI a missing data folder is a skip (a user's clone); under CI
+  # (environment variable CI set, as every CI service does) it is a failure.
+  set(_data_check ${CMAKE_CURRENT_BINARY_DIR}/check_shared_data.cmake)
+  file(WRITE ${_data_check} [=[
+if(IS_DIRECTORY "${DATA_DIR}")
+  message(STATUS "shared data present: ${DATA_DIR}")
+elseif(DEFINED ENV{CI} AND NOT "$ENV{CI}" STREQUAL "" AND NOT "$ENV{CI}" MATCHES "^(0|false|FALSE|no)$")
+  message(FATAL_ERROR "shared data folder ${DATA_DIR} is absent; CI must not skip the tests that read it")
+else()
+  message(STATUS "SKIPPED: shared data folder ${DATA_DIR} is absent (tests that read it skip)")
+endif()
+]=])
+  add_test(NAME data_present
+    COMMAND ${CMAKE_COMMAND} -DDATA_DIR=${STEWART_SHARED_DATA_DIR} -P ${_data_check})
+  set_tests_properties(data_present PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: shared data")
+endif()
+
+if(STEWART_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB STEWART_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  if(STEWART_BENCH_SOURCES)
+    # Run with scripts/bench.sh; deliberately not a ctest test (tests never time).
+    add_executable(stewart_bench ${STEWART_BENCH_SOURCES})
+    target_link_libraries(stewart_bench PRIVATE stewart_engine benchmark::benchmark_main)
+    target_compile_definitions(stewart_bench PRIVATE STEWART_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endif()
+
+if(STEWART_BUILD_FUZZERS)
+  # The sanitizer flags for the engine come from the top-level CMakeLists.txt.
+  add_executable(fuzz_project_loader ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/project_loader_fuzz.cpp)
+  target_link_libraries(fuzz_project_loader PRIVATE stewart_engine)
+  target_compile_options(fuzz_project_loader PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_project_loader PRIVATE -fsanitize=fuzzer,address,undefined)
+endif()

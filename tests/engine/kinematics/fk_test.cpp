@@ -1,0 +1,274 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "engine/kinematics/kinematics.hpp"
+#include "tests/engine/test_models.hpp"
+
+namespace stewart {
+namespace {
+
+using test::deg;
+
+// Largest coordinate difference, angles wrapped (m and rad).
+double poseDistance(const Pose& a, const Pose& b) {
+  double d = 0.0;
+  for (int i = 0; i < 3; ++i) d = std::max(d, std::abs(a[i] - b[i]));
+  for (int i = 3; i < 6; ++i) d = std::max(d, std::abs(wrapAngle(a[i] - b[i])));
+  return d;
+}
+
+// Same rotation and position (robust to rpy ambiguities).
+double frameDistance(const Pose& a, const Pose& b) {
+  return std::max((a.head<3>() - b.head<3>()).cwiseAbs().maxCoeff(),
+                  (rotationOf(a) - rotationOf(b)).cwiseAbs().maxCoeff());
+}
+
+VecN ikOrDie(const Model& m, const Pose& p) {
+  VecN q;
+  EXPECT_TRUE(actuatorCoordinates(m, p, q));
+  return q;
+}
+
+// Random poses that pass every limit.
+std::vector<Pose> reachablePoses(const Model& m, int count, std::uint64_t seed, double scale = 1.0) {
+  std::mt19937_64 rng(seed);
+  std::vector<Pose> out;
+  for (int tries = 0; tries < 100 * count && static_cast<int>(out.size()) < count; ++tries) {
+    const Pose p = test::randomPoseNearHome(m, rng, scale);
+    if (inverseKinematics(m, p).withinLimits()) out.push_back(p);
+  }
+  EXPECT_EQ(static_cast<int>(out.size()), count) << m.name << ": too few reachable random poses";
+  return out;
+}
+
+Pose perturbed(const Model& m, const Pose& p, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  // A few mm and degrees, scaled down for the small rss6.
+  const double pos = m.family == Family::Rss6 ? 0.002 : 0.005;
+  Pose g = p;
+  for (int i = 0; i < 3; ++i) g[i] += pos * u(rng);
+  for (int i = 3; i < 6; ++i) g[i] += deg(2) * u(rng);
+  return test::restrictToFree(m, g);
+}
+
+TEST(Fk, StatusNames) {
+  EXPECT_STREQ(fkStatusName(FkStatus::Converged), "converged");
+  EXPECT_STRNE(fkStatusName(FkStatus::MaxIterations), fkStatusName(FkStatus::Singular));
+  EXPECT_STRNE(fkStatusName(FkStatus::Unreachable), fkStatusName(FkStatus::Converged));
+}
+
+TEST(Fk, HomeIsAFixedPoint) {
+  for (const Model& m : test::allFamilies()) {
+    const FkResult r = forwardKinematics(m, ikOrDie(m, m.home), m.home);
+    EXPECT_EQ(r.status, FkStatus::Converged) << m.name;
+    EXPECT_LT(poseDistance(r.pose, m.home), 1e-12) << m.name;
+    EXPECT_LE(r.iterations, 1) << m.name;
+    EXPECT_LE(r.residual, 1e-12) << m.name;
+  }
+}
+
+class FkFamily : public ::testing::TestWithParam<int> {
+ protected:
+  Model model() const { return test::allFamilies()[GetParam()]; }
+};
+
+TEST_P(FkFamily, RoundTripFromHome) {
+  const Model m = model();
+  const auto poses = reachablePoses(m, 250, 100 + GetParam());
+  int failures = 0;
+  for (const Pose& p : poses) {
+    const VecN q = ikOrDie(m, p);
+    const FkResult r = forwardKinematics(m, q, m.home);
+    const double err = poseDistance(r.pose, p);
+    if (r.status != FkStatus::Converged || err > 1e-9) {
+      if (++failures <= 5)
+        ADD_FAILURE() << m.name << ": status " << fkStatusName(r.status) << " error " << err << " residual "
+                      << r.residual << " iterations " << r.iterations << " pose " << p.transpose();
+      continue;
+    }
+    EXPECT_LE(r.residual, 1e-9);
+    // Fixed coordinates are exactly zero.
+    for (int i = 0; i < 6; ++i)
+      if (!m.free_coordinates[i]) {
+        EXPECT_EQ(r.pose[i], 0.0);
+      }
+  }
+  EXPECT_EQ(failures, 0) << m.name << " of " << poses.size();
+}
+
+TEST_P(FkFamily, RoundTripFromPerturbedTruth) {
+  const Model m = model();
+  const auto poses = reachablePoses(m, 250, 200 + GetParam(), 1.3);
+  std::mt19937_64 rng(7);
+  int failures = 0;
+  for (const Pose& p : poses) {
+    const VecN q = ikOrDie(m, p);
+    const FkResult r = forwardKinematics(m, q, perturbed(m, p, rng));
+    const double err = poseDistance(r.pose, p);
+    if (r.status != FkStatus::Converged || err > 1e-9) {
+      if (++failures <= 5)
+        ADD_FAILURE() << m.name << ": status " << fkStatusName(r.status) << " error " << err << " residual "
+                      << r.residual << " iterations " << r.iterations;
+      continue;
+    }
+    // The reported residual is the true leg-closure error at the returned pose.
+    VecN q2;
+    ASSERT_TRUE(actuatorCoordinates(m, r.pose, q2));
+    if (!m.isRotary()) {
+      EXPECT_NEAR((q2 - q).cwiseAbs().maxCoeff(), r.residual, 1e-12);
+    }
+    EXPECT_LE(r.residual, 1e-12);
+  }
+  EXPECT_EQ(failures, 0) << m.name << " of " << poses.size();
+}
+
+TEST_P(FkFamily, TrackingASmoothTrajectoryTakesFewIterations) {
+  const Model m = model();
+  const Vec6 a = test::motionAmplitude(m);
+  auto pose_at = [&](double t) {
+    Pose p = m.home;
+    for (int i = 0; i < 6; ++i) p[i] += 0.6 * a[i] * std::sin(0.7 * (i + 1) * t + 0.3 * i);
+    return test::restrictToFree(m, p);
+  };
+  Pose previous = pose_at(0.0);
+  long total_iterations = 0;
+  int samples = 0;
+  for (double t = 0.01; t <= 10.0; t += 0.01) {
+    const Pose truth = pose_at(t);
+    ASSERT_TRUE(inverseKinematics(m, truth).reachable) << "t=" << t;
+    const FkResult r = forwardKinematics(m, ikOrDie(m, truth), previous);
+    ASSERT_EQ(r.status, FkStatus::Converged) << m.name << " t=" << t;
+    ASSERT_LT(poseDistance(r.pose, truth), 1e-9) << m.name << " t=" << t;
+    total_iterations += r.iterations;
+    ++samples;
+    previous = r.pose;
+  }
+  const double mean = static_cast<double>(total_iterations) / samples;
+  EXPECT_LE(mean, 4.0) << m.name;
+  EXPECT_GE(mean, 1.0) << m.name;  // it does take Newton steps
+}
+
+INSTANTIATE_TEST_SUITE_P(AllFamilies, FkFamily, ::testing::Values(0, 1, 2, 3), [](const auto& info) { return test::familyTestName(info.param); });
+
+TEST(Fk, InconsistentLegLengthsDoNotConverge) {
+  for (const Model& m : {test::regularHexapod(), test::irregularHexapod()}) {
+    VecN q = VecN::Constant(6, 0.01);
+    const FkResult r = forwardKinematics(m, q, m.home);
+    EXPECT_NE(r.status, FkStatus::Converged) << m.name;
+    EXPECT_GT(r.residual, 1e-3) << m.name;
+    AssemblyModeOptions opt;
+    opt.seeds = 300;
+    EXPECT_TRUE(allAssemblyModes(m, q, opt).empty()) << m.name;
+  }
+  // Rotary: crank angles of the rss6 that put neighbouring rod ends too far apart.
+  const Model s = test::rss6();
+  VecN q(6);
+  q << deg(90), deg(-60), deg(90), deg(-60), deg(90), deg(-60);
+  const FkResult r = forwardKinematics(s, q, s.home);
+  if (r.status == FkStatus::Converged) {
+    // If it did converge, the pose must really close every leg.
+    VecN q2;
+    ASSERT_TRUE(actuatorCoordinates(s, r.pose, q2));
+    EXPECT_LT((q2 - q).cwiseAbs().maxCoeff(), 1e-9);
+  }
+}
+
+TEST(Fk, AllModesOfIrregularHexapodRecoverTheTruePose) {
+  const Model m = test::irregularHexapod();
+  const Pose truth = makePose(0.06, -0.04, 2.1, deg(3), deg(-4), deg(5));
+  const VecN q = ikOrDie(m, truth);
+  AssemblyModeOptions opt;
+  const auto modes = allAssemblyModes(m, q, opt);
+  ASSERT_FALSE(modes.empty());
+  // The true pose is the one nearest home, so it comes first.
+  EXPECT_LT(frameDistance(modes.front().pose, truth), 1e-6) << modes.front().pose.transpose();
+  bool found = false;
+  for (const AssemblyMode& mode : modes) {
+    found = found || frameDistance(mode.pose, truth) < 1e-6;
+    EXPECT_LE(mode.residual, 1e-9);
+    VecN q2;
+    ASSERT_TRUE(actuatorCoordinates(m, mode.pose, q2));
+    EXPECT_LT((q2 - q).cwiseAbs().maxCoeff(), 2e-9) << mode.pose.transpose();
+    EXPECT_EQ(mode.within_limits, inverseKinematics(m, mode.pose).withinLimits());
+  }
+  EXPECT_TRUE(found);
+  for (std::size_t i = 0; i < modes.size(); ++i)
+    for (std::size_t j = i + 1; j < modes.size(); ++j)
+      EXPECT_GT(frameDistance(modes[i].pose, modes[j].pose), opt.distance_tolerance) << i << " " << j;
+  // A general 6-6 platform has at most 40 assembly modes; a 6-6 this close to
+  // regular has more than the trivial pair (truth and mirror-like).
+  EXPECT_LE(modes.size(), 40u);
+  EXPECT_GE(modes.size(), 2u);
+  // The search is deterministic for a fixed seed.
+  const auto again = allAssemblyModes(m, q, opt);
+  ASSERT_EQ(again.size(), modes.size());
+  for (std::size_t i = 0; i < modes.size(); ++i) EXPECT_LT(frameDistance(again[i].pose, modes[i].pose), 1e-9);
+}
+
+TEST(Fk, MirrorModeOfRegularHexapod) {
+  const Model m = test::regularHexapod();
+  const Pose truth = makePose(0.05, -0.03, 2.0, deg(2), deg(-3), deg(4));
+  // Reflecting through the base plane keeps every leg length (all joints lie in
+  // z = 0): t -> M t, R -> M R M with M = diag(1, 1, -1), i.e. roll and pitch
+  // change sign and yaw stays.
+  const Pose mirror = makePose(truth[kX], truth[kY], -truth[kZ], -truth[kRoll], -truth[kPitch], truth[kYaw]);
+  const VecN q = ikOrDie(m, truth);
+  ASSERT_LT((ikOrDie(m, mirror) - q).cwiseAbs().maxCoeff(), 1e-12);
+
+  AssemblyModeOptions all;
+  all.upper_half_only = false;
+  const auto modes = allAssemblyModes(m, q, all);
+  auto contains = [](const std::vector<AssemblyMode>& v, const Pose& p) {
+    return std::any_of(v.begin(), v.end(), [&](const AssemblyMode& a) { return frameDistance(a.pose, p) < 1e-6; });
+  };
+  EXPECT_TRUE(contains(modes, truth));
+  EXPECT_TRUE(contains(modes, mirror));
+  // Every upper mode has its mirror image.
+  for (const AssemblyMode& a : modes) {
+    const Pose p = a.pose;
+    const Mat3 M = Vec3(1, 1, -1).asDiagonal();
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = M * rotationOf(p) * M;
+    T.translation() = Vec3(p[0], p[1], -p[2]);
+    const Pose pm = poseFromTransform(T);
+    EXPECT_TRUE(contains(modes, pm)) << "mirror of " << p.transpose() << " missing";
+  }
+
+  AssemblyModeOptions upper;
+  upper.upper_half_only = true;
+  const auto up = allAssemblyModes(m, q, upper);
+  EXPECT_TRUE(contains(up, truth));
+  EXPECT_FALSE(contains(up, mirror));
+  for (const AssemblyMode& a : up) EXPECT_GT(a.pose[kZ], 0.0);
+  const auto upper_count = std::count_if(modes.begin(), modes.end(), [](const AssemblyMode& a) { return a.pose[kZ] > 0; });
+  EXPECT_EQ(static_cast<long>(up.size()), static_cast<long>(upper_count));
+}
+
+TEST(Fk, AllModesOfRotaryPlatformsContainTheTruePose) {
+  for (const Model& m : {test::rss6(), test::lift()}) {
+    Pose truth = m.home;
+    truth[kZ] += 0.005;
+    truth[kRoll] += deg(2);
+    truth[kPitch] -= deg(1.5);
+    const VecN q = ikOrDie(m, truth);
+    AssemblyModeOptions opt;
+    opt.seeds = 600;
+    const auto modes = allAssemblyModes(m, q, opt);
+    ASSERT_FALSE(modes.empty()) << m.name;
+    EXPECT_LT(frameDistance(modes.front().pose, truth), 1e-6) << m.name;
+    for (const AssemblyMode& a : modes) {
+      EXPECT_LE(a.residual, 1e-9);
+      for (int i = 0; i < 6; ++i)
+        if (!m.free_coordinates[i]) {
+          EXPECT_EQ(a.pose[i], 0.0) << m.name;
+        }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace stewart
