@@ -25,6 +25,10 @@ cmake --build build -j"$jobs"
 case "$mode" in
   run)
     build/app/stewart run projects/dlr_8dof.json --out results/dlr_8dof
+    if [[ ! -f results/dlr_8dof/results.json ]]; then
+      echo "setup: the run finished but results/dlr_8dof/results.json is missing" >&2
+      exit 1
+    fi
     echo "setup: results written to $repo_root/results/dlr_8dof/results.json"
     ;;
   test)

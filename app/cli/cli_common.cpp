@@ -1,13 +1,12 @@
 #include "app/cli/cli_common.hpp"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
-
-#include <fmt/format.h>
 
 #include "engine/core/error.hpp"
 
@@ -34,8 +33,7 @@ void addOverrideOption(CLI::App& app, std::vector<std::string>& overrides) {
 
 Project loadProjectChecked(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw InputError(fmt::format("{}: project file not found", path.string()));
+  if (!std::filesystem::exists(path, ec)) throw InputError(fmt::format("{}: project file not found", path.string()));
   if (std::filesystem::is_directory(path, ec))
     throw InputError(fmt::format("{}: is a directory, expected a project file (.json)", path.string()));
   return loadProject(path, overrides);
@@ -76,8 +74,8 @@ std::vector<double> parseAxisAngles(const Model& model, const std::string& text,
   const std::size_t count = model.serial_axes.size();
   if (text.empty()) return std::vector<double>(count, 0.0);
   if (count == 0)
-    throw InputError(fmt::format("--axes: the {} platform '{}' has no serial axes", familyName(model.family),
-                                 model.name));
+    throw InputError(
+        fmt::format("--axes: the {} platform '{}' has no serial axes", familyName(model.family), model.name));
   std::string names;
   for (std::size_t k = 0; k < count; ++k) names += fmt::format("{}q{}", k ? " " : "", model.legCount() + k + 1);
   std::vector<double> angles = parseNumbers(text, "--axes", count, names + (degrees ? " [deg]" : " [rad]"));
@@ -140,7 +138,9 @@ void printJson(const nlohmann::json& document) {
   std::fflush(stdout);
 }
 
-double degToRad(double degrees) { return degrees * std::numbers::pi / 180.0; }
+double degToRad(double degrees) {
+  return degrees * std::numbers::pi / 180.0;
+}
 
 ProgressLine::ProgressLine(std::string label)
     : label_(std::move(label)), tty_(isatty(STDERR_FILENO) == 1), started_(secondsNow()) {}

@@ -3,13 +3,12 @@
 // JSON output, progress lines. Exit codes: 0 success, 1 a job failed or FK did
 // not converge, 2 bad usage or bad input.
 
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "engine/jobs/run.hpp"
 #include "engine/project/project.hpp"

@@ -47,9 +47,12 @@ json limitsJson(const Model& model, const ActuatorLimits& l) {
 }
 
 json legInertiaJson(const LegInertia& li) {
-  return {{"lower_mass_kg", li.lower_mass},           {"lower_com_distance_m", li.lower_com_distance},
-          {"lower_inertia_kg_m2", li.lower_inertia},   {"upper_mass_kg", li.upper_mass},
-          {"upper_com_distance_m", li.upper_com_distance}, {"upper_inertia_kg_m2", li.upper_inertia}};
+  return {{"lower_mass_kg", li.lower_mass},
+          {"lower_com_distance_m", li.lower_com_distance},
+          {"lower_inertia_kg_m2", li.lower_inertia},
+          {"upper_mass_kg", li.upper_mass},
+          {"upper_com_distance_m", li.upper_com_distance},
+          {"upper_inertia_kg_m2", li.upper_inertia}};
 }
 
 // Geometry of one leg at the home pose. q is the home actuator value (NaN if it cannot close).
@@ -152,7 +155,8 @@ json describeModel(const Project& project) {
   json free = json::array();
   for (int c : model.freeCoordinateIndices()) free.push_back(kCoordinateNames[c]);
   json legs = json::array();
-  for (int i = 0; i < model.legCount(); ++i) legs.push_back(legJson(model, i, home_ik.actuators[i], lower[i], upper[i]));
+  for (int i = 0; i < model.legCount(); ++i)
+    legs.push_back(legJson(model, i, home_ik.actuators[i], lower[i], upper[i]));
   json axes = json::array();
   for (std::size_t k = 0; k < model.serial_axes.size(); ++k) axes.push_back(serialAxisJson(model, k));
   json joint_limits;
@@ -190,7 +194,8 @@ json describeModel(const Project& project) {
 
 Command addDescribeCommand(CLI::App& root) {
   auto options = std::make_shared<DescribeOptions>();
-  CLI::App* app = root.add_subcommand("describe", "Print the compiled platform model and its home-pose geometry as JSON");
+  CLI::App* app =
+      root.add_subcommand("describe", "Print the compiled platform model and its home-pose geometry as JSON");
   app->add_option("project", options->project, "Project file (.json)")->required()->type_name("PROJECT");
   addOverrideOption(*app, options->overrides);
   app->footer("Output: JSON on stdout; lengths in m, angles in rad (and *_deg), masses in kg, inertias in kg m^2.");

@@ -1,9 +1,9 @@
 // `stewart fk PROJECT --actuators "a1 ... an"`: forward kinematics by Newton's
 // method from a guess, or every assembly mode with --all.
 
-#include <memory>
-
 #include <fmt/format.h>
+
+#include <memory>
 
 #include "app/cli/cli_common.hpp"
 #include "engine/core/error.hpp"
@@ -37,9 +37,9 @@ VecN actuatorsFromOptions(const Model& model, const FkOptionsCli& options) {
 
 Pose guessFromOptions(const Model& model, const FkOptionsCli& options) {
   if (options.guess.empty()) return model.home;
-  const std::vector<double> v = parseNumbers(options.guess, "--guess", 6,
-                                             options.degrees ? "x y z [m] roll pitch yaw [deg]"
-                                                             : "x y z [m] roll pitch yaw [rad]");
+  const std::vector<double> v =
+      parseNumbers(options.guess, "--guess", 6,
+                   options.degrees ? "x y z [m] roll pitch yaw [deg]" : "x y z [m] roll pitch yaw [rad]");
   Pose guess = makePose(v[0], v[1], v[2], v[3], v[4], v[5]);
   if (options.degrees)
     for (int c = kRoll; c <= kYaw; ++c) guess[c] = degToRad(guess[c]);
@@ -55,12 +55,9 @@ int runFk(const FkOptionsCli& options) {
 
   const FkResult fk = forwardKinematics(model, q, guess);
   const bool converged = fk.status == FkStatus::Converged;
-  nlohmann::json out = {{"project", project.name},
-                        {"guess", poseToJson(guess)},
-                        {"pose", poseToJson(fk.pose)},
-                        {"status", fkStatusName(fk.status)},
-                        {"converged", converged},
-                        {"iterations", fk.iterations},
+  nlohmann::json out = {{"project", project.name},     {"guess", poseToJson(guess)},
+                        {"pose", poseToJson(fk.pose)}, {"status", fkStatusName(fk.status)},
+                        {"converged", converged},      {"iterations", fk.iterations},
                         {"residual_m", fk.residual}};
   if (converged) out["within_limits"] = inverseKinematics(model, fk.pose).withinLimits();
   bool any_pose = converged;

@@ -2,10 +2,10 @@
 // results.json plus each job's files. One project writes into DIR; several
 // write DIR/<project-file-stem>/ each and an index DIR/results.json.
 
+#include <fmt/format.h>
+
 #include <memory>
 #include <set>
-
-#include <fmt/format.h>
 
 #include "app/cli/cli_common.hpp"
 #include "engine/core/error.hpp"
@@ -77,8 +77,9 @@ std::vector<std::string> folderNames(const std::vector<Project>& projects) {
 void makeDirectory(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw InputError(fmt::format("--out: cannot create folder '{}': {}", dir.string(),
-                                                                ec ? ec.message() : "not a directory"));
+  if (ec || !fs::is_directory(dir))
+    throw InputError(
+        fmt::format("--out: cannot create folder '{}': {}", dir.string(), ec ? ec.message() : "not a directory"));
 }
 
 std::vector<PlannedProject> plan(const RunOptions& o) {
@@ -110,11 +111,12 @@ ProjectRun runProject(const PlannedProject& p, const RunOptions& o, int& counter
     ++counter;
     const std::string label = fmt::format("[{}/{}] {} '{}'", counter, total, job->kind, job->name);
     ProgressLine line(label);
-    const JobOutcome outcome = runJob(p.project, *job, p.out_dir, [&line](const std::string&, double f) { line.update(f); });
+    const JobOutcome outcome =
+        runJob(p.project, *job, p.out_dir, [&line](const std::string&, double f) { line.update(f); });
     line.finish();
     const std::string prefix = p.folder.empty() ? "" : p.folder + ": ";
-    fmt::print(stderr, "[{}/{}] {}{} '{}' {} {:.3f} s{}\n", counter, total, prefix, job->kind, job->name, outcome.status,
-               outcome.wall_time_s, outcome.ok() ? "" : " -- " + outcome.message);
+    fmt::print(stderr, "[{}/{}] {}{} '{}' {} {:.3f} s{}\n", counter, total, prefix, job->kind, job->name,
+               outcome.status, outcome.wall_time_s, outcome.message.empty() ? "" : " -- " + outcome.message);
     run.jobs.push_back(outcome);
   }
   writeJsonFileAtomically(resultsDocument(run), p.out_dir / "results.json");
@@ -137,8 +139,11 @@ nlohmann::json indexDocument(const std::vector<PlannedProject>& planned, const s
                     {"job_count", runs[k].jobs.size()},
                     {"failed_jobs", failed}});
   }
-  return {{"software", softwareInfo()}, {"started_utc", started}, {"overrides", o.overrides},
-          {"status", ok ? "ok" : "failed"}, {"projects", list}};
+  return {{"software", softwareInfo()},
+          {"started_utc", started},
+          {"overrides", o.overrides},
+          {"status", ok ? "ok" : "failed"},
+          {"projects", list}};
 }
 
 int runRun(const RunOptions& o) {

@@ -1,8 +1,8 @@
 // `stewart validate PROJECT...`: load and check each project file.
 
-#include <memory>
-
 #include <fmt/format.h>
+
+#include <memory>
 
 #include "app/cli/cli_common.hpp"
 #include "engine/core/error.hpp"

@@ -1,10 +1,10 @@
 // `stewart workspace PROJECT`: reachable positions at a fixed orientation, or
 // reachable orientations at a fixed position, on an automatic grid.
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <memory>
-
-#include <fmt/format.h>
 
 #include "app/cli/cli_common.hpp"
 #include "engine/core/error.hpp"
@@ -34,8 +34,8 @@ Vec3 fixedCoordinates(const Model& model, const WorkspaceOptions& o, bool positi
     throw InputError("--orientation applies to --mode position; use --position with --mode orientation");
   if (position_mode) {
     if (o.orientation.empty()) return model.home.tail<3>();
-    const auto v = parseNumbers(o.orientation, "--orientation", 3,
-                                o.degrees ? "roll pitch yaw [deg]" : "roll pitch yaw [rad]");
+    const auto v =
+        parseNumbers(o.orientation, "--orientation", 3, o.degrees ? "roll pitch yaw [deg]" : "roll pitch yaw [rad]");
     Vec3 rpy(v[0], v[1], v[2]);
     return o.degrees ? Vec3(rpy * degToRad(1.0)) : rpy;
   }
@@ -57,8 +57,8 @@ int runWorkspace(const WorkspaceOptions& o) {
                                            : automaticOrientationGrid(model, fixed, o.samples);
   ProgressLine line("workspace");
   const WorkspaceProgress progress = [&line](double f) { line.update(f); };
-  const WorkspaceResult result =
-      position_mode ? positionWorkspace(model, fixed, grid, progress) : orientationWorkspace(model, fixed, grid, progress);
+  const WorkspaceResult result = position_mode ? positionWorkspace(model, fixed, grid, progress)
+                                               : orientationWorkspace(model, fixed, grid, progress);
   line.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

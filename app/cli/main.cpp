@@ -12,14 +12,16 @@ namespace {
 
 int runCli(int argc, char** argv) {
   using namespace stewart::cli;
-  CLI::App app{"Stewart Workbench: design and simulate Stewart-type parallel platforms.\n"
-               "Poses are x y z [m] roll pitch yaw [rad], R = Rz(yaw) Ry(pitch) Rx(roll), platform frame relative "
-               "to the base frame.",
-               "stewart"};
+  CLI::App app{
+      "Stewart Workbench: design and simulate Stewart-type parallel platforms.\n"
+      "Poses are x y z [m] roll pitch yaw [rad], R = Rz(yaw) Ry(pitch) Rx(roll), platform frame relative "
+      "to the base frame.",
+      "stewart"};
   app.set_version_flag("--version", STEWART_VERSION, "Print the version and exit");
   app.require_subcommand(1);
-  app.footer("Exit codes: 0 success, 1 a job failed or FK did not converge, 2 bad usage or bad input.\n"
-             "Run `stewart SUBCOMMAND --help` for the options of a subcommand.");
+  app.footer(
+      "Exit codes: 0 success, 1 a job failed or FK did not converge, 2 bad usage or bad input.\n"
+      "Run `stewart SUBCOMMAND --help` for the options of a subcommand.");
 
   const std::vector<Command> commands = {addValidateCommand(app), addDescribeCommand(app),  addIkCommand(app),
                                          addFkCommand(app),       addWorkspaceCommand(app), addRunCommand(app)};

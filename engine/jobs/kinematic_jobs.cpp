@@ -28,7 +28,7 @@ bool samePath(const std::filesystem::path& a, const std::filesystem::path& b) {
 // The largest |value| of each actuator column (NaN samples skipped) and where it occurs.
 struct ColumnPeak {
   double value = 0.0;
-  int actuator = -1;  // 0-based; -1 if every sample was NaN
+  int actuator = -1;         // 0-based; -1 if every sample was NaN
   double worst_ratio = 0.0;  // max |value| / limit over limited actuators
   int worst_ratio_actuator = -1;
 };
@@ -69,8 +69,8 @@ void checkTimes(const std::string& job_name, const IkJobSpec& spec) {
                      std::to_string(spec.poses.size()) + " poses");
   for (std::size_t k = 1; k < spec.times.size(); ++k) {
     if (!(spec.times[k] > spec.times[k - 1]))
-      throw InputError("job '" + job_name + "': times must increase strictly, but t[" + std::to_string(k) +
-                       "] = " + formatShortest(spec.times[k]) + " s follows " + formatShortest(spec.times[k - 1]) + " s");
+      throw InputError("job '" + job_name + "': times must increase strictly, but t[" + std::to_string(k) + "] = " +
+                       formatShortest(spec.times[k]) + " s follows " + formatShortest(spec.times[k - 1]) + " s");
   }
 }
 
@@ -168,7 +168,8 @@ std::size_t poseMetrics(const Model& model, const IkJobSpec& spec, const IkRun& 
       outcome.units["first_violation_time_s"] = "s";
     }
     const IkResult& r = run.results[k];
-    m["first_violation_message"] = r.violations.empty() ? std::string("a leg cannot close") : r.violations[0].describe();
+    m["first_violation_message"] =
+        r.violations.empty() ? std::string("a leg cannot close") : r.violations[0].describe();
   }
   return within;
 }
@@ -208,22 +209,22 @@ bool rateMetrics(const Model& model, const ActuatorTrajectory& traj, JobOutcome&
   return within;
 }
 
-// A trajectory that leaves the limits anywhere fails the job: the point of the
-// job is to show that the motion is feasible for the platform.
-void setIkStatus(const IkJobSpec& spec, std::size_t within, bool rates_ok, JobOutcome& outcome) {
+// An IK job is a report, like `stewart ik`: poses outside the limits are counted
+// and named, not a failure (example projects show violations on purpose).
+// all_within_limits lets a script treat them as errors.
+void summarizeIk(const IkJobSpec& spec, std::size_t within, bool rates_ok, JobOutcome& outcome) {
   const std::size_t count = spec.poses.size();
+  auto& m = outcome.metrics;
+  m["all_within_limits"] = within == count && rates_ok;
+  m["within_rate_limits"] = rates_ok;
   std::string message = std::to_string(within) + " of " + std::to_string(count) + " poses within limits";
   if (within < count) {
-    outcome.status = "failed";
-    message += "; first violation at pose " + outcome.metrics["first_violation_pose_index"].dump();
-    if (outcome.metrics.contains("first_violation_time_s"))
-      message += " (t = " + formatShortest(outcome.metrics["first_violation_time_s"].get<double>()) + " s)";
-    message += ": " + outcome.metrics["first_violation_message"].get<std::string>();
+    message += "; first violation at pose " + m["first_violation_pose_index"].dump();
+    if (m.contains("first_violation_time_s"))
+      message += " (t = " + formatShortest(m["first_violation_time_s"].get<double>()) + " s)";
+    message += ": " + m["first_violation_message"].get<std::string>();
   }
-  if (!rates_ok) {
-    outcome.status = "failed";
-    message += "; actuator velocity or acceleration limit exceeded";
-  }
+  if (!rates_ok) message += "; an actuator velocity or acceleration limit is exceeded";
   outcome.message = message;
 }
 
@@ -251,7 +252,7 @@ void runIkJob(const JobContext& context, const IkJobSpec& spec, JobOutcome& outc
   outcome.files.push_back(file_name);
   const std::size_t within = poseMetrics(model, spec, run, outcome);
   const bool rates_ok = run.trajectory ? rateMetrics(model, *run.trajectory, outcome) : true;
-  setIkStatus(spec, within, rates_ok, outcome);
+  summarizeIk(spec, within, rates_ok, outcome);
   context.report(1.0);
 }
 
@@ -293,9 +294,8 @@ void runWorkspaceJob(const JobContext& context, const WorkspaceJobSpec& spec, Jo
     outcome.message = "no reachable grid point: check the grid bounds and the fixed " +
                       std::string(position ? "orientation" : "position");
   } else {
-    outcome.message = std::to_string(result.reachable_count) + " of " +
-                      outcome.metrics["grid_points"].dump() + " grid points reachable, " + measure_key + " = " +
-                      formatShortest(result.measure);
+    outcome.message = std::to_string(result.reachable_count) + " of " + outcome.metrics["grid_points"].dump() +
+                      " grid points reachable, " + measure_key + " = " + formatShortest(result.measure);
   }
 }
 

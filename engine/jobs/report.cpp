@@ -22,10 +22,14 @@ bool isLegKind(LimitViolation::Kind kind) {
 std::string violationUnit(const Model& model, const LimitViolation& v) {
   using K = LimitViolation::Kind;
   switch (v.kind) {
-    case K::Stroke: return "m";
-    case K::Unreachable: return model.actuatorUnit();
-    case K::FixedCoordinate: return v.index < 3 ? "m" : "rad";
-    default: return "rad";
+    case K::Stroke:
+      return "m";
+    case K::Unreachable:
+      return model.actuatorUnit();
+    case K::FixedCoordinate:
+      return v.index < 3 ? "m" : "rad";
+    default:
+      return "rad";
   }
 }
 
@@ -39,7 +43,9 @@ nlohmann::json poseToJson(const Pose& pose) {
   return j;
 }
 
-nlohmann::json vec3ToJson(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+nlohmann::json vec3ToJson(const Vec3& v) {
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
 
 nlohmann::json mat3ToJson(const Mat3& m) {
   nlohmann::json rows = nlohmann::json::array();
@@ -89,7 +95,9 @@ nlohmann::json ikResultToJson(const Model& model, const Pose& pose, const IkResu
   return j;
 }
 
-const char* actuatorNoun(const Model& model) { return model.isRotary() ? "crank" : "leg"; }
+const char* actuatorNoun(const Model& model) {
+  return model.isRotary() ? "crank" : "leg";
+}
 
 std::string actuatorUnitSuffix(const Model& model, int derivative) {
   std::string s = model.actuatorUnit();
@@ -120,16 +128,22 @@ std::array<const char*, 3> workspaceAxisNames(WorkspaceResult::Mode mode) {
 }
 
 namespace {
-const char* workspaceUnit(const WorkspaceResult& r) { return r.mode == WorkspaceResult::Mode::Position ? "m" : "rad"; }
+const char* workspaceUnit(const WorkspaceResult& r) {
+  return r.mode == WorkspaceResult::Mode::Position ? "m" : "rad";
+}
 }  // namespace
 
 std::string workspaceMeasureKey(const WorkspaceResult& r) {
   const std::string unit = workspaceUnit(r);
   switch (r.measure_dimension) {
-    case 0: return "points";
-    case 1: return "length_" + unit;
-    case 2: return "area_" + unit + "2";
-    default: return "volume_" + unit + "3";
+    case 0:
+      return "points";
+    case 1:
+      return "length_" + unit;
+    case 2:
+      return "area_" + unit + "2";
+    default:
+      return "volume_" + unit + "3";
   }
 }
 
@@ -147,9 +161,8 @@ void workspaceMetrics(const WorkspaceResult& r, nlohmann::json& metrics, nlohman
   if (r.measure_dimension > 0) units[measure_key] = unitFromSuffix(measure_key.substr(measure_key.find('_') + 1));
   const auto names = workspaceAxisNames(r.mode);
   const std::string fixed_unit = r.mode == WorkspaceResult::Mode::Position ? "rad" : "m";
-  const auto fixed_names = workspaceAxisNames(r.mode == WorkspaceResult::Mode::Position
-                                                  ? WorkspaceResult::Mode::Orientation
-                                                  : WorkspaceResult::Mode::Position);
+  const auto fixed_names = workspaceAxisNames(
+      r.mode == WorkspaceResult::Mode::Position ? WorkspaceResult::Mode::Orientation : WorkspaceResult::Mode::Position);
   for (int a = 0; a < 3; ++a) {
     const std::string key = std::string("fixed_") + fixed_names[a] + "_" + fixed_unit;
     metrics[key] = r.fixed[a];
@@ -177,8 +190,8 @@ nlohmann::json workspaceGridToJson(const WorkspaceResult& r) {
   const std::string unit = workspaceUnit(r);
   nlohmann::json grid = nlohmann::json::object();
   for (int a = 0; a < 3; ++a) {
-    grid[names[a]] = {{"lower_" + unit, r.grid.lower[a]}, {"upper_" + unit, r.grid.upper[a]},
-                      {"samples", r.grid.counts[a]}};
+    grid[names[a]] = {
+        {"lower_" + unit, r.grid.lower[a]}, {"upper_" + unit, r.grid.upper[a]}, {"samples", r.grid.counts[a]}};
   }
   return grid;
 }

@@ -6,11 +6,10 @@
 
 #include <array>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "engine/kinematics/kinematics.hpp"
 #include "engine/kinematics/workspace.hpp"

@@ -45,8 +45,8 @@ std::vector<const JobSpec*> selectJobs(const Project& project, const std::vector
     if (!found) {
       std::string list;
       for (const JobSpec& job : project.jobs) list += (list.empty() ? "" : ", ") + job.name;
-      throw InputError("project '" + project.path.string() + "' has no job '" + name + "'; its jobs are: " +
-                       (list.empty() ? "(none)" : list));
+      throw InputError("project '" + project.path.string() + "' has no job '" + name +
+                       "'; its jobs are: " + (list.empty() ? "(none)" : list));
     }
   }
   for (const JobSpec& job : project.jobs) {
@@ -60,8 +60,8 @@ std::vector<const JobSpec*> selectJobs(const Project& project, const std::vector
 std::string fileStemForJob(const std::string& job_name) {
   std::string stem = job_name;
   for (char& c : stem) {
-    const bool safe = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
-                      c == '_' || c == '-';
+    const bool safe =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
     if (!safe) c = '_';
   }
   if (stem.empty() || stem[0] == '.') stem.insert(stem.begin(), '_');
@@ -75,9 +75,14 @@ bool ProjectRun::ok() const {
 }
 
 nlohmann::json outcomeToJson(const JobOutcome& o) {
-  return nlohmann::json{{"name", o.name},       {"kind", o.kind},       {"status", o.status},
-                        {"message", o.message}, {"wall_time_s", o.wall_time_s}, {"metrics", o.metrics},
-                        {"units", o.units},     {"files", o.files}};
+  return nlohmann::json{{"name", o.name},
+                        {"kind", o.kind},
+                        {"status", o.status},
+                        {"message", o.message},
+                        {"wall_time_s", o.wall_time_s},
+                        {"metrics", o.metrics},
+                        {"units", o.units},
+                        {"files", o.files}};
 }
 
 nlohmann::json resultsDocument(const ProjectRun& run) {
@@ -94,7 +99,9 @@ nlohmann::json resultsDocument(const ProjectRun& run) {
   return doc;
 }
 
-nlohmann::json softwareInfo() { return nlohmann::json{{"name", "stewart"}, {"version", STEWART_VERSION}}; }
+nlohmann::json softwareInfo() {
+  return nlohmann::json{{"name", "stewart"}, {"version", STEWART_VERSION}};
+}
 
 std::string utcTimestampNow() {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());

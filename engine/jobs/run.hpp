@@ -2,16 +2,18 @@
 // The job runner: runs one job of a project, writes its files and returns an
 // outcome with flat metrics. GUI-independent: the CLI and the GUI run this code.
 //
-// A job never throws for a failed solve or an infeasible result: it returns
-// status "failed" and says why. Only bad input (a file that cannot be written,
-// a pose table that cannot be read, ...) throws InputError.
+// A job never throws for a failed solve: it returns status "failed" and says
+// why ("failed" = the job could not produce its result: an empty workspace, a
+// solver error). An IK job is a report: poses outside the limits are counted in
+// its metrics (all_within_limits) and named in its message, and it stays "ok".
+// Only bad input (an output file that cannot be written or would overwrite an
+// input, times that do not increase, ...) throws InputError.
 
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "engine/jobs/job_spec.hpp"
 #include "engine/project/project.hpp"
@@ -21,12 +23,12 @@ namespace stewart {
 struct JobOutcome {
   std::string name;
   std::string kind;
-  std::string status = "ok";            // "ok" | "failed"
-  std::string message;                  // one line: what was found, or why it failed
+  std::string status = "ok";  // "ok" | "failed"
+  std::string message;        // one line: what was found, or why it failed
   double wall_time_s = 0.0;
   nlohmann::json metrics = nlohmann::json::object();  // flat; dimensional keys end in a unit suffix
   nlohmann::json units = nlohmann::json::object();    // metric key -> unit ("m/s", "rad^2", ...)
-  std::vector<std::string> files;       // written files, relative to the output folder
+  std::vector<std::string> files;                     // written files, relative to the output folder
 
   bool ok() const { return status == "ok"; }
 };

@@ -10,7 +10,7 @@
 #include "engine/kinematics/kinematics.hpp"
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define STEWART_TARGET_CLONES __attribute__((target_clones("default", "arch=haswell", "arch=skylake-avx512")))
+#define STEWART_TARGET_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
 #else
 #define STEWART_TARGET_CLONES
 #endif
@@ -49,51 +49,75 @@ Vec6 legLengths(const HexapodGeometry& g, const Pose& pose) {
 
 namespace {
 
-constexpr int kBlock = 8;
+// Joint coordinates as plain arrays: with Eigen matrices or captured
+// references inside the loop, GCC 12 does not vectorise it.
+struct JointArrays {
+  double p[3][6];
+  double b[3][6];
+};
 
-// Leg lengths of `count` <= kBlock poses; the loops over the block vectorise.
-// Always inlined so that each instruction-set clone of the batch gets its own copy.
-__attribute__((always_inline)) inline void legLengthsBlock(const HexapodGeometry& g, const Pose* poses, Vec6* out, int count) {
-  alignas(64) double x[kBlock], y[kBlock], z[kBlock], ro[kBlock], pi[kBlock], ya[kBlock];
-  for (int k = 0; k < kBlock; ++k) {
-    const Pose& p = poses[k < count ? k : 0];
-    x[k] = p[kX], y[k] = p[kY], z[k] = p[kZ];
-    ro[k] = p[kRoll], pi[k] = p[kPitch], ya[k] = p[kYaw];
-  }
-  alignas(64) double R[9][kBlock];
-  for (int k = 0; k < kBlock; ++k) {
+inline double square(double v) { return v * v; }
+
+STEWART_TARGET_CLONES
+void legLengthsKernel(const JointArrays& joints, std::size_t n, const double* __restrict x,
+                      const double* __restrict y, const double* __restrict z, const double* __restrict roll,
+                      const double* __restrict pitch, const double* __restrict yaw, double* __restrict l0,
+                      double* __restrict l1, double* __restrict l2, double* __restrict l3, double* __restrict l4,
+                      double* __restrict l5) {
+  double p[3][6], b[3][6];
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 3; ++j) p[j][i] = joints.p[j][i], b[j][i] = joints.b[j][i];
+  for (std::size_t k = 0; k < n; ++k) {
     double sr, cr, sp, cp, sy, cy;
-    fastSinCos(ro[k], sr, cr);
-    fastSinCos(pi[k], sp, cp);
-    fastSinCos(ya[k], sy, cy);
-    R[0][k] = cy * cp, R[1][k] = cy * sp * sr - sy * cr, R[2][k] = cy * sp * cr + sy * sr;
-    R[3][k] = sy * cp, R[4][k] = sy * sp * sr + cy * cr, R[5][k] = sy * sp * cr - cy * sr;
-    R[6][k] = -sp, R[7][k] = cp * sr, R[8][k] = cp * cr;
+    fastSinCos(roll[k], sr, cr);
+    fastSinCos(pitch[k], sp, cp);
+    fastSinCos(yaw[k], sy, cy);
+    const double r00 = cy * cp, r01 = cy * sp * sr - sy * cr, r02 = cy * sp * cr + sy * sr;
+    const double r10 = sy * cp, r11 = sy * sp * sr + cy * cr, r12 = sy * sp * cr - cy * sr;
+    const double r20 = -sp, r21 = cp * sr, r22 = cp * cr;
+#define STEWART_LEG_LENGTH(i)                                                      \
+  std::sqrt(square(x[k] + r00 * p[0][i] + r01 * p[1][i] + r02 * p[2][i] - b[0][i]) + \
+            square(y[k] + r10 * p[0][i] + r11 * p[1][i] + r12 * p[2][i] - b[1][i]) + \
+            square(z[k] + r20 * p[0][i] + r21 * p[1][i] + r22 * p[2][i] - b[2][i]))
+    l0[k] = STEWART_LEG_LENGTH(0);
+    l1[k] = STEWART_LEG_LENGTH(1);
+    l2[k] = STEWART_LEG_LENGTH(2);
+    l3[k] = STEWART_LEG_LENGTH(3);
+    l4[k] = STEWART_LEG_LENGTH(4);
+    l5[k] = STEWART_LEG_LENGTH(5);
+#undef STEWART_LEG_LENGTH
   }
-  alignas(64) double len[6][kBlock];
-  for (int i = 0; i < 6; ++i) {
-    const double px = g.platform(0, i), py = g.platform(1, i), pz = g.platform(2, i);
-    const double bx = g.base(0, i), by = g.base(1, i), bz = g.base(2, i);
-    for (int k = 0; k < kBlock; ++k) {
-      const double lx = x[k] + R[0][k] * px + R[1][k] * py + R[2][k] * pz - bx;
-      const double ly = y[k] + R[3][k] * px + R[4][k] * py + R[5][k] * pz - by;
-      const double lz = z[k] + R[6][k] * px + R[7][k] * py + R[8][k] * pz - bz;
-      len[i][k] = std::sqrt(lx * lx + ly * ly + lz * lz);
-    }
-  }
-  for (int k = 0; k < count; ++k)
-    for (int i = 0; i < 6; ++i) out[k][i] = len[i][k];
 }
+
+JointArrays jointArrays(const HexapodGeometry& g) {
+  JointArrays a;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 3; ++j) a.p[j][i] = g.platform(j, i), a.b[j][i] = g.base(j, i);
+  return a;
+}
+
+constexpr std::size_t kBlock = 256;
 
 }  // namespace
 
-STEWART_TARGET_CLONES
+void legLengthsColumns(const HexapodGeometry& g, const PoseColumns& poses, const LegLengthColumns& out) {
+  legLengthsKernel(jointArrays(g), poses.count, poses.x, poses.y, poses.z, poses.roll, poses.pitch, poses.yaw,
+                   out.leg[0], out.leg[1], out.leg[2], out.leg[3], out.leg[4], out.leg[5]);
+}
+
 void legLengthsBatch(const HexapodGeometry& g, std::span<const Pose> poses, std::span<Vec6> out) {
   assert(out.size() >= poses.size());
-  const size_t n = poses.size();
-  for (size_t start = 0; start < n; start += kBlock) {
-    const int count = static_cast<int>(std::min<size_t>(kBlock, n - start));
-    legLengthsBlock(g, poses.data() + start, out.data() + start, count);
+  const JointArrays joints = jointArrays(g);
+  alignas(64) double in[6][kBlock];
+  alignas(64) double len[6][kBlock];
+  for (std::size_t start = 0; start < poses.size(); start += kBlock) {
+    const std::size_t count = std::min(kBlock, poses.size() - start);
+    for (std::size_t k = 0; k < count; ++k)
+      for (int c = 0; c < 6; ++c) in[c][k] = poses[start + k][c];
+    legLengthsKernel(joints, count, in[0], in[1], in[2], in[3], in[4], in[5], len[0], len[1], len[2], len[3], len[4],
+                     len[5]);
+    for (std::size_t k = 0; k < count; ++k)
+      for (int i = 0; i < 6; ++i) out[start + k][i] = len[i][k];
   }
 }
 

@@ -3,6 +3,7 @@
 // engine/model/model.hpp: inverse and forward kinematics with limit reports,
 // Jacobians and singularity measures, and actuator rates from pose motion.
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -62,7 +63,19 @@ HexapodGeometry hexapodGeometry(const Model& model);  // model must be prismatic
 
 // Leg lengths of one pose.
 Vec6 legLengths(const HexapodGeometry& g, const Pose& pose);
-// Leg lengths of many poses (blocked, vectorised): out[k] = legLengths(g, poses[k]).
+// Poses and leg lengths as columns (structure of arrays): the fastest batch
+// form, since the loop over poses runs in SIMD lanes without transposing.
+struct PoseColumns {
+  const double *x, *y, *z, *roll, *pitch, *yaw;  // each `count` long
+  std::size_t count;
+};
+struct LegLengthColumns {
+  double* leg[6];  // leg[i][k]: length of leg i at pose k, each `count` long
+};
+void legLengthsColumns(const HexapodGeometry& g, const PoseColumns& poses, const LegLengthColumns& out);
+
+// Leg lengths of many poses held as Pose vectors: out[k] = legLengths(g, poses[k]).
+// Transposes blocks into columns and runs legLengthsColumns on them.
 void legLengthsBatch(const HexapodGeometry& g, std::span<const Pose> poses, std::span<Vec6> out);
 
 // --- Forward kinematics ---------------------------------------------------

@@ -16,7 +16,9 @@ Vec3 onCircle(double radius, double angle, double z) {
 }
 
 // Unit horizontal tangent at `angle`, pointing towards increasing angle.
-Vec3 tangent(double angle) { return Vec3(-std::sin(angle), std::cos(angle), 0.0); }
+Vec3 tangent(double angle) {
+  return Vec3(-std::sin(angle), std::cos(angle), 0.0);
+}
 
 }  // namespace
 

@@ -17,9 +17,9 @@ namespace stewart::project_detail {
 struct HexapodLayout {
   double base_radius = 0.0;
   double platform_radius = 0.0;
-  double base_pair_angle = 0.0;      // a_b, spacing within a base joint pair
-  double platform_pair_angle = 0.0;  // a_p
-  double base_joint_height = 0.0;    // z of the base joints in the base frame
+  double base_pair_angle = 0.0;        // a_b, spacing within a base joint pair
+  double platform_pair_angle = 0.0;    // a_p
+  double base_joint_height = 0.0;      // z of the base joints in the base frame
   double platform_joint_height = 0.0;  // z of the platform joints in the platform frame
   double base_rotation = 0.0;
   double platform_rotation = 0.0;
@@ -43,12 +43,12 @@ struct Rss6Layout {
   double home_crank_angle = 0.0;
 };
 struct Rss6Geometry {
-  std::vector<Leg> legs;          // crank_branch chosen to reproduce the home crank angle
-  double servo_height = 0.0;      // z of every pivot in the base frame
+  std::vector<Leg> legs;      // crank_branch chosen to reproduce the home crank angle
+  double servo_height = 0.0;  // z of every pivot in the base frame
   // Horizontal distance from a crank tip at the home angle to its platform
   // joint at home: the rod must be at least this long.
   double horizontal_reach = 0.0;
-  bool rod_reaches = true;        // false: servo_height and crank_branch are meaningless
+  bool rod_reaches = true;  // false: servo_height and crank_branch are meaningless
 };
 Rss6Geometry rss6Legs(const Rss6Layout& layout);
 

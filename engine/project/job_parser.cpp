@@ -91,8 +91,8 @@ WorkspaceGrid parseGrid(ObjectReader g, bool position) {
     grid.upper[k] = upper[k] * scale;
     const bool ok = grid.counts[k] == 1 ? upper[k] >= lower[k] : upper[k] > lower[k];
     if (!ok)
-      fail(g.at(upper_key).child(k), "must not be below the lower bound (" + formatNumber(lower[k]) + ")",
-           upper[k], (grid.counts[k] == 1 ? "a number >= " : "a number > ") + formatNumber(lower[k]));
+      fail(g.at(upper_key).child(k), "must not be below the lower bound (" + formatNumber(lower[k]) + ")", upper[k],
+           (grid.counts[k] == 1 ? "a number >= " : "a number > ") + formatNumber(lower[k]));
   }
   g.finish();
   return grid;

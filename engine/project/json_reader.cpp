@@ -25,9 +25,13 @@ std::string escapePointerToken(std::string_view token) {
   return out;
 }
 
-std::string unitSuffix(const std::string& unit) { return unit.empty() ? "" : " (" + unit + ")"; }
+std::string unitSuffix(const std::string& unit) {
+  return unit.empty() ? "" : " (" + unit + ")";
+}
 
-const char* typeName(const json& v) { return v.type_name(); }
+const char* typeName(const json& v) {
+  return v.type_name();
+}
 
 [[maybe_unused]] bool endsWith(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
@@ -35,9 +39,13 @@ const char* typeName(const json& v) { return v.type_name(); }
 
 }  // namespace
 
-Location Location::child(std::string_view key) const { return {source, pointer + "/" + escapePointerToken(key)}; }
+Location Location::child(std::string_view key) const {
+  return {source, pointer + "/" + escapePointerToken(key)};
+}
 
-Location Location::child(std::size_t index) const { return {source, pointer + "/" + std::to_string(index)}; }
+Location Location::child(std::size_t index) const {
+  return {source, pointer + "/" + std::to_string(index)};
+}
 
 void fail(const Location& at, const std::string& what, const json& got, const std::string& expected) {
   throw InputError(at.source + ": " + at.where() + ": " + what + ": got " + describeValue(got) + ", expected " +
@@ -85,9 +93,15 @@ std::string NumberRule::describe() const {
   return text + unitSuffix(unit);
 }
 
-NumberRule anyNumber(std::string unit) { return {.unit = std::move(unit)}; }
-NumberRule positive(std::string unit) { return {.lower = 0.0, .lower_open = true, .unit = std::move(unit)}; }
-NumberRule nonNegative(std::string unit) { return {.lower = 0.0, .unit = std::move(unit)}; }
+NumberRule anyNumber(std::string unit) {
+  return {.unit = std::move(unit)};
+}
+NumberRule positive(std::string unit) {
+  return {.lower = 0.0, .lower_open = true, .unit = std::move(unit)};
+}
+NumberRule nonNegative(std::string unit) {
+  return {.lower = 0.0, .unit = std::move(unit)};
+}
 NumberRule greaterThan(double bound, std::string unit) {
   return {.lower = bound, .lower_open = true, .unit = std::move(unit)};
 }
@@ -147,7 +161,9 @@ ObjectReader::ObjectReader(const json& value, Location at) : value_(&value), at_
   if (const json* note = optional("note")) readString(*note, at_.child("note"));
 }
 
-bool ObjectReader::has(std::string_view key) const { return value_->contains(key); }
+bool ObjectReader::has(std::string_view key) const {
+  return value_->contains(key);
+}
 
 const json& ObjectReader::required(std::string_view key, const std::string& expected) {
   read_.emplace(key);
@@ -197,7 +213,9 @@ bool ObjectReader::boolean(std::string_view key, bool fallback) {
   return v->get<bool>();
 }
 
-std::string ObjectReader::string(std::string_view key) { return readString(required(key, "a string"), at(key)); }
+std::string ObjectReader::string(std::string_view key) {
+  return readString(required(key, "a string"), at(key));
+}
 
 std::string ObjectReader::string(std::string_view key, const std::string& fallback) {
   const json* v = optional(key);
@@ -239,7 +257,9 @@ Vec3 ObjectReader::vec3(std::string_view key, const Vec3& fallback, const Number
   return v ? readVec3(*v, at(key), rule) : fallback;
 }
 
-ObjectReader ObjectReader::object(std::string_view key) { return {required(key, "an object"), at(key)}; }
+ObjectReader ObjectReader::object(std::string_view key) {
+  return {required(key, "an object"), at(key)};
+}
 
 std::optional<ObjectReader> ObjectReader::optionalObject(std::string_view key) {
   const json* v = optional(key);

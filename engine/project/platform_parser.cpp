@@ -1,13 +1,12 @@
 #include "engine/project/platform_parser.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
-
-#include <Eigen/Eigenvalues>
 
 #include "engine/project/geometry_generators.hpp"
 
@@ -21,12 +20,15 @@ constexpr double kUnitTolerance = 1e-6;  // how far from unit length a given dir
 const NumberRule kAnyLength = anyNumber("m");
 const NumberRule kAnyAngleDeg = anyNumber("deg");
 
-std::string legTag(int i) { return "leg " + std::to_string(i + 1); }
+std::string legTag(int i) {
+  return "leg " + std::to_string(i + 1);
+}
 
 // Reads a direction that must be unit length (within kUnitTolerance) and returns it normalised.
 Vec3 readUnitVector(const json& v, const Location& at) {
   const Vec3 d = readVec3(v, at, anyNumber());
-  if (std::abs(d.norm() - 1.0) > kUnitTolerance) fail(at, "not a unit vector (length " + formatNumber(d.norm()) + ")", v, "a unit vector");
+  if (std::abs(d.norm() - 1.0) > kUnitTolerance)
+    fail(at, "not a unit vector (length " + formatNumber(d.norm()) + ")", v, "a unit vector");
   return d.normalized();
 }
 
@@ -57,7 +59,8 @@ ParsedGeometry parseHexapodGeometry(ObjectReader g) {
   HexapodLayout layout;
   layout.base_radius = g.number("base_radius", positive("m"));
   layout.platform_radius = g.number("platform_radius", positive("m"));
-  layout.base_pair_angle = g.angleDeg("base_pair_angle_deg", {.lower = 0, .upper = 120, .upper_open = true, .unit = "deg"});
+  layout.base_pair_angle =
+      g.angleDeg("base_pair_angle_deg", {.lower = 0, .upper = 120, .upper_open = true, .unit = "deg"});
   layout.platform_pair_angle =
       g.angleDeg("platform_pair_angle_deg", {.lower = 0, .upper = 120, .upper_open = true, .unit = "deg"});
   layout.base_joint_height = g.number("base_joint_height", 0.0, kAnyLength);
@@ -73,7 +76,8 @@ ParsedGeometry parseHexapodGeometry(ObjectReader g) {
 double readSideLength(ObjectReader& g, std::string_view key, double radius, std::string_view radius_key) {
   const double side = g.number(key, positive("m"));
   if (side >= 2.0 * radius)
-    fail(g.at(key), "must be shorter than the diameter of " + std::string(radius_key) + " (" + formatNumber(2 * radius) + " m)",
+    fail(g.at(key),
+         "must be shorter than the diameter of " + std::string(radius_key) + " (" + formatNumber(2 * radius) + " m)",
          side, "a number < " + formatNumber(2 * radius) + " (m)");
   return side;
 }
@@ -91,8 +95,8 @@ ParsedGeometry parseRss6Explicit(ObjectReader& g) {
     l.crank_v = readUnitVector(leg.required("crank_v", "a unit vector"), leg.at("crank_v"));
     const double dot = l.crank_u.dot(l.crank_v);
     if (std::abs(dot) > kUnitTolerance)
-      fail(leg.at("crank_v"), "not orthogonal to crank_u (dot product " + formatNumber(dot) + ")", legs.at(i)["crank_v"],
-           "a unit vector orthogonal to crank_u");
+      fail(leg.at("crank_v"), "not orthogonal to crank_u (dot product " + formatNumber(dot) + ")",
+           legs.at(i)["crank_v"], "a unit vector orthogonal to crank_u");
     l.crank_v = (l.crank_v - l.crank_v.dot(l.crank_u) * l.crank_u).normalized();  // exact orthonormal pair
     l.platform = leg.vec3("platform", kAnyLength);
     l.crank_length = leg.number("crank_length", positive("m"));
@@ -121,7 +125,8 @@ ParsedGeometry parseRss6Geometry(ObjectReader g) {
   g.finish();
   const Rss6Geometry geometry = rss6Legs(layout);
   if (!geometry.rod_reaches)
-    fail(g.at("rod_length"), "too short to reach the platform joints at the home height with the cranks at the home angle",
+    fail(g.at("rod_length"),
+         "too short to reach the platform joints at the home height with the cranks at the home angle",
          layout.rod_length, "a number >= " + formatNumber(geometry.horizontal_reach) + " (m)");
   return {geometry.legs, makePose(0, 0, layout.home_height, 0, 0, 0)};
 }
@@ -152,7 +157,8 @@ ParsedGeometry parseLiftGeometry(ObjectReader g) {
 Pose parseHome(ObjectReader& platform, Family family, const std::optional<Pose>& implied) {
   const json* home = platform.optional("home");
   if (!home) {
-    if (!implied) failWithout(platform.at("home"), "missing required key", "an object {\"position\", \"orientation_deg\"}");
+    if (!implied)
+      failWithout(platform.at("home"), "missing required key", "an object {\"position\", \"orientation_deg\"}");
     return *implied;
   }
   const Location at = platform.at("home");
@@ -241,8 +247,9 @@ void chooseLiftBranches(Model& m, const Location& geometry_at, const Location& h
       }
     }
     if (!closes)
-      fail(geometry_at.child("rod_length"), legTag(i) + ": arm and rod cannot reach the platform joint at the home pose",
-           leg.rod_length, "a rod that closes the loop at home");
+      fail(geometry_at.child("rod_length"),
+           legTag(i) + ": arm and rod cannot reach the platform joint at the home pose", leg.rod_length,
+           "a rod that closes the loop at home");
     if (!std::isfinite(best))
       failWithout(home_at, legTag(i) + ": no arm angle within the actuator range reaches the home pose",
                   "a home pose inside the arm range");
@@ -255,15 +262,16 @@ std::vector<double> checkHomeInRange(const Model& m, const Location& geometry_at
   for (int i = 0; i < m.legCount(); ++i) {
     const auto q = actuatorAt(m.legs[i], m.isRotary(), m.home);
     if (!q)
-      fail(geometry_at, legTag(i) + ": the rod cannot close the loop at the home pose",
-           m.legs[i].rod_length, "a rod length that reaches the platform joint");
+      fail(geometry_at, legTag(i) + ": the rod cannot close the loop at the home pose", m.legs[i].rod_length,
+           "a rod length that reaches the platform joint");
     const ActuatorLimits& lim = m.actuator_limits[i];
     if (*q < lim.min || *q > lim.max) {
       const double s = m.isRotary() ? 1.0 / kDeg : 1.0;
       const char* unit = m.isRotary() ? " deg" : " m";
       failWithout(home_at,
-                  legTag(i) + " is at " + formatNumber(*q * s) + unit + " at the home pose, outside its actuator range [" +
-                      formatNumber(lim.min * s) + ", " + formatNumber(lim.max * s) + "]" + unit,
+                  legTag(i) + " is at " + formatNumber(*q * s) + unit +
+                      " at the home pose, outside its actuator range [" + formatNumber(lim.min * s) + ", " +
+                      formatNumber(lim.max * s) + "]" + unit,
                   "a home pose inside every actuator range");
     }
     q_home[i] = *q;
@@ -323,8 +331,9 @@ Mat3 readInertiaMatrix(const json& v, const Location& at) {
   const Vec3 p = eig.eigenvalues();  // ascending
   const double tol = 1e-9 * std::max(p[2], 1e-300);
   if (p[0] < -tol || p[2] > p[0] + p[1] + tol)
-    fail(at, "not a physical inertia (principal moments " + formatNumber(p[0]) + ", " + formatNumber(p[1]) + ", " +
-                 formatNumber(p[2]) + " violate the triangle inequality or are negative)",
+    fail(at,
+         "not a physical inertia (principal moments " + formatNumber(p[0]) + ", " + formatNumber(p[1]) + ", " +
+             formatNumber(p[2]) + " violate the triangle inequality or are negative)",
          v, "the inertia tensor of a real body");
   return I;
 }
@@ -370,7 +379,8 @@ SerialAxis parseSerialAxis(ObjectReader a) {
   axis.endless = a.boolean("endless", true);
   if (axis.endless) {
     for (const char* key : {"min_deg", "max_deg"})
-      if (a.has(key)) fail(a.at(key), "an endless axis has no range", *a.optional(key), "no min_deg/max_deg (or \"endless\": false)");
+      if (a.has(key))
+        fail(a.at(key), "an endless axis has no range", *a.optional(key), "no min_deg/max_deg (or \"endless\": false)");
   } else {
     axis.min = a.angleDeg("min_deg", kAnyAngleDeg);
     axis.max = a.angleDeg("max_deg", kAnyAngleDeg);
@@ -430,7 +440,8 @@ RigidBodyInertia parseRigidBody(ObjectReader reader) {
   RigidBodyInertia body;
   body.mass = reader.number("mass", nonNegative("kg"));
   body.com = reader.vec3("com", Vec3::Zero(), kAnyLength);
-  if (const json* inertia = reader.optional("inertia")) body.inertia = readInertiaMatrix(*inertia, reader.at("inertia"));
+  if (const json* inertia = reader.optional("inertia"))
+    body.inertia = readInertiaMatrix(*inertia, reader.at("inertia"));
   reader.finish();
   return body;
 }
@@ -464,7 +475,8 @@ Model parsePlatform(const json& platform_json, const Location& at, const std::st
   m.characteristic_length = 0.0;
   for (const Leg& leg : m.legs) m.characteristic_length = std::max(m.characteristic_length, leg.platform.norm());
   if (!(m.characteristic_length > 0))
-    failWithout(geometry_at, "every platform joint sits at the platform origin", "platform joints away from the origin");
+    failWithout(geometry_at, "every platform joint sits at the platform origin",
+                "platform joints away from the origin");
   try {
     checkModelConsistency(m);
   } catch (const std::logic_error& e) {

@@ -83,7 +83,9 @@ std::optional<Column> columnFromName(std::string_view name) {
         if (suffix == u.suffix) return Column{std::string(name), index, u.scale};
       return std::nullopt;
     };
-    std::optional<Column> c = index == kTimeColumn ? match(kTimeUnits) : index <= kZ ? match(kLengthUnits) : match(kAngleUnits);
+    std::optional<Column> c = index == kTimeColumn ? match(kTimeUnits)
+                              : index <= kZ        ? match(kLengthUnits)
+                                                   : match(kAngleUnits);
     if (c) return c;
   }
   return std::nullopt;
@@ -95,9 +97,10 @@ std::vector<Column> parseHeader(const std::vector<std::string_view>& fields, con
   for (std::size_t f = 0; f < fields.size(); ++f) {
     const auto column = columnFromName(fields[f]);
     if (!column)
-      error.raise("header field " + std::to_string(f + 1) + ": unknown column: got \"" + std::string(fields[f]) +
-                  "\", expected one of t, x, y, z, roll, pitch, yaw with an optional unit suffix (t_s, t_ms, x_m, x_mm, "
-                  "x_cm, roll_rad, roll_deg, ...)");
+      error.raise(
+          "header field " + std::to_string(f + 1) + ": unknown column: got \"" + std::string(fields[f]) +
+          "\", expected one of t, x, y, z, roll, pitch, yaw with an optional unit suffix (t_s, t_ms, x_m, x_mm, "
+          "x_cm, roll_rad, roll_deg, ...)");
     bool& dup = seen[column->index + 1];
     if (dup)
       error.raise("header field " + std::to_string(f + 1) + ": duplicate column: got \"" + std::string(fields[f]) +
@@ -156,8 +159,11 @@ PoseTable parsePoseTable(std::istream& in, const std::string& source_name) {
     }
     table.poses.push_back(pose);
   }
-  if (columns.empty()) throw InputError(source_name + ": no header row: expected a line naming the columns (t, x, y, z, roll, pitch, yaw)");
-  if (table.poses.empty()) throw InputError(source_name + ": no data rows: expected at least one pose after the header");
+  if (columns.empty())
+    throw InputError(source_name +
+                     ": no header row: expected a line naming the columns (t, x, y, z, roll, pitch, yaw)");
+  if (table.poses.empty())
+    throw InputError(source_name + ": no data rows: expected at least one pose after the header");
   return table;
 }
 

@@ -38,7 +38,9 @@ std::string parseErrorDetail(const std::string& what) {
   return colon == std::string::npos ? what : what.substr(colon + 2);
 }
 
-std::string errnoText() { return std::strerror(errno); }
+std::string errnoText() {
+  return std::strerror(errno);
+}
 
 // A dotted path ("platform.actuators.max", "jobs.0.name") or a JSON pointer.
 nlohmann::json::json_pointer overridePointer(const std::string& path) {
@@ -133,8 +135,7 @@ void applyOverride(nlohmann::json& document, const std::string& assignment) {
   }
 }
 
-Project parseProject(const nlohmann::json& document, const std::string& source,
-                     const std::filesystem::path& base_dir) {
+Project parseProject(const nlohmann::json& document, const std::string& source, const std::filesystem::path& base_dir) {
   const Location root{source, ""};
   ObjectReader top(document, root);
   const nlohmann::json& version = top.required("format_version", std::to_string(kProjectFormatVersion));
@@ -149,8 +150,8 @@ Project parseProject(const nlohmann::json& document, const std::string& source,
     project_detail::requireArray(*notes, top.at("notes"), 0, std::numeric_limits<std::size_t>::max(), "strings");
     for (std::size_t i = 0; i < notes->size(); ++i) project_detail::readString((*notes)[i], top.at("notes").child(i));
   }
-  project.model = project_detail::parsePlatform(top.required("platform", "an object"), top.at("platform"),
-                                                project.name);
+  project.model =
+      project_detail::parsePlatform(top.required("platform", "an object"), top.at("platform"), project.name);
   project.jobs = project_detail::parseJobs(top.required("jobs", "an array of job objects"), top.at("jobs"),
                                            project.model, base_dir);
   top.finish();

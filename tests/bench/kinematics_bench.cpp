@@ -88,6 +88,31 @@ void BM_HexapodIkBatch(benchmark::State& state) {
 }
 BENCHMARK(BM_HexapodIkBatch);
 
+// (2b) 6-UPS IK over 4096 poses held as columns (structure of arrays).
+void BM_HexapodIkColumns(benchmark::State& state) {
+  guarded(state, [&] {
+    const HexapodGeometry geometry = hexapodGeometry(hexapodModel());
+    const std::vector<Pose>& poses = posesNearHome();
+    std::vector<double> in[6], out[6];
+    for (int c = 0; c < 6; ++c) {
+      in[c].resize(kPoseCount);
+      out[c].resize(kPoseCount);
+      for (std::size_t k = 0; k < kPoseCount; ++k) in[c][k] = poses[k][c];
+    }
+    const PoseColumns columns{in[0].data(), in[1].data(), in[2].data(),
+                              in[3].data(), in[4].data(), in[5].data(), kPoseCount};
+    const LegLengthColumns lengths{{out[0].data(), out[1].data(), out[2].data(), out[3].data(), out[4].data(),
+                                    out[5].data()}};
+    for (auto _ : state) {
+      legLengthsColumns(geometry, columns, lengths);
+      benchmark::DoNotOptimize(out[5].data());
+      benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kPoseCount));
+  });
+}
+BENCHMARK(BM_HexapodIkColumns);
+
 // (3) General IK with the full limit report (strokes, joint cones, serial axes).
 void BM_InverseKinematicsWithLimits(benchmark::State& state) {
   guarded(state, [&] {

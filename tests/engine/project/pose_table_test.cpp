@@ -2,13 +2,13 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
-#include <unistd.h>
 
 namespace stewart {
 namespace {
@@ -100,8 +100,8 @@ TEST(PoseTable, RejectsBadHeadersAndShapes) {
 }
 
 TEST(PoseTable, ReadsFilesAndNamesMissingOnes) {
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("stewart_pose_table_" + std::to_string(::getpid()) + ".csv");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("stewart_pose_table_" + std::to_string(::getpid()) + ".csv");
   {
     std::ofstream out(path);
     out << "t_s yaw_deg\n0 0\n0.1 10\n";

@@ -22,7 +22,9 @@ using json = nlohmann::json;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-std::filesystem::path projectsDir() { return std::filesystem::path(STEWART_SOURCE_DIR) / "projects"; }
+std::filesystem::path projectsDir() {
+  return std::filesystem::path(STEWART_SOURCE_DIR) / "projects";
+}
 
 std::string readText(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -120,10 +122,8 @@ TEST(Project, HexapodExampleCompilesWithSerialAxes) {
   ASSERT_EQ(m.legCount(), 6);
   // Leg 1: base at -10 deg on 1.2 m, platform at -50 deg on 0.9 m.
   EXPECT_NEAR((m.legs[0].base - Vec3(1.2 * std::cos(-10 * kDeg), 1.2 * std::sin(-10 * kDeg), 0)).norm(), 0, 1e-12);
-  EXPECT_NEAR((m.legs[0].platform - Vec3(0.9 * std::cos(-50 * kDeg), 0.9 * std::sin(-50 * kDeg), 0)).norm(), 0,
-              1e-12);
-  EXPECT_NEAR((m.legs[5].platform - Vec3(0.9 * std::cos(290 * kDeg), 0.9 * std::sin(290 * kDeg), 0)).norm(), 0,
-              1e-12);
+  EXPECT_NEAR((m.legs[0].platform - Vec3(0.9 * std::cos(-50 * kDeg), 0.9 * std::sin(-50 * kDeg), 0)).norm(), 0, 1e-12);
+  EXPECT_NEAR((m.legs[5].platform - Vec3(0.9 * std::cos(290 * kDeg), 0.9 * std::sin(290 * kDeg), 0)).norm(), 0, 1e-12);
   EXPECT_NEAR(m.characteristic_length, 0.9, 1e-12);
   VecN q;
   ASSERT_TRUE(actuatorCoordinates(m, m.home, q));
@@ -263,7 +263,9 @@ TEST(Project, SaveIntoReadOnlyDirectoryFailsAndKeepsTheOriginal) {
 
 // --- Validation ----------------------------------------------------------------
 
-json exampleDocument(const char* file) { return readJsonFile(projectsDir() / file); }
+json exampleDocument(const char* file) {
+  return readJsonFile(projectsDir() / file);
+}
 
 // Explicit-leg form of the 6-RSS example, built from its compiled model.
 json explicitRss6Document() {
@@ -313,9 +315,8 @@ TEST(Project, MalformedDocumentsNameTheField) {
        "/platform/geometry/base_radius", "got \"0.1\", expected a number > 0 (m)"},
       {"out of range", "organ_breathing.json", [](json& d) { d["platform"]["geometry"]["crank_length"] = -0.03; },
        "/platform/geometry/crank_length", "out of range: got -0.03"},
-      {"missing required key", "organ_breathing.json",
-       [](json& d) { d["platform"]["geometry"].erase("rod_length"); }, "/platform/geometry/rod_length",
-       "missing required key"},
+      {"missing required key", "organ_breathing.json", [](json& d) { d["platform"]["geometry"].erase("rod_length"); },
+       "/platform/geometry/rod_length", "missing required key"},
       {"duplicate job name", "organ_breathing.json", [](json& d) { d["jobs"][1]["name"] = d["jobs"][0]["name"]; },
        "/jobs/1/name", "duplicate job name"},
       {"bad format_version", "organ_breathing.json", [](json& d) { d["format_version"] = 2; }, "/format_version",
@@ -323,13 +324,16 @@ TEST(Project, MalformedDocumentsNameTheField) {
       {"bad family", "organ_breathing.json", [](json& d) { d["platform"]["family"] = "octopod"; }, "/platform/family",
        "\"hexapod\", \"rss6\", \"rss3_lift\""},
       {"rod too short for the home pose", "organ_breathing.json",
-       [](json& d) { d["platform"]["geometry"]["rod_length"] = 0.03; }, "/platform/geometry/rod_length",
-       "too short"},
+       [](json& d) { d["platform"]["geometry"]["rod_length"] = 0.03; }, "/platform/geometry/rod_length", "too short"},
       {"non-unit crank vector", nullptr,
-       [](json& d) { d["platform"]["geometry"]["legs"][2]["crank_u"] = {1.0, 1.0, 0.0}; },
+       [](json& d) {
+         d["platform"]["geometry"]["legs"][2]["crank_u"] = {1.0, 1.0, 0.0};
+       },
        "/platform/geometry/legs/2/crank_u", "not a unit vector"},
       {"crank vectors not orthogonal", nullptr,
-       [](json& d) { d["platform"]["geometry"]["legs"][0]["crank_v"] = d["platform"]["geometry"]["legs"][0]["crank_u"]; },
+       [](json& d) {
+         d["platform"]["geometry"]["legs"][0]["crank_v"] = d["platform"]["geometry"]["legs"][0]["crank_u"];
+       },
        "/platform/geometry/legs/0/crank_v", "not orthogonal"},
       {"max below min", "organ_breathing.json", [](json& d) { d["platform"]["actuators"]["max_deg"] = -70.0; },
        "/platform/actuators/max_deg", "must exceed min (-60 deg): got -70.0, expected a number > -60"},
@@ -340,17 +344,20 @@ TEST(Project, MalformedDocumentsNameTheField) {
       {"per-leg override of the wrong size", "dlr_8dof.json",
        [](json& d) { d["platform"]["actuators"]["per_leg"] = json::array({json::object()}); },
        "/platform/actuators/per_leg", "an array of 6"},
-      {"unknown job kind", "organ_breathing.json", [](json& d) { d["jobs"][0]["kind"] = "simulate"; },
-       "/jobs/0/kind", "one of \"ik\", \"workspace\""},
+      {"unknown job kind", "organ_breathing.json", [](json& d) { d["jobs"][0]["kind"] = "simulate"; }, "/jobs/0/kind",
+       "one of \"ik\", \"workspace\""},
       {"ik job without poses", "organ_breathing.json", [](json& d) { d["jobs"][0].erase("poses"); }, "/jobs/0/poses",
        "exactly one of"},
       {"pose without position", "dlr_8dof.json", [](json& d) { d["jobs"][0]["poses"][3].erase("position"); },
        "/jobs/0/poses/3/position", "missing required key"},
       {"non-increasing pose times", "organ_breathing.json", [](json& d) { d["jobs"][0]["poses"][2]["t"] = 0.5; },
        "/jobs/0/poses/2/t", "not after the previous pose's time"},
-      {"workspace samples out of range", "organ_breathing.json",
-       [](json& d) { d["jobs"][1]["samples_per_axis"] = 1; }, "/jobs/1/samples_per_axis", "an integer in [2, 1001]"},
-      {"lift home off axis", "stewart_lift.json", [](json& d) { d["platform"]["home"] = {{"position", {0.1, 0, 0.3}}}; },
+      {"workspace samples out of range", "organ_breathing.json", [](json& d) { d["jobs"][1]["samples_per_axis"] = 1; },
+       "/jobs/1/samples_per_axis", "an integer in [2, 1001]"},
+      {"lift home off axis", "stewart_lift.json",
+       [](json& d) {
+         d["platform"]["home"] = {{"position", {0.1, 0, 0.3}}};
+       },
        "/platform/home/position", "cannot move in x or y"},
       {"lift without drive", "stewart_lift.json", [](json& d) { d["platform"].erase("drive"); }, "/platform/drive",
        "missing required key"},
@@ -360,11 +367,12 @@ TEST(Project, MalformedDocumentsNameTheField) {
        "/platform/geometry/rod_length", "cannot reach"},
       {"serial axes on a 6-RSS", "organ_breathing.json", [](json& d) { d["platform"]["serial_axes"] = json::array(); },
        "/platform/serial_axes", "unknown key"},
-      {"endless axis with a range", "dlr_8dof.json",
-       [](json& d) { d["platform"]["serial_axes"][0]["min_deg"] = -90; }, "/platform/serial_axes/0/min_deg",
-       "endless axis has no range"},
+      {"endless axis with a range", "dlr_8dof.json", [](json& d) { d["platform"]["serial_axes"][0]["min_deg"] = -90; },
+       "/platform/serial_axes/0/min_deg", "endless axis has no range"},
       {"unphysical inertia", "dlr_8dof.json",
-       [](json& d) { d["platform"]["masses"]["platform"]["inertia"] = {1.0, 1.0, 5.0}; },
+       [](json& d) {
+         d["platform"]["masses"]["platform"]["inertia"] = {1.0, 1.0, 5.0};
+       },
        "/platform/masses/platform/inertia", "triangle inequality"},
       {"asymmetric inertia", "dlr_8dof.json",
        [](json& d) {
@@ -418,7 +426,8 @@ TEST(Project, ApplyOverrideRejectsBadPaths) {
   json doc = exampleDocument("organ_breathing.json");
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "platform.nothing.here=1"); }),
               HasSubstr("override \"platform.nothing.here=1\": the parent /platform/nothing does not exist"));
-  EXPECT_THAT(errorOf([&] { applyOverride(doc, "jobs.7=x"); }), HasSubstr("\"7\" is not an index of the array /jobs (size 2)"));
+  EXPECT_THAT(errorOf([&] { applyOverride(doc, "jobs.7=x"); }),
+              HasSubstr("\"7\" is not an index of the array /jobs (size 2)"));
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "name.first=x"); }), HasSubstr("not an object or array"));
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "no_equals_sign"); }), HasSubstr("expected PATH=VALUE"));
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "platform..family=x"); }), HasSubstr("empty path component"));
@@ -460,11 +469,12 @@ TEST(Project, IkJobReadsPoseTableRelativeToTheProject) {
 
 TEST(Project, WorkspaceJobWithExplicitGrids) {
   json doc = exampleDocument("organ_breathing.json");
-  doc["jobs"][1] = {{"name", "ws"},
-                    {"kind", "workspace"},
-                    {"mode", "position"},
-                    {"orientation_deg", {0, 0, 10}},
-                    {"grid", {{"lower", {-0.05, -0.05, 0.1}}, {"upper", {0.05, 0.05, 0.15}}, {"samples", {11, 11, 6}}}}};
+  doc["jobs"][1] = {
+      {"name", "ws"},
+      {"kind", "workspace"},
+      {"mode", "position"},
+      {"orientation_deg", {0, 0, 10}},
+      {"grid", {{"lower", {-0.05, -0.05, 0.1}}, {"upper", {0.05, 0.05, 0.15}}, {"samples", {11, 11, 6}}}}};
   doc["jobs"].push_back({{"name", "orient"},
                          {"kind", "workspace"},
                          {"mode", "orientation"},
