@@ -9,11 +9,7 @@ Mat3 rotationFromRpy(double roll, double pitch, double yaw) {
   const double cr = std::cos(roll), sr = std::sin(roll);
   const double cp = std::cos(pitch), sp = std::sin(pitch);
   const double cy = std::cos(yaw), sy = std::sin(yaw);
-  Mat3 R;
-  R << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
-      sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
-      -sp, cp * sr, cp * cr;
-  return R;
+  return rotationFromSinCos(sr, cr, sp, cp, sy, cy);
 }
 
 Vec3 rpyFromRotation(const Mat3& R) {

@@ -28,6 +28,15 @@ inline Pose makePose(double x, double y, double z, double roll, double pitch, do
   return p;
 }
 
+// R = Rz(yaw) Ry(pitch) Rx(roll) from the sines and cosines of roll, pitch, yaw.
+inline Mat3 rotationFromSinCos(double sr, double cr, double sp, double cp, double sy, double cy) {
+  Mat3 R;
+  R << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
+      sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
+      -sp, cp * sr, cp * cr;
+  return R;
+}
+
 // R = Rz(yaw) Ry(pitch) Rx(roll).
 Mat3 rotationFromRpy(double roll, double pitch, double yaw);
 inline Mat3 rotationOf(const Pose& pose) { return rotationFromRpy(pose[kRoll], pose[kPitch], pose[kYaw]); }

@@ -35,10 +35,8 @@ void evaluate(const Model& model, const Pose& x, const VecN& q, Closure<N>& c) {
   fastSinCos(x[kRoll], sr, cr);
   fastSinCos(x[kPitch], sp, cp);
   fastSinCos(x[kYaw], sy, cy);
-  Mat3 R, E;
-  R << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
-      sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
-      -sp, cp * sr, cp * cr;
+  const Mat3 R = rotationFromSinCos(sr, cr, sp, cp, sy, cy);
+  Mat3 E;
   E << cy * cp, -sy, 0, sy * cp, cy, 0, -sp, 0, 1;
   const Vec3 t = x.head<3>();
   int free_idx[6];

@@ -9,6 +9,10 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "engine/project/job_parser.hpp"
 #include "engine/project/json_reader.hpp"
@@ -103,13 +107,67 @@ bool writeAll(int fd, const std::string& text) {
 
 }  // namespace
 
+namespace {
+
+// nlohmann keeps the last of repeated keys silently; a project file with the
+// same key twice is almost always an editing mistake, so it is an error that
+// names the key's JSON pointer.
+nlohmann::json::parser_callback_t rejectDuplicateKeys(const std::filesystem::path& path) {
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;
+    long index = -1;
+  };
+  auto stack = std::make_shared<std::vector<Frame>>();
+  auto pointer = [stack](std::size_t depth) {
+    std::string p;
+    for (std::size_t i = 0; i < depth; ++i) {
+      const Frame& f = (*stack)[i];
+      p += "/" + (f.object ? f.key : std::to_string(f.index));
+    }
+    return p;
+  };
+  return [stack, pointer, path](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    auto next_in_array = [&] {
+      if (!stack->empty() && !stack->back().object) ++stack->back().index;
+    };
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        next_in_array();
+        stack->push_back({event == Event::object_start, {}, {}, -1});
+        break;
+      case Event::object_end:
+      case Event::array_end:
+        if (!stack->empty()) stack->pop_back();
+        break;
+      case Event::key: {
+        Frame& f = stack->back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second)
+          throw InputError(path.string() + ": " + pointer(stack->size()) + ": duplicate key \"" + f.key +
+                           "\": got it twice in one object, expected each key once");
+        break;
+      }
+      case Event::value:
+        next_in_array();
+        break;
+    }
+    return true;
+  };
+}
+
+}  // namespace
+
 nlohmann::json readJsonFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open JSON file: " + errnoText());
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw InputError(path.string() + ": cannot read JSON file: " + errnoText());
   try {
-    return nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, rejectDuplicateKeys(path));
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte counts the characters read, so the offending one is at e.byte - 1.
     const auto [line, column] = lineAndColumn(text, e.byte == 0 ? 0 : e.byte - 1);

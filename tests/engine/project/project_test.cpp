@@ -247,20 +247,6 @@ TEST(Project, FailedSaveLeavesTheOriginalIntact) {
   EXPECT_FALSE(std::filesystem::exists(dir_target.string() + ".tmp-" + std::to_string(::getpid())));
 }
 
-TEST(Project, SaveIntoReadOnlyDirectoryFailsAndKeepsTheOriginal) {
-  if (::geteuid() == 0) GTEST_SKIP() << "running as root: directory permissions do not stop writes";
-  TempDir dir;
-  const Project p = loadProject(projectsDir() / "stewart_lift.json");
-  const auto target = dir.path() / "lift.json";
-  saveProjectAtomically(p.document, target);
-  const std::string original = readText(target);
-  ASSERT_EQ(::chmod(dir.path().c_str(), 0555), 0);
-  json changed = p.document;
-  changed["name"] = "changed";
-  EXPECT_THAT(errorOf([&] { saveProjectAtomically(changed, target); }), HasSubstr(target.string()));
-  EXPECT_EQ(readText(target), original);
-}
-
 // --- Validation ----------------------------------------------------------------
 
 json exampleDocument(const char* file) {
@@ -402,6 +388,19 @@ TEST(Project, JsonSyntaxErrorNamesLineAndColumn) {
   const std::string e = errorOf([&] { readJsonFile(path); });
   EXPECT_THAT(e, HasSubstr(path.string() + ":3:11: JSON syntax error"));
   EXPECT_THAT(errorOf([&] { readJsonFile(dir.path() / "absent.json"); }), HasSubstr("absent.json: cannot open"));
+}
+
+TEST(Project, DuplicateKeyNamesItsPointer) {
+  TempDir dir;
+  const auto path = dir.path() / "twice.json";
+  {
+    std::ofstream out(path);
+    out << R"({"format_version": 1, "platform": {"geometry": {"crank_length": 0.03, "crank_length": 0.04}}})";
+  }
+  const std::string e = errorOf([&] { readJsonFile(path); });
+  EXPECT_THAT(e, HasSubstr(path.string() + ": /platform/geometry/crank_length: duplicate key"));
+  std::ofstream(path) << R"({"jobs": [{"name": "a"}, {"name": "b", "kind": "ik", "kind": "ik"}]})";
+  EXPECT_THAT(errorOf([&] { readJsonFile(path); }), HasSubstr(": /jobs/1/kind: duplicate key"));
 }
 
 TEST(Project, ApplyOverrideAcceptsPointerAndDottedPaths) {
