@@ -33,9 +33,19 @@ Vec6 legLengths(const HexapodGeometry& g, const Pose& pose) {
   fastSinCos(pose[kRoll], sr, cr);
   fastSinCos(pose[kPitch], sp, cp);
   fastSinCos(pose[kYaw], sy, cy);
-  const Mat3 R = rotationFromSinCos(sr, cr, sp, cp, sy, cy);
-  const Eigen::Matrix<double, 3, 6> legs = (R * g.platform - g.base).colwise() + pose.head<3>();
-  return legs.colwise().norm().transpose();
+  // Written out in scalars: Eigen's expression form measures about a third slower here.
+  const double r00 = cy * cp, r01 = cy * sp * sr - sy * cr, r02 = cy * sp * cr + sy * sr;
+  const double r10 = sy * cp, r11 = sy * sp * sr + cy * cr, r12 = sy * sp * cr - cy * sr;
+  const double r20 = -sp, r21 = cp * sr, r22 = cp * cr;
+  Vec6 out;
+  for (int i = 0; i < 6; ++i) {
+    const double px = g.platform(0, i), py = g.platform(1, i), pz = g.platform(2, i);
+    const double lx = pose[kX] + r00 * px + r01 * py + r02 * pz - g.base(0, i);
+    const double ly = pose[kY] + r10 * px + r11 * py + r12 * pz - g.base(1, i);
+    const double lz = pose[kZ] + r20 * px + r21 * py + r22 * pz - g.base(2, i);
+    out[i] = std::sqrt(lx * lx + ly * ly + lz * lz);
+  }
+  return out;
 }
 
 namespace {
