@@ -46,9 +46,11 @@ struct Leg {
   // Which of the two crank solutions of the IK is the assembly branch: +1 or -1.
   int crank_branch = 1;
   // Neutral directions of the joints at both ends of the leg (prismatic) or of
-  // the rod (rotary), unit vectors: lower joint in the base frame (prismatic)
-  // or in the crank frame (u, v, u x v) (rotary); upper joint in the platform
-  // frame. A joint's cone angle is the angle between the leg/rod and this axis.
+  // the rod (rotary), unit vectors. Lower joint: in the base frame (prismatic),
+  // or in the crank frame that turns with the crank, with axes
+  // (cos q u + sin q v, -sin q u + cos q v, u x v) (rotary). Upper joint: in the
+  // platform frame. A joint's cone angle is the angle between this axis and the
+  // leg/rod direction pointing from its lower end to its upper end.
   Vec3 lower_joint_axis = Vec3::UnitZ();
   Vec3 upper_joint_axis = Vec3::UnitZ();
 };

@@ -1,0 +1,299 @@
+// Interval-wise limit checks of sampled trajectories.
+
+#include "engine/trajectory/trajectory_limits.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <tuple>
+#include <utility>
+
+#include "engine/core/error.hpp"
+#include "engine/kinematics/kinematics.hpp"
+
+namespace stewart {
+
+using Kind = TrajectoryViolation::Kind;
+
+const char* trajectoryViolationKindName(Kind kind) {
+  switch (kind) {
+    case Kind::Position:
+      return "position";
+    case Kind::Velocity:
+      return "velocity";
+    case Kind::Acceleration:
+      return "acceleration";
+    case Kind::LowerCone:
+      return "lower_cone";
+    case Kind::UpperCone:
+      return "upper_cone";
+    case Kind::Unreachable:
+      return "unreachable";
+  }
+  return "?";
+}
+
+std::string TrajectoryViolation::describe() const {
+  char buf[256];
+  if (kind == Kind::Unreachable) {
+    std::snprintf(buf, sizeof buf, "leg %d cannot close at t = %.4g s (to %.4g s, %d samples)", actuator, time,
+                  end_time, samples);
+  } else {
+    std::snprintf(buf, sizeof buf,
+                  "leg %d %s %.6g %s beyond %.6g %s (margin %.4g %s) at t = %.4g s (to %.4g s, %d samples)", actuator,
+                  trajectoryViolationKindName(kind), value, unit.c_str(), limit, unit.c_str(), margin, unit.c_str(),
+                  time, end_time, samples);
+  }
+  return buf;
+}
+
+double LimitSummary::worstMargin(Kind kind) const {
+  double worst = std::numeric_limits<double>::infinity();
+  for (const auto& a : actuators) worst = std::min(worst, a[static_cast<int>(kind)].margin);
+  return worst;
+}
+
+bool LimitSummary::withinLimits() const {
+  for (const auto& a : actuators)
+    for (const Entry& e : a)
+      if (e.violating_samples > 0) return false;
+  return true;
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The allowed set of one kind for one actuator: lo <= value <= hi.
+struct Bounds {
+  double lo = -kInf, hi = kInf;
+  bool limited() const { return lo < hi && (std::isfinite(lo) || std::isfinite(hi)); }
+};
+
+Bounds rangeBounds(const ActuatorLimits& l) {
+  return l.max > l.min ? Bounds{l.min, l.max} : Bounds{};
+}
+Bounds magnitudeBounds(double max) {
+  return max > 0.0 ? Bounds{-max, max} : Bounds{};
+}
+Bounds coneBounds(double max) {
+  return max > 0.0 ? Bounds{-kInf, max} : Bounds{};
+}
+
+std::string unitOf(const Model& model, Kind kind) {
+  const std::string base = model.actuatorUnit();
+  switch (kind) {
+    case Kind::Position:
+      return base;
+    case Kind::Velocity:
+      return base + "/s";
+    case Kind::Acceleration:
+      return base + "/s^2";
+    case Kind::LowerCone:
+    case Kind::UpperCone:
+      return "rad";
+    case Kind::Unreachable:
+      return "samples";
+  }
+  return base;
+}
+
+// Collects violated intervals and the summary, one (actuator, kind) column at a time.
+class Scanner {
+ public:
+  Scanner(const Model& model, std::span<const double> times, int max_reports)
+      : model_(model), times_(times), max_reports_(max_reports), summary_{} {
+    summary_.actuators.resize(model.legCount());
+  }
+
+  // values[k * stride] is the sample at times[k].
+  void scan(Kind kind, int actuator, const double* values, Eigen::Index stride, const Bounds& b) {
+    if (!b.limited()) return;
+    LimitSummary::Entry& entry = summary_.actuators[actuator][static_cast<int>(kind)];
+    entry.checked = true;
+    int reports = 0;
+    TrajectoryViolation open;
+    bool is_open = false;
+    auto close = [&] {
+      if (!is_open) return;
+      is_open = false;
+      ++entry.intervals;
+      if (reports++ < max_reports_) out_.push_back(open);
+    };
+    // The common case (inside the limits, no interval open) is one min and two
+    // compares per sample; NaN margins compare false and close an interval.
+    const size_t count = times_.size();
+    double worst = kInf;
+    size_t worst_k = count;
+    for (size_t k = 0; k < count; ++k) {
+      const double v = values[static_cast<Eigen::Index>(k) * stride];
+      const double margin = std::min(v - b.lo, b.hi - v);
+      if (margin < worst) {
+        worst = margin;
+        worst_k = k;
+      }
+      if (!(margin < 0.0)) {
+        close();
+        continue;
+      }
+      ++entry.violating_samples;
+      if (!is_open) {
+        open = startInterval(times_[k], actuator, kind);
+        is_open = true;
+      }
+      if (margin < open.margin) {
+        open.value = v;
+        open.limit = v - b.lo < b.hi - v ? b.lo : b.hi;
+        open.margin = margin;
+      }
+      open.end_time = times_[k];
+      ++open.samples;
+    }
+    if (worst_k < count) {
+      entry.margin = worst;
+      entry.time = times_[worst_k];
+      entry.value = values[static_cast<Eigen::Index>(worst_k) * stride];
+    }
+    close();
+  }
+
+  // Legs that cannot close: NaN actuator coordinates.
+  void scanUnreachable(int actuator, const double* q, Eigen::Index stride) {
+    LimitSummary::Entry& entry = summary_.actuators[actuator][static_cast<int>(Kind::Unreachable)];
+    entry.checked = true;
+    int reports = 0;
+    TrajectoryViolation open;
+    bool is_open = false;
+    auto close = [&] {
+      if (!is_open) return;
+      is_open = false;
+      ++entry.intervals;
+      open.value = open.samples;
+      open.limit = 0.0;
+      open.margin = -open.samples;
+      if (-open.samples < entry.margin) {
+        entry.margin = -open.samples;
+        entry.time = open.time;
+        entry.value = open.samples;
+      }
+      if (reports++ < max_reports_) out_.push_back(open);
+    };
+    for (size_t k = 0; k < times_.size(); ++k) {
+      if (!std::isnan(q[static_cast<Eigen::Index>(k) * stride])) {
+        close();
+        continue;
+      }
+      ++entry.violating_samples;
+      if (!is_open) {
+        open = startInterval(times_[k], actuator, Kind::Unreachable);
+        is_open = true;
+      }
+      open.end_time = times_[k];
+      ++open.samples;
+    }
+    close();
+  }
+
+  std::vector<TrajectoryViolation> finish(LimitSummary* summary) {
+    std::stable_sort(out_.begin(), out_.end(), [](const TrajectoryViolation& a, const TrajectoryViolation& b) {
+      return std::tie(a.time, a.actuator, a.kind) < std::tie(b.time, b.actuator, b.kind);
+    });
+    if (summary) *summary = std::move(summary_);
+    return std::move(out_);
+  }
+
+ private:
+  TrajectoryViolation startInterval(double time, int actuator, Kind kind) const {
+    TrajectoryViolation v;
+    v.time = v.end_time = time;
+    v.actuator = actuator;
+    v.kind = kind;
+    v.margin = kInf;  // lowered by the first sample
+    v.unit = unitOf(model_, kind);
+    return v;
+  }
+
+  const Model& model_;
+  std::span<const double> times_;
+  int max_reports_;
+  LimitSummary summary_;
+  std::vector<TrajectoryViolation> out_;
+};
+
+void checkShape(const Model& model, std::span<const double> times, const Eigen::MatrixXd& m, const char* what,
+                bool may_be_empty) {
+  if (may_be_empty && m.size() == 0) return;
+  if (m.rows() != static_cast<Eigen::Index>(times.size()) || m.cols() != model.legCount()) {
+    std::ostringstream msg;
+    msg << "trajectory limits: " << what << " is " << m.rows() << " x " << m.cols() << ", expected " << times.size()
+        << " samples x " << model.legCount() << " actuators";
+    throw InputError(msg.str());
+  }
+}
+
+void scanActuators(const Model& model, Scanner& scanner, const Eigen::MatrixXd& q, const Eigen::MatrixXd& qd,
+                   const Eigen::MatrixXd& qdd) {
+  for (int i = 0; i < model.legCount(); ++i) {
+    const ActuatorLimits& l = model.actuator_limits[i];
+    // Column-major matrices: a column is contiguous.
+    scanner.scan(Kind::Position, i, q.col(i).data(), 1, rangeBounds(l));
+    if (qd.size() > 0) scanner.scan(Kind::Velocity, i, qd.col(i).data(), 1, magnitudeBounds(l.max_velocity));
+    if (qdd.size() > 0) {
+      scanner.scan(Kind::Acceleration, i, qdd.col(i).data(), 1, magnitudeBounds(l.max_acceleration));
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<TrajectoryViolation> checkActuatorLimits(const Model& model, std::span<const double> times,
+                                                     const Eigen::MatrixXd& q, const Eigen::MatrixXd& qd,
+                                                     const Eigen::MatrixXd& qdd, int max_reports_per_kind_and_actuator,
+                                                     LimitSummary* summary) {
+  checkShape(model, times, q, "position matrix", false);
+  checkShape(model, times, qd, "velocity matrix", true);
+  checkShape(model, times, qdd, "acceleration matrix", true);
+  Scanner scanner(model, times, max_reports_per_kind_and_actuator);
+  scanActuators(model, scanner, q, qd, qdd);
+  return scanner.finish(summary);
+}
+
+std::vector<TrajectoryViolation> checkPoseTrajectoryLimits(const Model& model, std::span<const double> times,
+                                                           std::span<const Pose> poses,
+                                                           int max_reports_per_kind_and_actuator,
+                                                           LimitSummary* summary) {
+  if (times.size() != poses.size() || times.size() < 3) {
+    throw InputError("trajectory limits: " + std::to_string(times.size()) + " times and " +
+                     std::to_string(poses.size()) + " poses, expected equal counts of at least 3");
+  }
+  for (size_t k = 1; k < times.size(); ++k) {
+    if (!(times[k] > times[k - 1])) {
+      std::ostringstream msg;
+      msg << "trajectory limits: time [" << k << "] = " << times[k] << " s is not greater than time [" << k - 1
+          << "] = " << times[k - 1] << " s";
+      throw InputError(msg.str());
+    }
+  }
+  const ActuatorTrajectory traj = actuatorTrajectory(model, times, poses);
+  const int n = model.legCount();
+  const auto samples = static_cast<Eigen::Index>(times.size());
+  Eigen::MatrixXd lower(samples, n), upper(samples, n);
+  VecN q, lo, up;
+  for (Eigen::Index k = 0; k < samples; ++k) {
+    q = traj.position.row(k).transpose();
+    jointConeAngles(model, poses[k], q, lo, up);
+    lower.row(k) = lo.transpose();
+    upper.row(k) = up.transpose();
+  }
+  Scanner scanner(model, times, max_reports_per_kind_and_actuator);
+  scanActuators(model, scanner, traj.position, traj.velocity, traj.acceleration);
+  for (int i = 0; i < n; ++i) {
+    scanner.scanUnreachable(i, traj.position.col(i).data(), 1);
+    scanner.scan(Kind::LowerCone, i, lower.col(i).data(), 1, coneBounds(model.joint_limits.lower_cone_max));
+    scanner.scan(Kind::UpperCone, i, upper.col(i).data(), 1, coneBounds(model.joint_limits.upper_cone_max));
+  }
+  return scanner.finish(summary);
+}
+
+}  // namespace stewart
