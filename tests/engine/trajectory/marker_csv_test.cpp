@@ -20,11 +20,13 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// A file in the temp directory named after the running test.
+// A file in the build's test-output folder named after the running test (so
+// nothing is left in /tmp and parallel tests never share a file).
 std::filesystem::path writeTemp(const std::string& suffix, const std::string& content) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto path = std::filesystem::temp_directory_path() /
-                    (std::string("stewart_") + info->test_suite_name() + "_" + info->name() + suffix);
+  const auto dir = std::filesystem::path(STEWART_TEST_OUTPUT_DIR) / "marker_csv";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / (std::string(info->test_suite_name()) + "_" + info->name() + suffix);
   std::ofstream(path, std::ios::binary) << content;
   return path;
 }

@@ -1,0 +1,490 @@
+#include "engine/trajectory/conditioning.hpp"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseLU>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "engine/core/error.hpp"
+
+namespace stewart {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// Samples x 6: x, y, z, then roll, pitch, yaw.
+using Coordinates = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+std::string poseText(const Pose& p) {
+  return "(" + num(p[0]) + ", " + num(p[1]) + ", " + num(p[2]) + ", " + num(p[3]) + ", " + num(p[4]) + ", " +
+         num(p[5]) + ")";
+}
+
+std::string named(const PoseTrajectory& t) {
+  return t.origin.empty() ? std::string("trajectory") : "'" + t.origin + "'";
+}
+
+// Always-on checks of a trajectory handed to a conditioning function.
+void checkTrajectory(const char* function, const PoseTrajectory& t, int min_samples) {
+  const std::string who = std::string(function) + ": " + named(t);
+  if (t.times.size() != t.poses.size())
+    throw InputError(who + " has " + std::to_string(t.times.size()) + " times but " + std::to_string(t.poses.size()) +
+                     " poses");
+  if (t.sampleCount() < min_samples)
+    throw InputError(who + " has " + std::to_string(t.sampleCount()) + " samples, expected at least " +
+                     std::to_string(min_samples));
+  for (int k = 0; k < t.sampleCount(); ++k) {
+    if (!std::isfinite(t.times[k]))
+      throw InputError(who + ": time of sample " + std::to_string(k) + " is " + num(t.times[k]) + ", expected finite");
+    if (k > 0 && !(t.times[k] > t.times[k - 1]))
+      throw InputError(who + ": times must increase strictly, sample " + std::to_string(k) + " at " + num(t.times[k]) +
+                       " s follows " + num(t.times[k - 1]) + " s");
+    if (!t.poses[k].allFinite())
+      throw InputError(who + ": pose of sample " + std::to_string(k) + " is not finite " + poseText(t.poses[k]));
+  }
+}
+
+// The angle equivalent to `a` (mod 2 pi) nearest to `reference`.
+double unwrapNear(double a, double reference) {
+  return a + kTwoPi * std::round((reference - a) / kTwoPi);
+}
+
+// Coordinates with roll, pitch and yaw unwrapped over time from the first sample.
+Coordinates unwrappedCoordinates(const PoseTrajectory& t) {
+  const int n = t.sampleCount();
+  Coordinates c(n, 6);
+  for (int k = 0; k < n; ++k) {
+    c.row(k) = t.poses[k].transpose();
+    if (k > 0)
+      for (int a = 3; a < 6; ++a) c(k, a) = unwrapNear(c(k, a), c(k - 1, a));
+  }
+  return c;
+}
+
+PoseTrajectory fromCoordinates(std::vector<double> times, const Coordinates& c, std::string origin) {
+  PoseTrajectory out;
+  out.times = std::move(times);
+  out.poses.resize(c.rows());
+  for (Eigen::Index k = 0; k < c.rows(); ++k) out.poses[k] = c.row(k).transpose();
+  out.origin = std::move(origin);
+  return out;
+}
+
+std::string appendNote(const std::string& origin, const std::string& note) {
+  return origin.empty() ? note : origin + " | " + note;
+}
+
+// --- Cubic spline -----------------------------------------------------------
+
+// Second derivatives M (n x 6) of the not-a-knot cubic spline through (t, y).
+// n >= 4. Rows 1..n-2 are the usual continuity of the first derivative; rows 0
+// and n-1 ask the third derivative to be continuous at t[1] and t[n-2].
+Coordinates splineSecondDerivatives(const std::vector<double>& t, const Coordinates& y) {
+  const int n = static_cast<int>(t.size());
+  std::vector<double> h(n - 1);
+  for (int i = 0; i + 1 < n; ++i) h[i] = t[i + 1] - t[i];
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(3 * n + 2);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 6);
+  entries.emplace_back(0, 0, h[1]);
+  entries.emplace_back(0, 1, -(h[0] + h[1]));
+  entries.emplace_back(0, 2, h[0]);
+  for (int i = 1; i + 1 < n; ++i) {
+    entries.emplace_back(i, i - 1, h[i - 1]);
+    entries.emplace_back(i, i, 2.0 * (h[i - 1] + h[i]));
+    entries.emplace_back(i, i + 1, h[i]);
+    rhs.row(i) = 6.0 * ((y.row(i + 1) - y.row(i)) / h[i] - (y.row(i) - y.row(i - 1)) / h[i - 1]);
+  }
+  entries.emplace_back(n - 1, n - 3, h[n - 2]);
+  entries.emplace_back(n - 1, n - 2, -(h[n - 3] + h[n - 2]));
+  entries.emplace_back(n - 1, n - 1, h[n - 3]);
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  lu.compute(A);
+  if (lu.info() != Eigen::Success) throw InputError("resample: spline system is singular (times too close?)");
+  const Eigen::MatrixXd m = lu.solve(rhs);
+  return m;
+}
+
+// --- Butterworth biquads ---------------------------------------------------
+
+struct Biquad {
+  double b0, b1, b2, a1, a2;
+};
+
+// Low-pass Butterworth of even `order` as order/2 sections, bilinear transform
+// with the cutoff prewarped: K = tan(pi fc / fs).
+std::vector<Biquad> butterworthSections(double cutoff_hz, double sample_rate_hz, int order) {
+  const double K = std::tan(kPi * cutoff_hz / sample_rate_hz);
+  std::vector<Biquad> sections;
+  for (int k = 0; k < order / 2; ++k) {
+    const double q = 1.0 / (2.0 * std::cos(kPi * (2 * k + 1) / (2.0 * order)));
+    const double a0 = 1.0 + K / q + K * K;
+    Biquad s;
+    s.b0 = K * K / a0;
+    s.b1 = 2.0 * s.b0;
+    s.b2 = s.b0;
+    s.a1 = 2.0 * (K * K - 1.0) / a0;
+    s.a2 = (1.0 - K / q + K * K) / a0;
+    sections.push_back(s);
+  }
+  return sections;
+}
+
+// Samples for the slowest pole's impulse-response envelope to fall to 1 %.
+int settlingSamples(const std::vector<Biquad>& sections) {
+  double r = 0.0;
+  for (const Biquad& s : sections) {
+    const double disc = s.a1 * s.a1 - 4.0 * s.a2;
+    if (disc < 0) {
+      r = std::max(r, std::sqrt(s.a2));
+    } else {
+      const double sq = std::sqrt(disc);
+      r = std::max({r, std::abs((-s.a1 + sq) / 2.0), std::abs((-s.a1 - sq) / 2.0)});
+    }
+  }
+  if (r <= 0.0) return 1;
+  if (r >= 1.0) return 1 << 30;
+  return static_cast<int>(std::ceil(std::log(0.01) / std::log(r)));
+}
+
+// Runs the cascade over x in place (direct form II transposed), each section
+// starting from its steady state for a constant input x[0] (unit DC gain, so
+// every section sees x[0] in steady state).
+void runCascade(const std::vector<Biquad>& sections, std::vector<double>& x) {
+  if (x.empty()) return;
+  const double x0 = x[0];
+  for (const Biquad& s : sections) {
+    double z1 = (1.0 - s.b0) * x0;
+    double z2 = (s.b2 - s.a2) * x0;
+    for (double& v : x) {
+      const double in = v;
+      const double out = s.b0 * in + z1;
+      z1 = s.b1 * in - s.a1 * out + z2;
+      z2 = s.b2 * in - s.a2 * out;
+      v = out;
+    }
+  }
+}
+
+// Forward-backward filtering with odd extension of `pad` samples at both ends.
+void filtfilt(const std::vector<Biquad>& sections, int pad, std::vector<double>& x) {
+  const int n = static_cast<int>(x.size());
+  std::vector<double> ext;
+  ext.reserve(n + 2 * pad);
+  for (int k = pad; k >= 1; --k) ext.push_back(2.0 * x[0] - x[k]);
+  ext.insert(ext.end(), x.begin(), x.end());
+  for (int k = 1; k <= pad; ++k) ext.push_back(2.0 * x[n - 1] - x[n - 1 - k]);
+  runCascade(sections, ext);
+  std::reverse(ext.begin(), ext.end());
+  runCascade(sections, ext);
+  std::reverse(ext.begin(), ext.end());
+  std::copy(ext.begin() + pad, ext.begin() + pad + n, x.begin());
+}
+
+// --- Scaling ----------------------------------------------------------------
+
+Vec3 rotationVector(const Mat3& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+Mat3 rotationFromVector(const Vec3& r) {
+  const double angle = r.norm();
+  if (angle < 1e-300) return Mat3::Identity();
+  return Eigen::AngleAxisd(angle, r / angle).toRotationMatrix();
+}
+
+// Poses of a trajectory scaled about a centre by a factor u.
+class ScaledMotion {
+ public:
+  ScaledMotion(const Model& model, const PoseTrajectory& t, const Pose& centre) : centre_(centre) {
+    linear_rpy_ = !model.free_coordinates[kRoll] || !model.free_coordinates[kPitch] || !model.free_coordinates[kYaw];
+    const int n = t.sampleCount();
+    offsets_.resize(n);
+    const Mat3 Rc_t = rotationOf(centre).transpose();
+    Coordinates c = unwrappedCoordinates(t);
+    for (int a = 3; a < 6 && n > 0; ++a) {
+      const double shift = unwrapNear(c(0, a), centre[a]) - c(0, a);
+      c.col(a).array() += shift;
+    }
+    for (int k = 0; k < n; ++k) {
+      Vec6& o = offsets_[k];
+      o.head<3>() = t.poses[k].head<3>() - centre.head<3>();
+      if (linear_rpy_)
+        o.tail<3>() = c.row(k).tail<3>().transpose() - centre.tail<3>();
+      else
+        o.tail<3>() = rotationVector(Rc_t * rotationOf(t.poses[k]));
+    }
+    Rc_ = rotationOf(centre);
+  }
+
+  int size() const { return static_cast<int>(offsets_.size()); }
+
+  Pose at(int k, double u) const {
+    const Vec6& o = offsets_[k];
+    Pose p;
+    p.head<3>() = centre_.head<3>() + u * o.head<3>();
+    if (linear_rpy_)
+      p.tail<3>() = centre_.tail<3>() + u * o.tail<3>();
+    else
+      p.tail<3>() = rpyFromRotation(Rc_ * rotationFromVector(u * o.tail<3>()));
+    return p;
+  }
+
+ private:
+  Pose centre_;
+  Mat3 Rc_;
+  bool linear_rpy_ = false;
+  std::vector<Vec6> offsets_;  // position offset, then rotation vector (or rpy offset)
+};
+
+}  // namespace
+
+PoseTrajectory resample(const PoseTrajectory& trajectory, double rate_hz) {
+  if (!std::isfinite(rate_hz) || rate_hz <= 0.0)
+    throw InputError("resample: rate_hz must be positive and finite, got " + num(rate_hz));
+  checkTrajectory("resample", trajectory, 2);
+  const std::vector<double>& t = trajectory.times;
+  const int n = trajectory.sampleCount();
+  const double dt = 1.0 / rate_hz;
+  const double steps = trajectory.duration() / dt;
+  if (steps > 1e8)
+    throw InputError("resample: rate_hz " + num(rate_hz) + " over " + num(trajectory.duration()) +
+                     " s gives more than 1e8 samples");
+  const int count = static_cast<int>(std::floor(steps + 1e-9)) + 1;
+  const Coordinates y = unwrappedCoordinates(trajectory);
+
+  std::vector<double> times(count);
+  for (int k = 0; k < count; ++k) times[k] = t.front() + k * dt;
+  Coordinates out(count, 6);
+
+  if (n < 4) {
+    // Lagrange polynomial through all samples (linear for 2, parabola for 3).
+    for (int k = 0; k < count; ++k) {
+      Eigen::Matrix<double, 1, 6> v = Eigen::Matrix<double, 1, 6>::Zero();
+      for (int i = 0; i < n; ++i) {
+        double w = 1.0;
+        for (int j = 0; j < n; ++j)
+          if (j != i) w *= (times[k] - t[j]) / (t[i] - t[j]);
+        v += w * y.row(i);
+      }
+      out.row(k) = v;
+    }
+  } else {
+    const Coordinates m = splineSecondDerivatives(t, y);
+    int i = 0;
+    for (int k = 0; k < count; ++k) {
+      const double tk = std::min(times[k], t.back());
+      while (i + 2 < n && tk > t[i + 1]) ++i;
+      const double h = t[i + 1] - t[i];
+      const double a = (t[i + 1] - tk) / h, b = (tk - t[i]) / h;
+      out.row(k) = a * y.row(i) + b * y.row(i + 1) +
+                   ((a * a * a - a) * m.row(i) + (b * b * b - b) * m.row(i + 1)) * (h * h / 6.0);
+    }
+  }
+  return fromCoordinates(std::move(times), out, appendNote(trajectory.origin, "resampled " + num(rate_hz) + " Hz"));
+}
+
+PoseTrajectory lowPassZeroPhase(const PoseTrajectory& trajectory, double cutoff_hz, int order) {
+  if (order < 2 || order > 8 || order % 2 != 0)
+    throw InputError("lowPassZeroPhase: order must be 2, 4, 6 or 8, got " + std::to_string(order));
+  if (!std::isfinite(cutoff_hz) || cutoff_hz <= 0.0)
+    throw InputError("lowPassZeroPhase: cutoff_hz must be positive and finite, got " + num(cutoff_hz));
+  checkTrajectory("lowPassZeroPhase", trajectory, 3);
+  const int n = trajectory.sampleCount();
+  const std::vector<double>& t = trajectory.times;
+  const double mean_step = (t.back() - t.front()) / (n - 1);
+  for (int k = 1; k < n; ++k) {
+    const double step = t[k] - t[k - 1];
+    if (std::abs(step - mean_step) > 1e-6 * mean_step)
+      throw InputError("lowPassZeroPhase: " + named(trajectory) + " is not uniformly sampled (step " + num(step) +
+                       " s before sample " + std::to_string(k) + ", mean step " + num(mean_step) +
+                       " s); resample first");
+  }
+  const double fs = 1.0 / mean_step;
+  if (cutoff_hz >= 0.5 * fs)
+    throw InputError("lowPassZeroPhase: cutoff_hz " + num(cutoff_hz) + " must be below the Nyquist frequency " +
+                     num(0.5 * fs) + " Hz of the " + num(fs) + " Hz samples");
+  const std::vector<Biquad> sections = butterworthSections(cutoff_hz, fs, order);
+  const int settle = settlingSamples(sections);
+  const int pad = static_cast<int>(std::min<long long>(n - 1, 3LL * settle));
+
+  Coordinates c = unwrappedCoordinates(trajectory);
+  std::vector<double> column(n);
+  for (int a = 0; a < 6; ++a) {
+    for (int k = 0; k < n; ++k) column[k] = c(k, a);
+    filtfilt(sections, pad, column);
+    for (int k = 0; k < n; ++k) c(k, a) = column[k];
+  }
+  return fromCoordinates(trajectory.times, c,
+                         appendNote(trajectory.origin, "low-pass " + num(cutoff_hz) + " Hz order " +
+                                                           std::to_string(order) + " zero-phase"));
+}
+
+PoseTrajectory removeMean(const PoseTrajectory& trajectory, const Pose& centre) {
+  if (!centre.allFinite()) throw InputError("removeMean: centre pose is not finite " + poseText(centre));
+  checkTrajectory("removeMean", trajectory, 1);
+  Coordinates c = unwrappedCoordinates(trajectory);
+  const Eigen::Matrix<double, 1, 6> mean = c.colwise().mean();
+  c.rowwise() += centre.transpose() - mean;
+  return fromCoordinates(trajectory.times, c, appendNote(trajectory.origin, "mean removed"));
+}
+
+PoseTrajectory removeTrend(const PoseTrajectory& trajectory, const std::optional<Pose>& centre) {
+  if (centre && !centre->allFinite()) throw InputError("removeTrend: centre pose is not finite " + poseText(*centre));
+  checkTrajectory("removeTrend", trajectory, 2);
+  const int n = trajectory.sampleCount();
+  Coordinates c = unwrappedCoordinates(trajectory);
+  const Eigen::Map<const Eigen::VectorXd> t(trajectory.times.data(), n);
+  const double t_mean = t.mean();
+  const Eigen::VectorXd dt = t.array() - t_mean;
+  const double stt = dt.squaredNorm();
+  const Eigen::Matrix<double, 1, 6> mean = c.colwise().mean();
+  for (int a = 0; a < 6; ++a) {
+    const double slope = dt.dot(c.col(a).array().matrix() - Eigen::VectorXd::Constant(n, mean[a])) / stt;
+    const double level = centre ? (*centre)[a] : mean[a];
+    c.col(a) = (c.col(a).array() - mean[a] - slope * dt.array() + level).matrix();
+  }
+  return fromCoordinates(trajectory.times, c, appendNote(trajectory.origin, "trend removed"));
+}
+
+PoseTrajectory crop(const PoseTrajectory& trajectory, double t_begin, double t_end, bool rebase_time) {
+  if (!std::isfinite(t_begin) || !std::isfinite(t_end) || t_begin > t_end)
+    throw InputError("crop: window [t_begin, t_end] = [" + num(t_begin) + ", " + num(t_end) +
+                     "] s must be finite with t_begin <= t_end");
+  checkTrajectory("crop", trajectory, 1);
+  const std::vector<double>& t = trajectory.times;
+  const double tol = 1e-9 * std::max({1.0, std::abs(t.front()), std::abs(t.back())});
+  if (t_end < t.front() - tol || t_begin > t.back() + tol)
+    throw InputError("crop: window [" + num(t_begin) + ", " + num(t_end) + "] s lies outside the data [" +
+                     num(t.front()) + ", " + num(t.back()) + "] s of " + named(trajectory));
+  PoseTrajectory out;
+  for (int k = 0; k < trajectory.sampleCount(); ++k) {
+    if (t[k] >= t_begin - tol && t[k] <= t_end + tol) {
+      out.times.push_back(t[k]);
+      out.poses.push_back(trajectory.poses[k]);
+    }
+  }
+  if (out.times.empty())
+    throw InputError("crop: window [" + num(t_begin) + ", " + num(t_end) + "] s holds no sample of " +
+                     named(trajectory));
+  if (rebase_time) {
+    const double t0 = out.times.front();
+    for (double& v : out.times) v -= t0;
+  }
+  out.origin = appendNote(trajectory.origin, "cropped to [" + num(t_begin) + ", " + num(t_end) + "] s");
+  return out;
+}
+
+ScaleToFitResult scaleToFit(const Model& model, const PoseTrajectory& trajectory, const Pose& centre, double margin,
+                            double tolerance) {
+  if (!std::isfinite(margin) || margin < 0.0)
+    throw InputError("scaleToFit: margin must be finite and >= 0, got " + num(margin));
+  if (!std::isfinite(tolerance) || tolerance <= 0.0 || tolerance > 0.01)
+    throw InputError("scaleToFit: tolerance must be in (0, 0.01], got " + num(tolerance));
+  if (!centre.allFinite()) throw InputError("scaleToFit: centre pose is not finite " + poseText(centre));
+  checkTrajectory("scaleToFit", trajectory, 1);
+  {
+    const IkResult ik = inverseKinematics(model, centre);
+    if (!ik.withinLimits()) {
+      std::string what = ik.violations.empty() ? std::string("a leg cannot close") : ik.violations.front().describe();
+      throw InputError("scaleToFit: centre pose " + poseText(centre) + " violates a limit of '" + model.name +
+                       "': " + what);
+    }
+  }
+
+  ScaleToFitResult result;
+  const ScaledMotion motion(model, trajectory, centre);
+  const int n = motion.size();
+  int hint = 0;  // the sample that failed last: checked first, as it most likely fails again
+  auto firstFailure = [&](double u, bool in_time_order) -> int {
+    if (!in_time_order) {
+      ++result.ik_evaluations;
+      if (!inverseKinematics(model, motion.at(hint, u)).withinLimits()) return hint;
+    }
+    for (int k = 0; k < n; ++k) {
+      ++result.ik_evaluations;
+      if (!inverseKinematics(model, motion.at(k, u)).withinLimits()) {
+        hint = k;
+        return k;
+      }
+    }
+    return -1;
+  };
+
+  const double u_max = 1.0 + margin;
+  // s = 1 when the input itself and the motion enlarged by (1 + margin) fit.
+  bool input_fits = true;
+  for (int k = 0; k < n && input_fits; ++k) {
+    ++result.ik_evaluations;
+    input_fits = inverseKinematics(model, trajectory.poses[k]).withinLimits();
+  }
+  if (input_fits && firstFailure(u_max, false) < 0) {
+    result.trajectory = trajectory;
+    result.scale = 1.0;
+    result.samples_checked = n;
+    return result;
+  }
+
+  double hi = input_fits ? u_max : 1.0;  // a scale known to fail
+  for (;;) {
+    double lo = 0.0;  // the centre fits
+    while (hi - lo > tolerance) {
+      const double mid = 0.5 * (lo + hi);
+      if (firstFailure(mid, false) < 0)
+        lo = mid;
+      else
+        hi = mid;
+    }
+    if (lo <= 0.0) {
+      const int k = firstFailure(hi, true);
+      const IkResult ik = inverseKinematics(model, motion.at(k, hi));
+      throw InputError("scaleToFit: no positive scale fits " + named(trajectory) + " about centre " + poseText(centre) +
+                       " (the centre lies on a limit): sample " + std::to_string(k) + ": " +
+                       (ik.violations.empty() ? std::string("a leg cannot close") : ik.violations.front().describe()));
+    }
+    const double s = lo / u_max;
+    // Verification of the monotone assumption: the result itself must fit too
+    // (lo was verified over every sample when the bisection accepted it).
+    if (margin == 0.0 || firstFailure(s, true) < 0) {
+      const int k = firstFailure(hi, true);
+      const IkResult ik = inverseKinematics(model, motion.at(k, hi));
+      ++result.ik_evaluations;
+      if (!ik.violations.empty()) result.binding = ik.violations.front();
+      result.binding_sample = k;
+      result.binding_time = trajectory.times[k];
+      result.scale = s;
+      result.samples_checked = n;
+      break;
+    }
+    hi = s;  // not monotone: a smaller scale failed; search below it
+  }
+
+  PoseTrajectory& out = result.trajectory;
+  out.times = trajectory.times;
+  out.poses.resize(n);
+  for (int k = 0; k < n; ++k) {
+    Pose p = motion.at(k, result.scale);
+    const Pose& previous = k == 0 ? centre : out.poses[k - 1];
+    for (int a = 3; a < 6; ++a) p[a] = unwrapNear(p[a], previous[a]);
+    out.poses[k] = p;
+  }
+  out.origin = appendNote(trajectory.origin, "scaled by " + num(result.scale) + " to fit limits");
+  return result;
+}
+
+}  // namespace stewart

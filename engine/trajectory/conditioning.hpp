@@ -1,0 +1,116 @@
+#pragma once
+// Conditioning of sampled pose trajectories before they drive a platform:
+// resampling, zero-phase low-pass filtering, mean and trend removal, cropping,
+// and scaling a motion down until it fits the platform's limits.
+//
+// Convention: every function takes the trajectory by const reference and
+// returns a new one; the input is never modified. `origin` is kept and a short
+// note of the operation is appended ("... | resampled 100 Hz").
+//
+// Orientation coordinates. Resampling, filtering and mean/trend removal work
+// per coordinate on x, y, z and on the roll, pitch and yaw angles *unwrapped*
+// over time: each angle is shifted by a multiple of 2 pi so that it never
+// jumps by more than pi between consecutive samples, starting from the first
+// sample's value as given. So a yaw that crosses +-pi moves on smoothly
+// (3.1, 3.2, ...) instead of jumping to -3.1, and the output angles are
+// continuous and may leave (-pi, pi]; consumers that difference poses over
+// time (actuatorTrajectory) need exactly that. The rpy chart is smooth away
+// from pitch = +-pi/2 (gimbal lock), which no platform of the three families
+// reaches; rotations are therefore interpolated and filtered accurately as
+// long as |pitch| stays clear of pi/2 (the spline error grows with the rpy
+// rates, which diverge there).
+//
+// Errors: bad parameters or unusable trajectories throw InputError naming the
+// function, the parameter and its value.
+
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "engine/kinematics/kinematics.hpp"
+#include "engine/model/model.hpp"
+#include "engine/trajectory/pose_trajectory.hpp"
+
+namespace stewart {
+
+// Samples at t0 + k / rate_hz (k = 0, 1, ...) for every such time up to the
+// last input time (a time within 1e-9 of a step past it counts as the last).
+// Each of the six coordinates (angles unwrapped, see above) is interpolated by
+// a cubic spline with not-a-knot end conditions (as scipy's CubicSpline): C2,
+// exact for cubics, interpolation error about (5/384) h^4 max|f''''| for input
+// step h: relative to a sine's amplitude 2e-7 at 100 samples per period, 2e-6
+// at 60 (the tests measure 6e-8 at ~110 irregular samples per period). Two input
+// samples interpolate linearly, three by the parabola through them. Needs at
+// least two samples with strictly increasing finite times.
+PoseTrajectory resample(const PoseTrajectory& trajectory, double rate_hz);
+
+// Zero-phase Butterworth low-pass (filtfilt): a cascade of order/2 biquads
+// (bilinear transform with the cutoff prewarped, so the digital response is
+// exactly Butterworth at cutoff_hz), run forward and then backward over each
+// coordinate (angles unwrapped). The magnitude response is therefore the
+// square of the Butterworth one: |H(f)|^2 = 1 / (1 + (tan(pi f/fs) / tan(pi fc/fs))^(2 order)),
+// i.e. 0.5 (-6.02 dB) at the cutoff, with no phase shift at any frequency.
+// Edges: as scipy's filtfilt, the signal is extended at both ends by odd
+// reflection (2 x[0] - x[k]) over 3 settling lengths of the filter (samples
+// for the slowest pole to decay to 1 %, capped at n - 1), and each pass starts
+// from the filter's steady state for the first padded value, so the ends do
+// not droop and a linear ramp passes unchanged. Needs uniform sampling (every
+// step within 1e-6 relative of the mean step; else InputError "... resample
+// first"), at least 3 samples, 0 < cutoff_hz < fs / 2 and an even order from
+// 2 to 8.
+PoseTrajectory lowPassZeroPhase(const PoseTrajectory& trajectory, double cutoff_hz, int order = 2);
+
+// Subtracts the mean of each coordinate (angles unwrapped) over all samples and
+// adds the corresponding coordinate of `centre`: the result's mean is `centre`.
+PoseTrajectory removeMean(const PoseTrajectory& trajectory, const Pose& centre);
+
+// Subtracts the least-squares straight line a + b t of each coordinate (angles
+// unwrapped, fitted over the samples' times) and adds back `centre` if given,
+// else the coordinate's mean (only the drift is removed). Afterwards each
+// coordinate's least-squares line is the constant centre (or mean).
+PoseTrajectory removeTrend(const PoseTrajectory& trajectory, const std::optional<Pose>& centre = std::nullopt);
+
+// The samples with t_begin <= t <= t_end (with 1e-9 relative tolerance at the
+// bounds). A window that reaches past the data is clipped to it. Throws if
+// t_begin > t_end, a bound is not finite, the window lies entirely outside the
+// data, or it holds no sample. rebase_time shifts the times so the first kept
+// sample is at t = 0.
+PoseTrajectory crop(const PoseTrajectory& trajectory, double t_begin, double t_end, bool rebase_time = true);
+
+struct ScaleToFitResult {
+  PoseTrajectory trajectory;  // the scaled trajectory (the input itself when scale == 1)
+  double scale = 1.0;         // s in (0, 1]
+  int samples_checked = 0;    // samples verified within limits at s and at s (1 + margin): every sample
+  int ik_evaluations = 0;     // IK solves spent in total (bisection and verification)
+  // The limit that stops a larger scale: the first (in time) violation of the
+  // first failing sample at the bisection's upper bound, within `tolerance` of
+  // s (1 + margin). Empty when scale == 1.
+  std::optional<LimitViolation> binding;
+  int binding_sample = -1;                                         // index of that sample
+  double binding_time = std::numeric_limits<double>::quiet_NaN();  // s
+};
+
+// Largest s in (0, 1] such that the motion scaled by s about `centre` is within
+// every IK limit (inverseKinematics().withinLimits()) at every sample, with a
+// margin: the motion must stay within the limits even when scaled by
+// s (1 + margin). Scaling by u: positions c + u (p - c); rotations R_c exp(u r)
+// with r the rotation vector of R_c^T R (the rotation relative to the centre
+// orientation, in the centre's frame). For families that hold a rotational
+// coordinate fixed (the 3-RSS lift's yaw) rotations are scaled linearly in
+// unwrapped rpy instead, so held coordinates stay exactly zero.
+//
+// Search: bisection on the scale u = s (1 + margin) over (0, 1 + margin],
+// assuming the set of fitting scales is an interval [0, u*] (true when every
+// limit value moves monotonically away from the centre along the scaled
+// motion, which holds for the limits of all three families in practice). The
+// assumption is checked: the trajectory is verified at s and at s (1 + margin)
+// over every sample; if a sample fails, the search continues below it. Stops
+// when the bracket is narrower than `tolerance` (absolute, in scale). If the
+// motion fits at 1 + margin it is returned unchanged with s = 1. Throws
+// InputError if the centre itself violates a limit (naming the violation), for
+// a negative or non-finite margin, a tolerance outside (0, 0.01], or an empty
+// trajectory. Output angles are unwrapped, starting within pi of the centre's.
+ScaleToFitResult scaleToFit(const Model& model, const PoseTrajectory& trajectory, const Pose& centre, double margin,
+                            double tolerance = 1e-9);
+
+}  // namespace stewart

@@ -1,0 +1,185 @@
+#include "engine/trajectory/pose_trace.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <sstream>
+
+namespace stewart {
+namespace {
+
+using ::testing::HasSubstr;
+
+// A fresh directory for one test, removed afterwards.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = std::filesystem::temp_directory_path() /
+            ("stewart_pose_trace_test_" + std::to_string(::getpid()) + "_" + info->name());
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() { std::filesystem::remove_all(path_); }
+  std::filesystem::path write(const std::string& name, const std::string& text) const {
+    const auto p = path_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no InputError";
+  return "";
+}
+
+PoseTrajectory parse(const std::string& text, const PoseTraceOptions& options = {}) {
+  std::istringstream in(text);
+  return parsePoseTrace(in, "trace.txt", options);
+}
+
+void expectPoseNear(const Pose& a, const Pose& b, double tol = 1e-12) {
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(a[i], b[i], tol) << "coordinate " << i;
+}
+
+TEST(PoseTrace, MillimetreDegreeFileEqualsMetreRadianFile) {
+  TempDir dir;
+  const auto si = dir.write("si.txt",
+                            "t x y z rx ry rz\n"
+                            "0 0 0 0 0 0 0\n"
+                            "0.5 0.001 -0.002 0.003 0.0174532925199433 0 -0.0349065850398866\n");
+  const auto mm = dir.write("mm.csv",
+                            "# exported trace\n"
+                            "t_ms,x_mm,y_mm,z_mm,rx_deg,ry_deg,rz_deg\n"
+                            "\n"
+                            "0,0,0,0,0,0,0\n"
+                            "500, 1, -2, 3, 1, 0, -2   # comment\n");
+  PoseTraceOptions o;
+  o.length_unit = "mm";
+  o.angle_unit = "deg";
+  o.time_unit = "ms";
+  const PoseTrajectory a = readPoseTrace(si);
+  const PoseTrajectory b = readPoseTrace(mm, o);
+  ASSERT_EQ(a.sampleCount(), 2);
+  ASSERT_EQ(b.sampleCount(), 2);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(a.times[k], b.times[k], 1e-15);
+    expectPoseNear(a.poses[k], b.poses[k], 1e-12);
+  }
+  EXPECT_NEAR(b.poses[1][kZ], 0.003, 1e-15);
+  EXPECT_NEAR(b.poses[1][kYaw], -2.0 * std::numbers::pi / 180.0, 1e-12);
+  {
+    o.length_unit = "cm";
+    const PoseTrajectory c = parse("0 1 0 0 0 0 0\n", o);
+    EXPECT_NEAR(c.poses[0][kX], 0.01, 1e-15);
+  }
+}
+
+TEST(PoseTrace, CentreIsAddedAndComposed) {
+  PoseTraceOptions o;
+  o.centre = makePose(0.1, 0.2, 0.5, 0.0, 0.0, 0.3);
+  const PoseTrajectory t = parse("0 0.01 0 0 0 0 0.2\n", o);
+  expectPoseNear(t.poses[0], makePose(0.11, 0.2, 0.5, 0.0, 0.0, 0.5));
+}
+
+TEST(PoseTrace, AxisMappingParsesNamesNumbersAndSigns) {
+  const AxisMapping m = parseAxisMapping("x=LR, y=-AP, z=si", {"LR", "SI", "AP"});
+  EXPECT_EQ(m.source, (std::array<int, 3>{0, 2, 1}));
+  EXPECT_EQ(m.sign, (std::array<int, 3>{1, -1, 1}));
+  const AxisMapping n = parseAxisMapping("z=2,x=1,y=-3");
+  EXPECT_EQ(n.source, m.source);
+  EXPECT_EQ(n.sign, m.sign);
+  const AxisMapping id = parseAxisMapping("");
+  EXPECT_TRUE(id.matrix().isIdentity());
+  EXPECT_THAT(errorOf([] { parseAxisMapping("x=LR,y=LR,z=SI", {"LR", "SI", "AP"}); }), HasSubstr("used twice"));
+  EXPECT_THAT(errorOf([] { parseAxisMapping("x=LR,y=AP", {"LR", "SI", "AP"}); }), HasSubstr("z not mapped"));
+  EXPECT_THAT(errorOf([] {
+                parseAxisMapping("x=LR,y=AP,z=CC", {"LR", "SI", "AP"});
+              }),
+              HasSubstr("unknown source axis \"CC\""));
+  EXPECT_THAT(errorOf([] { parseAxisMapping("w=1,y=2,z=3"); }), HasSubstr("x, y or z"));
+}
+
+TEST(PoseTrace, AxisMappingMapsTranslationsWithSigns) {
+  PoseTraceOptions o;
+  o.source_axes = {"LR", "SI", "AP"};
+  o.axis_mapping = "x=LR,y=-AP,z=SI";
+  // LR = 1 mm, SI = 2 mm, AP = 3 mm.
+  o.length_unit = "mm";
+  const PoseTrajectory t = parse("0 1 2 3 0 0 0\n", o);
+  expectPoseNear(t.poses[0], makePose(0.001, -0.003, 0.002, 0, 0, 0), 1e-15);
+}
+
+TEST(PoseTrace, RotationAboutSourceSiMapsToPlatformZ) {
+  PoseTraceOptions o;
+  o.source_axes = {"LR", "SI", "AP"};
+  o.axis_mapping = "x=LR,y=-AP,z=SI";
+  // A pure rotation of 0.1 rad about SI (source axis 2, i.e. "ry" in the file) is a yaw in the platform frame.
+  const PoseTrajectory si = parse("0 0 0 0 0 0.1 0\n", o);
+  expectPoseNear(si.poses[0], makePose(0, 0, 0, 0, 0, 0.1));
+  // About AP (source 3): platform y is -AP, so it is a pitch of -0.1.
+  const PoseTrajectory ap = parse("0 0 0 0 0 0 0.1\n", o);
+  expectPoseNear(ap.poses[0], makePose(0, 0, 0, 0, -0.1, 0));
+  // About LR: roll.
+  const PoseTrajectory lr = parse("0 0 0 0 0.1 0 0\n", o);
+  expectPoseNear(lr.poses[0], makePose(0, 0, 0, 0.1, 0, 0));
+  // A combined rotation: R_platform = P R_source P^T.
+  const PoseTrajectory c = parse("0 0 0 0 0.1 0.2 -0.3\n", o);
+  const Mat3 P = parseAxisMapping(o.axis_mapping, o.source_axes).matrix();
+  const Mat3 expected = P * rotationFromRpy(0.1, 0.2, -0.3) * P.transpose();
+  EXPECT_TRUE(rotationOf(c.poses[0]).isApprox(expected, 1e-12));
+}
+
+TEST(PoseTrace, MalformedRowsNameFileLineAndColumn) {
+  EXPECT_THAT(errorOf([] { parse("0 0 0 0 0 0 0\n1 0 0 abc 0 0 0\n"); }),
+              HasSubstr("trace.txt:2: column 4 (z): not a number: got \"abc\""));
+  EXPECT_THAT(errorOf([] { parse("0 0 0 0 0 0 0\n\n1 0 0 0 0 0\n"); }),
+              HasSubstr("trace.txt:3: wrong number of fields: got 6, expected 7"));
+  EXPECT_THAT(errorOf([] { parse("0 0 0 0 0 0 0\n1 nan 0 0 0 0 0\n"); }), HasSubstr("trace.txt:2: column 2 (x)"));
+  EXPECT_THAT(errorOf([] { parse("0 0 0 0 0 0 0\n1,0,,0,0,0,0\n"); }), HasSubstr("trace.txt:2: column 3 (y)"));
+  EXPECT_THAT(errorOf([] { parse("0 0 0 0 0 0 0\n0 0 0 0 0 0 0\n"); }),
+              HasSubstr("trace.txt:2: column 1 (t): time not strictly increasing"));
+  EXPECT_THAT(errorOf([] { parse("# only a comment\n"); }), HasSubstr("trace.txt: no data rows"));
+}
+
+TEST(PoseTrace, UnknownUnitNamesTheUnitAndTheAcceptedOnes) {
+  PoseTraceOptions o;
+  o.length_unit = "in";
+  const std::string e = errorOf([&] { parse("0 0 0 0 0 0 0\n", o); });
+  EXPECT_THAT(e, HasSubstr("\"in\""));
+  EXPECT_THAT(e, HasSubstr("\"m\", \"cm\", \"mm\""));
+  o.length_unit = "m";
+  o.angle_unit = "grad";
+  EXPECT_THAT(errorOf([&] { parse("0 0 0 0 0 0 0\n", o); }), HasSubstr("\"rad\", \"deg\""));
+  o.angle_unit = "rad";
+  o.time_unit = "min";
+  EXPECT_THAT(errorOf([&] { parse("0 0 0 0 0 0 0\n", o); }), HasSubstr("\"s\", \"ms\""));
+}
+
+TEST(PoseTrace, CrlfBomAndMissingFile) {
+  const PoseTrajectory t = parse("\xEF\xBB\xBFt,x,y,z,rx,ry,rz\r\n0,0,0,0.5,0,0,0\r\n1,0,0,0.25,0,0,0\r\n");
+  ASSERT_EQ(t.sampleCount(), 2);
+  EXPECT_DOUBLE_EQ(t.poses[1][kZ], 0.25);
+  EXPECT_THAT(errorOf([] { readPoseTrace("/nonexistent/stewart_trace.txt"); }), HasSubstr("cannot open"));
+}
+
+TEST(PoseTrace, YawStaysContinuousAcrossPi) {
+  const PoseTrajectory t = parse("0 0 0 0 0 0 3.1\n1 0 0 0 0 0 3.2\n");
+  EXPECT_NEAR(t.poses[1][kYaw], 3.2, 1e-12);
+}
+
+}  // namespace
+}  // namespace stewart
