@@ -1,3 +1,4 @@
+#include "engine/core/text_number.hpp"
 #include "engine/project/pose_table.hpp"
 
 #include <array>
@@ -111,14 +112,6 @@ std::vector<Column> parseHeader(const std::vector<std::string_view>& fields, con
   return columns;
 }
 
-std::optional<double> parseNumber(std::string_view text) {
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-  double value = 0.0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
-    return std::nullopt;
-  return value;
-}
 
 }  // namespace
 
@@ -142,7 +135,7 @@ PoseTable parsePoseTable(std::istream& in, const std::string& source_name) {
                   std::to_string(columns.size()) + " (one per header column)");
     Pose pose = Pose::Zero();
     for (std::size_t f = 0; f < fields.size(); ++f) {
-      const auto value = parseNumber(fields[f]);
+      const auto value = parseFiniteNumber(fields[f]);
       if (!value)
         error.raise("column \"" + columns[f].name + "\" (field " + std::to_string(f + 1) + "): not a number: got \"" +
                     std::string(fields[f]) + "\", expected a decimal number");

@@ -1,3 +1,4 @@
+#include "engine/core/text_number.hpp"
 #include "engine/trajectory/pose_trace.hpp"
 
 #include <algorithm>
@@ -62,14 +63,6 @@ std::string_view contentOf(std::string_view line, bool first_line) {
   return line.substr(first, last - first + 1);
 }
 
-std::optional<double> parseNumber(std::string_view text) {
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-  double value = 0.0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
-    return std::nullopt;
-  return value;
-}
 
 std::string where(const std::string& source, int line) {
   return source + ":" + std::to_string(line) + ": ";
@@ -221,12 +214,12 @@ PoseTrajectory parsePoseTrace(std::istream& in, const std::string& source_name, 
     if (fields.size() != kTraceColumns.size())
       throw InputError(at + "wrong number of fields: got " + std::to_string(fields.size()) +
                        ", expected 7 (t x y z rx ry rz)");
-    const bool header = header_allowed && !trace_text::parseNumber(fields[0]);
+    const bool header = header_allowed && !parseFiniteNumber(fields[0]);
     header_allowed = false;
     if (header) continue;
     std::array<double, 7> row{};
     for (std::size_t f = 0; f < fields.size(); ++f) {
-      const auto value = trace_text::parseNumber(fields[f]);
+      const auto value = parseFiniteNumber(fields[f]);
       if (!value)
         throw InputError(at + "column " + std::to_string(f + 1) + " (" + kTraceColumns[f] + "): not a number: got \"" +
                          std::string(fields[f]) + "\", expected a finite decimal number");

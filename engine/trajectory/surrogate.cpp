@@ -1,3 +1,4 @@
+#include "engine/core/text_number.hpp"
 #include "engine/trajectory/surrogate.hpp"
 
 #include <cerrno>
@@ -41,7 +42,7 @@ std::vector<std::string> surrogateFields(std::string_view line, const std::strin
   }
   const std::vector<std::string> fields = splitOn(line, ",", true);
   // A header (first field not a number) may have any commas; it is skipped, or reported by its field count.
-  if (fields.size() > 2 && trace_text::parseNumber(fields[0]))
+  if (fields.size() > 2 && parseFiniteNumber(fields[0]))
     throw InputError(at + "ambiguous commas in \"" + std::string(line) +
                      "\": a comma-separated row must have exactly one comma (t,value with decimal points); "
                      "use ';' or a tab as separator to write decimal commas");
@@ -61,7 +62,7 @@ SurrogateSignal parseSurrogateSignal(std::istream& in, const std::string& source
     if (text.empty()) continue;
     const std::string at = trace_text::where(source_name, line_number);
     const std::vector<std::string> fields = surrogateFields(text, at);
-    const bool header = header_allowed && !trace_text::parseNumber(fields[0]);
+    const bool header = header_allowed && !parseFiniteNumber(fields[0]);
     header_allowed = false;
     if (header) continue;
     if (fields.size() != 2)
@@ -69,7 +70,7 @@ SurrogateSignal parseSurrogateSignal(std::istream& in, const std::string& source
                        std::to_string(fields.size()) + ", expected 2 (t, displacement)");
     double row[2];
     for (int f = 0; f < 2; ++f) {
-      const auto value = trace_text::parseNumber(fields[f]);
+      const auto value = parseFiniteNumber(fields[f]);
       if (!value)
         throw InputError(at + "column " + std::to_string(f + 1) + (f == 0 ? " (t)" : " (displacement)") +
                          ": not a number: got \"" + fields[f] + "\", expected a finite decimal number");
