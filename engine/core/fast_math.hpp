@@ -44,10 +44,10 @@ __attribute__((always_inline)) inline void fastSinCos(double x, double& sin_x, d
   const double c = 1.0 + r2 * pc;
   // Quadrant q = k mod 4 selects and signs the results; arithmetic selects
   // instead of branches keep the loop vectorisable.
-  const double half = roundToInteger(k * 0.5 - 0.25);         // floor(k/2)
-  const double odd = k - 2.0 * half;                          // k mod 2
+  const double half = roundToInteger(k * 0.5 - 0.25);                  // floor(k/2)
+  const double odd = k - 2.0 * half;                                   // k mod 2
   const double high = half - 2.0 * roundToInteger(half * 0.5 - 0.25);  // floor(k/2) mod 2
-  const double cos_negative = high + odd - 2.0 * high * odd;  // q is 1 or 2
+  const double cos_negative = high + odd - 2.0 * high * odd;           // q is 1 or 2
   sin_x = (1.0 - 2.0 * high) * (s + odd * (c - s));
   cos_x = (1.0 - 2.0 * cos_negative) * (c + odd * (s - c));
 }

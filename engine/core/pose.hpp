@@ -39,7 +39,9 @@ inline Mat3 rotationFromSinCos(double sr, double cr, double sp, double cp, doubl
 
 // R = Rz(yaw) Ry(pitch) Rx(roll).
 Mat3 rotationFromRpy(double roll, double pitch, double yaw);
-inline Mat3 rotationOf(const Pose& pose) { return rotationFromRpy(pose[kRoll], pose[kPitch], pose[kYaw]); }
+inline Mat3 rotationOf(const Pose& pose) {
+  return rotationFromRpy(pose[kRoll], pose[kPitch], pose[kYaw]);
+}
 
 // Inverse of rotationFromRpy; pitch in [-pi/2, pi/2].
 Vec3 rpyFromRotation(const Mat3& R);

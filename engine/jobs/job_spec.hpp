@@ -15,21 +15,21 @@ namespace stewart {
 
 // IK over a list of poses: inline in the project or from a pose table file.
 struct IkJobSpec {
-  std::vector<double> times;        // s; empty if the poses carry no time
-  std::vector<Pose> poses;          // absolute, base frame, SI
+  std::vector<double> times;          // s; empty if the poses carry no time
+  std::vector<Pose> poses;            // absolute, base frame, SI
   std::filesystem::path source_file;  // pose table it came from, if any
 };
 
 struct WorkspaceJobSpec {
   WorkspaceResult::Mode mode = WorkspaceResult::Mode::Position;
-  Vec3 fixed = Vec3::Zero();        // rpy [rad] (position mode) or position [m] (orientation mode)
+  Vec3 fixed = Vec3::Zero();          // rpy [rad] (position mode) or position [m] (orientation mode)
   std::optional<WorkspaceGrid> grid;  // nullopt: automatic bounds
-  int samples_per_axis = 41;        // for automatic bounds
+  int samples_per_axis = 41;          // for automatic bounds
 };
 
 struct JobSpec {
-  std::string name;                 // unique within the project
-  std::string kind;                 // "ik", "workspace"
+  std::string name;  // unique within the project
+  std::string kind;  // "ik", "workspace"
   std::variant<IkJobSpec, WorkspaceJobSpec> spec;
 };
 

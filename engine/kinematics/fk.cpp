@@ -7,7 +7,6 @@
 #include <numbers>
 #include <random>
 
-
 #include "engine/core/fast_math.hpp"
 #include "engine/kinematics/kinematics.hpp"
 #include "engine/kinematics/leg_closure.hpp"
@@ -155,16 +154,22 @@ FkResult newton(const Model& model, const VecN& q, const Pose& guess, const FkOp
   return result;
 }
 
-bool legsClosable(const VecN& q) { return q.allFinite(); }
+bool legsClosable(const VecN& q) {
+  return q.allFinite();
+}
 
 }  // namespace
 
 const char* fkStatusName(FkStatus s) {
   switch (s) {
-    case FkStatus::Converged: return "converged";
-    case FkStatus::MaxIterations: return "max_iterations";
-    case FkStatus::Singular: return "singular";
-    case FkStatus::Unreachable: return "unreachable";
+    case FkStatus::Converged:
+      return "converged";
+    case FkStatus::MaxIterations:
+      return "max_iterations";
+    case FkStatus::Singular:
+      return "singular";
+    case FkStatus::Unreachable:
+      return "unreachable";
   }
   return "?";
 }

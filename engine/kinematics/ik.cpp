@@ -41,13 +41,20 @@ void checkRange(LimitViolation::Kind kind, int index, double value, double lo, d
 
 const char* violationKindName(LimitViolation::Kind kind) {
   switch (kind) {
-    case LimitViolation::Kind::Unreachable: return "unreachable";
-    case LimitViolation::Kind::Stroke: return "stroke";
-    case LimitViolation::Kind::ActuatorAngle: return "actuator_angle";
-    case LimitViolation::Kind::LowerCone: return "lower_cone";
-    case LimitViolation::Kind::UpperCone: return "upper_cone";
-    case LimitViolation::Kind::FixedCoordinate: return "fixed_coordinate";
-    case LimitViolation::Kind::SerialAxisRange: return "serial_axis_range";
+    case LimitViolation::Kind::Unreachable:
+      return "unreachable";
+    case LimitViolation::Kind::Stroke:
+      return "stroke";
+    case LimitViolation::Kind::ActuatorAngle:
+      return "actuator_angle";
+    case LimitViolation::Kind::LowerCone:
+      return "lower_cone";
+    case LimitViolation::Kind::UpperCone:
+      return "upper_cone";
+    case LimitViolation::Kind::FixedCoordinate:
+      return "fixed_coordinate";
+    case LimitViolation::Kind::SerialAxisRange:
+      return "serial_axis_range";
   }
   return "?";
 }
@@ -60,17 +67,17 @@ std::string LimitViolation::describe() const {
              " from the " + (above ? "nearest" : "farthest") + " crank-tip position, " + (above ? "more" : "less") +
              " than the rod length " + formatValue(limit, false);
     case Kind::Stroke:
-      return "leg " + std::to_string(index + 1) + " stroke " + formatValue(value, false) + (above ? " above max " : " below min ") +
-             formatValue(limit, false);
+      return "leg " + std::to_string(index + 1) + " stroke " + formatValue(value, false) +
+             (above ? " above max " : " below min ") + formatValue(limit, false);
     case Kind::ActuatorAngle:
       return "leg " + std::to_string(index + 1) + " crank angle " + formatValue(value, true) +
              (above ? " above max " : " below min ") + formatValue(limit, true);
     case Kind::LowerCone:
-      return "leg " + std::to_string(index + 1) + " lower joint cone angle " + formatValue(value, true) + " above max " +
-             formatValue(limit, true);
+      return "leg " + std::to_string(index + 1) + " lower joint cone angle " + formatValue(value, true) +
+             " above max " + formatValue(limit, true);
     case Kind::UpperCone:
-      return "leg " + std::to_string(index + 1) + " upper joint cone angle " + formatValue(value, true) + " above max " +
-             formatValue(limit, true);
+      return "leg " + std::to_string(index + 1) + " upper joint cone angle " + formatValue(value, true) +
+             " above max " + formatValue(limit, true);
     case Kind::FixedCoordinate:
       return std::string("coordinate ") + kCoordinateNames[index] + " = " + formatValue(value, index >= 3) +
              " but this platform cannot move it (must be 0)";

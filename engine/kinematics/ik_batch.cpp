@@ -57,14 +57,15 @@ struct JointArrays {
   double b[3][6];
 };
 
-inline double square(double v) { return v * v; }
+inline double square(double v) {
+  return v * v;
+}
 
 STEWART_TARGET_CLONES
-void legLengthsKernel(const JointArrays& joints, std::size_t n, const double* __restrict x,
-                      const double* __restrict y, const double* __restrict z, const double* __restrict roll,
-                      const double* __restrict pitch, const double* __restrict yaw, double* __restrict l0,
-                      double* __restrict l1, double* __restrict l2, double* __restrict l3, double* __restrict l4,
-                      double* __restrict l5) {
+void legLengthsKernel(const JointArrays& joints, std::size_t n, const double* __restrict x, const double* __restrict y,
+                      const double* __restrict z, const double* __restrict roll, const double* __restrict pitch,
+                      const double* __restrict yaw, double* __restrict l0, double* __restrict l1, double* __restrict l2,
+                      double* __restrict l3, double* __restrict l4, double* __restrict l5) {
   double p[3][6], b[3][6];
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 3; ++j) p[j][i] = joints.p[j][i], b[j][i] = joints.b[j][i];
@@ -77,7 +78,7 @@ void legLengthsKernel(const JointArrays& joints, std::size_t n, const double* __
     const double r00 = cy * cp, r01 = cy * sp * sr - sy * cr, r02 = cy * sp * cr + sy * sr;
     const double r10 = sy * cp, r11 = sy * sp * sr + cy * cr, r12 = sy * sp * cr - cy * sr;
     const double r20 = -sp, r21 = cp * sr, r22 = cp * cr;
-#define STEWART_LEG_LENGTH(i)                                                      \
+#define STEWART_LEG_LENGTH(i)                                                        \
   std::sqrt(square(x[k] + r00 * p[0][i] + r01 * p[1][i] + r02 * p[2][i] - b[0][i]) + \
             square(y[k] + r10 * p[0][i] + r11 * p[1][i] + r12 * p[2][i] - b[1][i]) + \
             square(z[k] + r20 * p[0][i] + r21 * p[1][i] + r22 * p[2][i] - b[2][i]))

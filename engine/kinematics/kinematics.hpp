@@ -28,17 +28,17 @@ struct LimitViolation {
     SerialAxisRange,  // serial axis angle outside [min, max]
   };
   Kind kind;
-  int index;          // 0-based leg, serial axis (Serial*) or pose coordinate (FixedCoordinate)
-  double value;       // SI: m or rad
-  double limit;       // the bound that was crossed, SI
+  int index;                     // 0-based leg, serial axis (Serial*) or pose coordinate (FixedCoordinate)
+  double value;                  // SI: m or rad
+  double limit;                  // the bound that was crossed, SI
   std::string describe() const;  // e.g. "leg 3 stroke 0.7123 m above max 0.7000 m"
 };
 const char* violationKindName(LimitViolation::Kind kind);  // "stroke", "lower_cone", ...
 
 struct IkResult {
-  VecN actuators;                 // leg lengths [m] or crank angles [rad]; NaN where unreachable
+  VecN actuators;                   // leg lengths [m] or crank angles [rad]; NaN where unreachable
   std::vector<double> axis_angles;  // serial axes [rad], as given
-  bool reachable = true;          // every leg closes geometrically (limits aside)
+  bool reachable = true;            // every leg closes geometrically (limits aside)
   std::vector<LimitViolation> violations;
   bool withinLimits() const { return reachable && violations.empty(); }
 };
@@ -85,14 +85,14 @@ const char* fkStatusName(FkStatus s);  // "converged", ...
 
 struct FkOptions {
   int max_iterations = 30;
-  double tolerance = 1e-12;   // m: largest leg-closure error accepted
+  double tolerance = 1e-12;  // m: largest leg-closure error accepted
 };
 
 struct FkResult {
   Pose pose = Pose::Zero();
   FkStatus status = FkStatus::MaxIterations;
   int iterations = 0;
-  double residual = 0.0;      // m: largest leg-closure error at `pose`
+  double residual = 0.0;  // m: largest leg-closure error at `pose`
 };
 
 // Actuator coordinates -> pose by Newton's method on the free pose coordinates,
@@ -100,7 +100,7 @@ struct FkResult {
 FkResult forwardKinematics(const Model& model, const VecN& q, const Pose& guess, const FkOptions& options = {});
 
 struct AssemblyModeOptions {
-  int seeds = 1500;           // seeded Newton solves
+  int seeds = 1500;  // seeded Newton solves
   std::uint64_t random_seed = 1;
   double distance_tolerance = 1e-6;  // poses closer than this (m and rad) are one mode
   double residual_tolerance = 1e-9;  // m
@@ -108,8 +108,8 @@ struct AssemblyModeOptions {
 };
 struct AssemblyMode {
   Pose pose;
-  double residual;            // m
-  bool within_limits;         // every limit of inverseKinematics holds
+  double residual;     // m
+  bool within_limits;  // every limit of inverseKinematics holds
 };
 // Every real assembly mode found for the actuator coordinates q: many damped
 // Newton solves from seeds spread over positions within reach and all
@@ -139,14 +139,14 @@ JacobianReport analyzeJacobian(const Model& model, const Pose& pose);
 // Exact actuator velocities and accelerations from the platform's twist and
 // twist derivative (a, alpha). Returns false if a leg cannot close or sits at
 // a serial singularity.
-bool actuatorMotion(const Model& model, const Pose& pose, const Twist& twist, const Twist& twist_dot, VecN& q,
-                    VecN& qd, VecN& qdd);
+bool actuatorMotion(const Model& model, const Pose& pose, const Twist& twist, const Twist& twist_dot, VecN& q, VecN& qd,
+                    VecN& qdd);
 
 struct ActuatorTrajectory {
-  std::vector<double> time;        // s
-  Eigen::MatrixXd position;        // samples x n
-  Eigen::MatrixXd velocity;        // samples x n (second-order differences)
-  Eigen::MatrixXd acceleration;    // samples x n
+  std::vector<double> time;      // s
+  Eigen::MatrixXd position;      // samples x n
+  Eigen::MatrixXd velocity;      // samples x n (second-order differences)
+  Eigen::MatrixXd acceleration;  // samples x n
   std::vector<int> unreachable_samples;
 };
 // Actuator coordinates, velocities and accelerations of a sampled pose trajectory

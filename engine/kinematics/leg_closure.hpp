@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <limits>
-
 #include <vector>
 
 #include "engine/kinematics/kinematics.hpp"

@@ -10,8 +10,8 @@
 
 namespace stewart {
 
-bool actuatorMotion(const Model& model, const Pose& pose, const Twist& twist, const Twist& twist_dot, VecN& q,
-                    VecN& qd, VecN& qdd) {
+bool actuatorMotion(const Model& model, const Pose& pose, const Twist& twist, const Twist& twist_dot, VecN& q, VecN& qd,
+                    VecN& qdd) {
   const int n = model.legCount();
   qd.resize(n);
   qdd.resize(n);

@@ -17,12 +17,14 @@ namespace {
 using Kind = LimitViolation::Kind;
 constexpr double kFixedTolerance = 1e-12;
 
-std::uint32_t bit(Kind k) { return 1u << static_cast<int>(k); }
+std::uint32_t bit(Kind k) {
+  return 1u << static_cast<int>(k);
+}
 
 // Leg data that depends only on the orientation.
 struct OrientedLegs {
-  Vec3 rp[6];            // R p_i
-  Vec3 upper_axis[6];    // R * upper joint axis
+  Vec3 rp[6];          // R p_i
+  Vec3 upper_axis[6];  // R * upper joint axis
 };
 
 OrientedLegs orient(const Model& model, const Mat3& R) {
@@ -67,7 +69,9 @@ double spacing(const WorkspaceGrid& g, int axis) {
   return g.counts[axis] > 1 ? (g.upper[axis] - g.lower[axis]) / (g.counts[axis] - 1) : 0.0;
 }
 
-double coordinate(const WorkspaceGrid& g, int axis, int i) { return g.lower[axis] + i * spacing(g, axis); }
+double coordinate(const WorkspaceGrid& g, int axis, int i) {
+  return g.lower[axis] + i * spacing(g, axis);
+}
 
 void accumulate(WorkspaceResult& res, std::uint32_t mask, const std::array<double, 3>& p, std::int64_t idx) {
   for (int k = 0; k < 7; ++k)
@@ -177,8 +181,8 @@ double reachAlong(const Model& model, const Pose& start, const Vec6& dir, double
 // below its home height), so the box grows while any point on one of its
 // faces is within limits: a connected workspace that extends past a face must
 // cross it.
-void growUntilFacesClear(const Model& model, const Pose& start, int first, const std::array<bool, 3>& free,
-                         double cap, WorkspaceGrid& grid) {
+void growUntilFacesClear(const Model& model, const Pose& start, int first, const std::array<bool, 3>& free, double cap,
+                         WorkspaceGrid& grid) {
   constexpr int kFaceSamples = 17;
   auto within = [&](const Pose& p) { return violationMask(model, p, orient(model, rotationOf(p))) == 0; };
   for (int round = 0; round < 40; ++round) {
@@ -201,7 +205,8 @@ void growUntilFacesClear(const Model& model, const Pose& start, int first, const
         if (!hit) continue;
         const double step = 0.1 * (grid.upper[a] - grid.lower[a]);
         double& bound = side == 0 ? grid.lower[a] : grid.upper[a];
-        const double moved = std::clamp(bound + (side == 0 ? -step : step), start[first + a] - cap, start[first + a] + cap);
+        const double moved =
+            std::clamp(bound + (side == 0 ? -step : step), start[first + a] - cap, start[first + a] + cap);
         grew = grew || moved != bound;
         bound = moved;
       }

@@ -14,7 +14,7 @@ namespace stewart {
 struct WorkspaceGrid {
   // Three coordinates of the pose that are varied: {x, y, z} for a position
   // workspace, {roll, pitch, yaw} for an orientation workspace.
-  std::array<double, 3> lower{};   // m or rad
+  std::array<double, 3> lower{};  // m or rad
   std::array<double, 3> upper{};
   std::array<int, 3> counts{1, 1, 1};  // samples per axis (1 = held at lower)
 };
@@ -23,8 +23,8 @@ struct WorkspaceResult {
   enum class Mode { Position, Orientation };
   Mode mode = Mode::Position;
   WorkspaceGrid grid;
-  Vec3 fixed = Vec3::Zero();           // the orientation (rpy) or the position held fixed
-  std::vector<std::uint8_t> reachable; // counts[0]*counts[1]*counts[2], x fastest
+  Vec3 fixed = Vec3::Zero();            // the orientation (rpy) or the position held fixed
+  std::vector<std::uint8_t> reachable;  // counts[0]*counts[1]*counts[2], x fastest
   std::int64_t reachable_count = 0;
   // Sum of reachable cell sizes over the axes with more than one sample:
   // m^k (position) or rad^k (orientation), k = number of such axes.

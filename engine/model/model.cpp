@@ -8,9 +8,12 @@ namespace stewart {
 
 const char* familyName(Family f) {
   switch (f) {
-    case Family::Hexapod: return "hexapod";
-    case Family::Rss6: return "rss6";
-    case Family::Rss3Lift: return "rss3_lift";
+    case Family::Hexapod:
+      return "hexapod";
+    case Family::Rss6:
+      return "rss6";
+    case Family::Rss3Lift:
+      return "rss3_lift";
   }
   return "?";
 }
@@ -32,7 +35,9 @@ namespace {
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::logic_error("inconsistent model: " + what);
 }
-bool isUnit(const Vec3& v) { return std::abs(v.norm() - 1.0) < 1e-9; }
+bool isUnit(const Vec3& v) {
+  return std::abs(v.norm() - 1.0) < 1e-9;
+}
 }  // namespace
 
 void checkModelConsistency(const Model& m) {
@@ -59,8 +64,7 @@ void checkModelConsistency(const Model& m) {
   require(m.lift_drive.has_value() == (m.family == Family::Rss3Lift), "lift drive exactly on the lift");
 }
 
-Eigen::Isometry3d serialAxisFrame(const Model& model, const Pose& pose, const std::vector<double>& axis_angles,
-                                  int k) {
+Eigen::Isometry3d serialAxisFrame(const Model& model, const Pose& pose, const std::vector<double>& axis_angles, int k) {
   assert(k >= 0 && k < static_cast<int>(model.serial_axes.size()));
   assert(axis_angles.size() >= model.serial_axes.size());
   Eigen::Isometry3d T = transformOf(pose);

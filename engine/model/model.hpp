@@ -30,19 +30,19 @@ const char* familyName(Family f);  // "hexapod", "rss6", "rss3_lift"
 
 // Mass properties of one rigid body, in the body's own frame.
 struct RigidBodyInertia {
-  double mass = 0.0;                    // kg
-  Vec3 com = Vec3::Zero();              // m, centre of mass in the body frame
-  Mat3 inertia = Mat3::Zero();          // kg m^2, about the centre of mass, body axes
+  double mass = 0.0;            // kg
+  Vec3 com = Vec3::Zero();      // m, centre of mass in the body frame
+  Mat3 inertia = Mat3::Zero();  // kg m^2, about the centre of mass, body axes
 };
 
 struct Leg {
-  Vec3 base = Vec3::Zero();             // base frame: base joint centre or crank pivot
-  Vec3 platform = Vec3::Zero();         // platform frame: platform joint centre
+  Vec3 base = Vec3::Zero();      // base frame: base joint centre or crank pivot
+  Vec3 platform = Vec3::Zero();  // platform frame: platform joint centre
   // Rotary legs only: orthonormal crank-plane directions in the base frame.
   Vec3 crank_u = Vec3::UnitX();
   Vec3 crank_v = Vec3::UnitZ();
-  double crank_length = 0.0;            // m (r)
-  double rod_length = 0.0;              // m (d)
+  double crank_length = 0.0;  // m (r)
+  double rod_length = 0.0;    // m (d)
   // Which of the two crank solutions of the IK is the assembly branch: +1 or -1.
   int crank_branch = 1;
   // Neutral directions of the joints at both ends of the leg (prismatic) or of
@@ -56,28 +56,28 @@ struct Leg {
 };
 
 struct ActuatorLimits {
-  double min = 0.0;                     // stroke [m] (prismatic) or angle [rad] (rotary)
+  double min = 0.0;  // stroke [m] (prismatic) or angle [rad] (rotary)
   double max = 0.0;
-  double max_velocity = 0.0;            // m/s or rad/s; 0 = not limited
-  double max_acceleration = 0.0;        // m/s^2 or rad/s^2; 0 = not limited
-  double max_force = 0.0;               // N or N m at the actuator; 0 = not limited
+  double max_velocity = 0.0;      // m/s or rad/s; 0 = not limited
+  double max_acceleration = 0.0;  // m/s^2 or rad/s^2; 0 = not limited
+  double max_force = 0.0;         // N or N m at the actuator; 0 = not limited
 };
 
 struct JointLimits {
-  double lower_cone_max = 0.0;          // rad; 0 = not limited
-  double upper_cone_max = 0.0;          // rad; 0 = not limited
+  double lower_cone_max = 0.0;  // rad; 0 = not limited
+  double upper_cone_max = 0.0;  // rad; 0 = not limited
 };
 
 // Inertia of one leg's moving parts. Prismatic: cylinder (moves with the base
 // joint) and piston (moves with the platform joint), each with its centre of
 // mass at a distance along the leg from its own joint. Rotary: crank and rod.
 struct LegInertia {
-  double lower_mass = 0.0;              // kg: cylinder, crank or arm
-  double lower_com_distance = 0.0;      // m from the lower joint / pivot along the part
-  double lower_inertia = 0.0;           // kg m^2 about its com, transverse
-  double upper_mass = 0.0;              // kg: piston or rod
-  double upper_com_distance = 0.0;      // m from the upper (platform) joint along the part
-  double upper_inertia = 0.0;           // kg m^2 about its com, transverse
+  double lower_mass = 0.0;          // kg: cylinder, crank or arm
+  double lower_com_distance = 0.0;  // m from the lower joint / pivot along the part
+  double lower_inertia = 0.0;       // kg m^2 about its com, transverse
+  double upper_mass = 0.0;          // kg: piston or rod
+  double upper_com_distance = 0.0;  // m from the upper (platform) joint along the part
+  double upper_inertia = 0.0;       // kg m^2 about its com, transverse
 };
 
 // A serial rotary axis carried by the hexapod (axis 7: yaw turntable on the
@@ -86,15 +86,15 @@ struct LegInertia {
 struct SerialAxis {
   std::string name;
   Eigen::Isometry3d frame_on_parent = Eigen::Isometry3d::Identity();
-  RigidBodyInertia moving;              // what turns with the axis (excluding children), joint frame
-  double motor_inertia = 0.0;           // kg m^2 at the motor shaft
-  double gear_inertia = 0.0;            // kg m^2 at the motor shaft
-  double gear_ratio = 1.0;              // motor turns per axis turn
+  RigidBodyInertia moving;     // what turns with the axis (excluding children), joint frame
+  double motor_inertia = 0.0;  // kg m^2 at the motor shaft
+  double gear_inertia = 0.0;   // kg m^2 at the motor shaft
+  double gear_ratio = 1.0;     // motor turns per axis turn
   bool endless = true;
-  double min = 0.0, max = 0.0;          // rad, only if !endless
-  double max_velocity = 0.0;            // rad/s at the axis
-  double max_acceleration = 0.0;        // rad/s^2 at the axis
-  double max_torque = 0.0;              // N m at the motor; 0 = not sized yet
+  double min = 0.0, max = 0.0;    // rad, only if !endless
+  double max_velocity = 0.0;      // rad/s at the axis
+  double max_acceleration = 0.0;  // rad/s^2 at the axis
+  double max_torque = 0.0;        // N m at the motor; 0 = not sized yet
 
   // Motor and gear inertia reflected to the axis side: ratio^2 * (motor + gear).
   double reflectedInertia() const { return gear_ratio * gear_ratio * (motor_inertia + gear_inertia); }
@@ -102,14 +102,14 @@ struct SerialAxis {
 
 // Drive of the 3-RSS lift (paper 002, eqs. 3-8).
 struct LiftDrive {
-  double gear_ratio = 1.0;              // k_p
-  double efficiency = 1.0;              // eta, 0 < eta <= 1
-  double motor_viscous = 0.0;           // D_w [N m s/rad] at the motor
-  double arm_viscous = 0.0;             // D_R [N m s/rad] at the arm
-  double breakaway_torque = 0.0;        // M_0 [N m] at the arm at standstill
-  double breakaway_decay_time = 0.0;    // s over which M_0 decays after motion starts
-  double motor_max_speed = 0.0;         // rad/s at the motor; 0 = not limited
-  double motor_max_torque = 0.0;        // N m at the motor; 0 = not limited
+  double gear_ratio = 1.0;            // k_p
+  double efficiency = 1.0;            // eta, 0 < eta <= 1
+  double motor_viscous = 0.0;         // D_w [N m s/rad] at the motor
+  double arm_viscous = 0.0;           // D_R [N m s/rad] at the arm
+  double breakaway_torque = 0.0;      // M_0 [N m] at the arm at standstill
+  double breakaway_decay_time = 0.0;  // s over which M_0 decays after motion starts
+  double motor_max_speed = 0.0;       // rad/s at the motor; 0 = not limited
+  double motor_max_torque = 0.0;      // N m at the motor; 0 = not limited
 };
 
 struct Model {
@@ -136,7 +136,7 @@ struct Model {
   double characteristic_length = 1.0;
 
   int legCount() const { return static_cast<int>(legs.size()); }
-  int dof() const;                      // number of free pose coordinates
+  int dof() const;  // number of free pose coordinates
   std::vector<int> freeCoordinateIndices() const;
   bool isRotary() const { return actuator_kind == ActuatorKind::Rotary; }
   // "m" for prismatic actuators, "rad" for rotary.
@@ -155,7 +155,6 @@ void checkModelConsistency(const Model& model);
 
 // Pose of the frame of serial axis k (0-based) at the given axis angles, relative
 // to the base frame, for a platform at `pose`.
-Eigen::Isometry3d serialAxisFrame(const Model& model, const Pose& pose, const std::vector<double>& axis_angles,
-                                  int k);
+Eigen::Isometry3d serialAxisFrame(const Model& model, const Pose& pose, const std::vector<double>& axis_angles, int k);
 
 }  // namespace stewart

@@ -1,4 +1,3 @@
-#include "engine/core/text_number.hpp"
 #include "engine/project/pose_table.hpp"
 
 #include <array>
@@ -10,6 +9,8 @@
 #include <numbers>
 #include <optional>
 #include <string_view>
+
+#include "engine/core/text_number.hpp"
 
 namespace stewart {
 
@@ -111,7 +112,6 @@ std::vector<Column> parseHeader(const std::vector<std::string_view>& fields, con
   }
   return columns;
 }
-
 
 }  // namespace
 

@@ -5,10 +5,9 @@
 // The format is documented in docs/PROJECT_FORMAT.md.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "engine/core/error.hpp"
 #include "engine/jobs/job_spec.hpp"
@@ -19,10 +18,10 @@ namespace stewart {
 inline constexpr int kProjectFormatVersion = 1;
 
 struct Project {
-  std::filesystem::path path;      // file it was loaded from; empty if parsed from memory
+  std::filesystem::path path;  // file it was loaded from; empty if parsed from memory
   std::string name;
   std::string description;
-  nlohmann::json document;         // the document as validated (overrides applied)
+  nlohmann::json document;  // the document as validated (overrides applied)
   Model model;
   std::vector<JobSpec> jobs;
 };
@@ -38,8 +37,7 @@ void applyOverride(nlohmann::json& document, const std::string& assignment);
 
 // Validates and compiles a document. `source` names it in error messages (a
 // file path); relative file paths in jobs resolve against `base_dir`.
-Project parseProject(const nlohmann::json& document, const std::string& source,
-                     const std::filesystem::path& base_dir);
+Project parseProject(const nlohmann::json& document, const std::string& source, const std::filesystem::path& base_dir);
 
 // readJsonFile + applyOverride for each override + parseProject.
 Project loadProject(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});

@@ -22,9 +22,7 @@ struct MarkerRecording {
   std::vector<std::uint8_t> valid;
 
   int markerCount() const { return static_cast<int>(marker_names.size()); }
-  int frameCount() const {
-    return marker_names.empty() ? 0 : static_cast<int>(positions.size() / marker_names.size());
-  }
+  int frameCount() const { return marker_names.empty() ? 0 : static_cast<int>(positions.size() / marker_names.size()); }
   const Vec3& at(int frame, int marker) const { return positions[static_cast<size_t>(frame) * markerCount() + marker]; }
   bool isValid(int frame, int marker) const { return valid[static_cast<size_t>(frame) * markerCount() + marker] != 0; }
   // Index of a marker by exact name, or -1.

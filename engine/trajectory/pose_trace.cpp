@@ -1,4 +1,3 @@
-#include "engine/core/text_number.hpp"
 #include "engine/trajectory/pose_trace.hpp"
 
 #include <algorithm>
@@ -10,6 +9,8 @@
 #include <fstream>
 #include <numbers>
 #include <utility>
+
+#include "engine/core/text_number.hpp"
 
 namespace stewart {
 
@@ -62,7 +63,6 @@ std::string_view contentOf(std::string_view line, bool first_line) {
   const auto last = line.find_last_not_of(" \t\r");
   return line.substr(first, last - first + 1);
 }
-
 
 std::string where(const std::string& source, int line) {
   return source + ":" + std::to_string(line) + ": ";

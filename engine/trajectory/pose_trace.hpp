@@ -83,7 +83,6 @@ int poseAxisFromName(const std::string& name, const std::string& what = "pose ax
 // A line without a leading UTF-8 BOM (first line only), its '#' comment and surrounding blanks/CR.
 std::string_view contentOf(std::string_view line, bool first_line);
 
-
 // "<source>:<line>: " for error messages.
 std::string where(const std::string& source, int line);
 

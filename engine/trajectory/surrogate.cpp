@@ -1,4 +1,3 @@
-#include "engine/core/text_number.hpp"
 #include "engine/trajectory/surrogate.hpp"
 
 #include <cerrno>
@@ -7,6 +6,7 @@
 #include <fstream>
 #include <string_view>
 
+#include "engine/core/text_number.hpp"
 #include "engine/trajectory/pose_trace.hpp"
 
 namespace stewart {

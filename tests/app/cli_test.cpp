@@ -2,8 +2,8 @@
 // and exit codes. Scratch files go under STEWART_TEST_OUTPUT_DIR/cli/<test>.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>

@@ -99,10 +99,10 @@ void BM_HexapodIkColumns(benchmark::State& state) {
       out[c].resize(kPoseCount);
       for (std::size_t k = 0; k < kPoseCount; ++k) in[c][k] = poses[k][c];
     }
-    const PoseColumns columns{in[0].data(), in[1].data(), in[2].data(),
-                              in[3].data(), in[4].data(), in[5].data(), kPoseCount};
-    const LegLengthColumns lengths{{out[0].data(), out[1].data(), out[2].data(), out[3].data(), out[4].data(),
-                                    out[5].data()}};
+    const PoseColumns columns{in[0].data(), in[1].data(), in[2].data(), in[3].data(),
+                              in[4].data(), in[5].data(), kPoseCount};
+    const LegLengthColumns lengths{
+        {out[0].data(), out[1].data(), out[2].data(), out[3].data(), out[4].data(), out[5].data()}};
     for (auto _ : state) {
       legLengthsColumns(geometry, columns, lengths);
       benchmark::DoNotOptimize(out[5].data());

@@ -17,7 +17,9 @@
 
 namespace stewart::test {
 
-inline double deg(double d) { return d * std::numbers::pi / 180.0; }
+inline double deg(double d) {
+  return d * std::numbers::pi / 180.0;
+}
 
 inline Vec3 onCircle(double radius, double angle_deg, double z = 0.0) {
   return Vec3(radius * std::cos(deg(angle_deg)), radius * std::sin(deg(angle_deg)), z);
@@ -28,8 +30,8 @@ inline RigidBodyInertia boxInertia(double mass, const Vec3& size, const Vec3& co
   b.mass = mass;
   b.com = com;
   const double a = size.x(), c = size.y(), e = size.z();
-  b.inertia = Vec3(mass * (c * c + e * e) / 12.0, mass * (a * a + e * e) / 12.0, mass * (a * a + c * c) / 12.0)
-                  .asDiagonal();
+  b.inertia =
+      Vec3(mass * (c * c + e * e) / 12.0, mass * (a * a + e * e) / 12.0, mass * (a * a + c * c) / 12.0).asDiagonal();
   return b;
 }
 
@@ -275,7 +277,9 @@ inline std::string familyTestName(int i) {
   return names[i];
 }
 
-inline std::vector<Model> allFamilies() { return {regularHexapod(), irregularHexapod(), rss6(), lift()}; }
+inline std::vector<Model> allFamilies() {
+  return {regularHexapod(), irregularHexapod(), rss6(), lift()};
+}
 
 // Pose with only the model's free coordinates taken from `pose`.
 inline Pose restrictToFree(const Model& m, Pose pose) {

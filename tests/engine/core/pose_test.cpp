@@ -17,7 +17,9 @@ Mat3 referenceRotation(double roll, double pitch, double yaw) {
       .toRotationMatrix();
 }
 
-Vec3 unskew(const Mat3& m) { return Vec3(m(2, 1) - m(1, 2), m(0, 2) - m(2, 0), m(1, 0) - m(0, 1)) / 2.0; }
+Vec3 unskew(const Mat3& m) {
+  return Vec3(m(2, 1) - m(1, 2), m(0, 2) - m(2, 0), m(1, 0) - m(0, 1)) / 2.0;
+}
 
 TEST(Pose, RotationFromRpyMatchesAngleAxisProduct) {
   std::mt19937_64 rng(7);
@@ -112,15 +114,15 @@ TEST(Pose, TwistFromPoseRatesAndItsDerivative) {
                     0.45 * std::cos(0.5 * t));
   };
   auto accels = [](double t) {
-    return makePose(-0.1 * std::sin(t), -0.2 * std::cos(t), 0.0, -0.845 * std::sin(1.3 * t),
-                    -0.196 * std::cos(0.7 * t), -0.225 * std::sin(0.5 * t));
+    return makePose(-0.1 * std::sin(t), -0.2 * std::cos(t), 0.0, -0.845 * std::sin(1.3 * t), -0.196 * std::cos(0.7 * t),
+                    -0.225 * std::sin(0.5 * t));
   };
   const double h = 1e-5;
   for (double t : {0.0, 0.4, 1.1, 2.5}) {
     const Twist tw = twistFromPoseRates(path(t), rates(t));
     EXPECT_LT((tw.head<3>() - rates(t).head<3>()).norm(), 1e-15);
-    const Twist fd = (twistFromPoseRates(path(t + h), rates(t + h)) - twistFromPoseRates(path(t - h), rates(t - h))) /
-                     (2 * h);
+    const Twist fd =
+        (twistFromPoseRates(path(t + h), rates(t + h)) - twistFromPoseRates(path(t - h), rates(t - h))) / (2 * h);
     const Twist td = twistDotFromPoseRates(path(t), rates(t), accels(t));
     EXPECT_LT((td - fd).norm(), 1e-8) << "t=" << t;
   }
@@ -128,8 +130,8 @@ TEST(Pose, TwistFromPoseRatesAndItsDerivative) {
 
 TEST(Pose, WrapAngle) {
   EXPECT_NEAR(wrapAngle(0.0), 0.0, 1e-15);
-  EXPECT_NEAR(wrapAngle(kPi), kPi, 1e-15);          // pi stays (interval is (-pi, pi])
-  EXPECT_NEAR(wrapAngle(-kPi), kPi, 1e-15);         // -pi maps to pi
+  EXPECT_NEAR(wrapAngle(kPi), kPi, 1e-15);   // pi stays (interval is (-pi, pi])
+  EXPECT_NEAR(wrapAngle(-kPi), kPi, 1e-15);  // -pi maps to pi
   EXPECT_NEAR(wrapAngle(3 * kPi), kPi, 1e-12);
   EXPECT_NEAR(wrapAngle(2 * kPi), 0.0, 1e-15);
   EXPECT_NEAR(wrapAngle(-2 * kPi + 0.25), 0.25, 1e-14);

@@ -152,7 +152,8 @@ TEST_P(FkFamily, TrackingASmoothTrajectoryTakesFewIterations) {
   EXPECT_GE(mean, 1.0) << m.name;  // it does take Newton steps
 }
 
-INSTANTIATE_TEST_SUITE_P(AllFamilies, FkFamily, ::testing::Values(0, 1, 2, 3), [](const auto& info) { return test::familyTestName(info.param); });
+INSTANTIATE_TEST_SUITE_P(AllFamilies, FkFamily, ::testing::Values(0, 1, 2, 3),
+                         [](const auto& info) { return test::familyTestName(info.param); });
 
 TEST(Fk, InconsistentLegLengthsDoNotConverge) {
   for (const Model& m : {test::regularHexapod(), test::irregularHexapod()}) {
@@ -244,7 +245,8 @@ TEST(Fk, MirrorModeOfRegularHexapod) {
   EXPECT_TRUE(contains(up, truth));
   EXPECT_FALSE(contains(up, mirror));
   for (const AssemblyMode& a : up) EXPECT_GT(a.pose[kZ], 0.0);
-  const auto upper_count = std::count_if(modes.begin(), modes.end(), [](const AssemblyMode& a) { return a.pose[kZ] > 0; });
+  const auto upper_count =
+      std::count_if(modes.begin(), modes.end(), [](const AssemblyMode& a) { return a.pose[kZ] > 0; });
   EXPECT_EQ(static_cast<long>(up.size()), static_cast<long>(upper_count));
 }
 

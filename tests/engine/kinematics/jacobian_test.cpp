@@ -123,7 +123,8 @@ TEST_P(JacobianFamily, ConditionAndProximityMeasures) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllFamilies, JacobianFamily, ::testing::Values(0, 1, 2, 3), [](const auto& info) { return test::familyTestName(info.param); });
+INSTANTIATE_TEST_SUITE_P(AllFamilies, JacobianFamily, ::testing::Values(0, 1, 2, 3),
+                         [](const auto& info) { return test::familyTestName(info.param); });
 
 TEST(Jacobian, ConditionNumberAtHome) {
   for (const Model& m : test::allFamilies()) {

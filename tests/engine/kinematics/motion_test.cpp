@@ -185,7 +185,8 @@ TEST_P(MotionFamily, TrajectoryOnAlternatingGrid) {
       << m.name << " " << coarse.acceleration << " -> " << fine.acceleration;
 }
 
-INSTANTIATE_TEST_SUITE_P(AllFamilies, MotionFamily, ::testing::Values(0, 1, 2, 3), [](const auto& info) { return test::familyTestName(info.param); });
+INSTANTIATE_TEST_SUITE_P(AllFamilies, MotionFamily, ::testing::Values(0, 1, 2, 3),
+                         [](const auto& info) { return test::familyTestName(info.param); });
 
 TEST(Motion, TrajectoryReportsUnreachableSamples) {
   const Model m = test::rss6();

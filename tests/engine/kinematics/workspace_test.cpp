@@ -48,8 +48,7 @@ void checkAgainstIk(const Model& m, const WorkspaceResult& w, bool position, con
         const bool ok = r.withinLimits();
         if (ok != (w.reachable[w.index(i, j, k)] != 0) && ++mismatches <= 5)
           ADD_FAILURE() << m.name << ": grid point " << i << "," << j << "," << k << " (" << c[0] << ", " << c[1]
-                        << ", " << c[2] << ") flagged " << int(w.reachable[w.index(i, j, k)]) << " but IK says "
-                        << ok;
+                        << ", " << c[2] << ") flagged " << int(w.reachable[w.index(i, j, k)]) << " but IK says " << ok;
         if (ok) {
           ++count;
           for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
@@ -200,9 +199,9 @@ TEST_P(AutomaticGrid, EnclosesReachablePositionsAndOrientations) {
     }
   }
   for (int a = 0; a < 3; ++a)
-    EXPECT_LE(worst[a], 1e-12) << m.name << ": reachable position outside the automatic grid on axis " << a
-                               << " by " << worst[a] << " (grid " << pg.lower[a] << " .. " << pg.upper[a]
-                               << "), pose " << worst_pose[a].transpose();
+    EXPECT_LE(worst[a], 1e-12) << m.name << ": reachable position outside the automatic grid on axis " << a << " by "
+                               << worst[a] << " (grid " << pg.lower[a] << " .. " << pg.upper[a] << "), pose "
+                               << worst_pose[a].transpose();
   EXPECT_GT(reachable, 20) << m.name << ": sample box too wide";
   for (int a = 0; a < 3; ++a) EXPECT_EQ(pg.counts[a], is_free(a) ? 9 : 1) << m.name;
   // The padded box is not absurdly loose: a grid on it finds reachable points.
@@ -234,8 +233,7 @@ TEST_P(AutomaticGrid, EnclosesReachablePositionsAndOrientations) {
 
 INSTANTIATE_TEST_SUITE_P(AllFamilies, AutomaticGrid,
                          ::testing::Values(AutoCase{0, 1.2, 1.0, 3.2, deg(80)}, AutoCase{1, 1.2, 1.0, 3.2, deg(80)},
-                                           AutoCase{2, 0.08, 0.03, 0.25, deg(25)},
-                                           AutoCase{3, 0.0, 0.0, 1.2, deg(60)}),
+                                           AutoCase{2, 0.08, 0.03, 0.25, deg(25)}, AutoCase{3, 0.0, 0.0, 1.2, deg(60)}),
                          [](const auto& info) { return test::familyTestName(info.param.family); });
 
 }  // namespace

@@ -13,9 +13,13 @@
 #include <sstream>
 
 #include "engine/kinematics/kinematics.hpp"
+#include "tests/test_support.hpp"
 
 namespace stewart {
 namespace {
+
+using test::errorOf;
+using test::TempDir;
 
 using ::testing::HasSubstr;
 using json = nlohmann::json;
@@ -31,37 +35,6 @@ std::string readText(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-// A fresh directory for one test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() /
-            ("stewart_project_test_" + std::to_string(::getpid()) + "_" + info->name());
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    ::chmod(path_.c_str(), 0755);
-    std::filesystem::remove_all(path_);
-  }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
-// The message of the InputError `f` throws ("" and a test failure if none).
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return {};
 }
 
 const char* kProjectFiles[] = {"dlr_8dof.json", "organ_breathing.json", "stewart_lift.json"};

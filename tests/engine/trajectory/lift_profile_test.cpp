@@ -9,23 +9,17 @@
 #include <set>
 #include <vector>
 
+#include "tests/test_support.hpp"
+
 namespace stewart {
 namespace {
+
+using test::errorOf;
 
 using ::testing::HasSubstr;
 
 constexpr double kRate = 1000.0;
 constexpr double kBase = 0.3;  // lowest operating height of the lift [m]
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return "";
-}
 
 LiftProfile oneMove(double from, double to, double v, double a, double j) {
   LiftProfile p;

@@ -12,9 +12,12 @@
 
 #include "engine/trajectory/marker_csv.hpp"
 #include "tests/test_data.hpp"
+#include "tests/test_support.hpp"
 
 namespace stewart {
 namespace {
+
+using test::dominantPeriod;
 
 using ::testing::HasSubstr;
 
@@ -240,30 +243,6 @@ TEST(MarkerPose, MeanRotationOfSymmetricSpreadIsTheMiddle) {
 }
 
 // ---- The real chest recording (../shared/data/chest, see PROVENANCE.md there).
-
-// Dominant period [samples] of a signal: the first local maximum of its
-// autocorrelation, after the autocorrelation first drops below zero, that
-// reaches 80 % of the highest value from there up to max_lag (so a multiple of
-// the period, or a ripple, is not taken for it).
-int dominantPeriod(const std::vector<double>& signal, int max_lag) {
-  double mean = 0.0;
-  for (double v : signal) mean += v;
-  mean /= static_cast<double>(signal.size());
-  const int n = static_cast<int>(signal.size());
-  max_lag = std::min(max_lag, n - 2);
-  std::vector<double> r(static_cast<size_t>(max_lag) + 2, 0.0);
-  for (int lag = 0; lag <= max_lag + 1; ++lag) {
-    for (int i = 0; i + lag < n; ++i) r[lag] += (signal[i] - mean) * (signal[i + lag] - mean);
-    r[lag] /= n - lag;
-  }
-  int first = 1;
-  while (first <= max_lag && r[first] > 0.0) ++first;
-  if (first >= max_lag) return max_lag;
-  const double highest = *std::max_element(r.begin() + first, r.begin() + max_lag + 1);
-  for (int lag = first + 1; lag <= max_lag; ++lag)
-    if (r[lag] >= r[lag - 1] && r[lag] >= r[lag + 1] && r[lag] >= 0.8 * highest) return lag;
-  return max_lag;
-}
 
 // The positions projected on their principal direction (largest variance).
 std::vector<double> dominantTranslation(const PoseTrajectory& t, Vec3* direction) {

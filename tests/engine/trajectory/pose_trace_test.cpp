@@ -10,41 +10,15 @@
 #include <numbers>
 #include <sstream>
 
+#include "tests/test_support.hpp"
+
 namespace stewart {
 namespace {
 
+using test::errorOf;
+using test::TempDir;
+
 using ::testing::HasSubstr;
-
-// A fresh directory for one test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() /
-            ("stewart_pose_trace_test_" + std::to_string(::getpid()) + "_" + info->name());
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() { std::filesystem::remove_all(path_); }
-  std::filesystem::path write(const std::string& name, const std::string& text) const {
-    const auto p = path_ / name;
-    std::ofstream(p) << text;
-    return p;
-  }
-
- private:
-  std::filesystem::path path_;
-};
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return "";
-}
 
 PoseTrajectory parse(const std::string& text, const PoseTraceOptions& options = {}) {
   std::istringstream in(text);

@@ -10,21 +10,14 @@
 #include <sstream>
 
 #include "engine/trajectory/pose_trace.hpp"
+#include "tests/test_support.hpp"
 
 namespace stewart {
 namespace {
 
-using ::testing::HasSubstr;
+using test::errorOf;
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return "";
-}
+using ::testing::HasSubstr;
 
 SurrogateSignal parse(const std::string& text, const std::string& time_unit = "s") {
   std::istringstream in(text);

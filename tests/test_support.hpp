@@ -1,0 +1,84 @@
+#pragma once
+// Small helpers shared by the test suites.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/core/error.hpp"
+
+namespace stewart::test {
+
+// The message of the InputError `f` throws; "" and a test failure if it throws none.
+inline std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no InputError thrown";
+  return {};
+}
+
+// A fresh directory for the running test, removed with everything in it when
+// the object goes out of scope. The pid keeps parallel ctest processes apart.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = std::filesystem::temp_directory_path() /
+            ("stewart_test_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::permissions(path_, std::filesystem::perms::owner_all, std::filesystem::perm_options::add, ec);
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  // Writes `text` to a file of that name in the directory and returns its path.
+  std::filesystem::path write(const std::string& name, const std::string& text) const {
+    const auto p = path_ / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// Dominant period of a signal in samples: the first local maximum of its
+// autocorrelation, after the autocorrelation first drops below zero, that
+// reaches 80 % of the highest value from there up to max_lag (so a multiple of
+// the period, or a ripple, is not taken for it).
+inline int dominantPeriod(const std::vector<double>& signal, int max_lag) {
+  double mean = 0.0;
+  for (double v : signal) mean += v;
+  mean /= static_cast<double>(signal.size());
+  const int n = static_cast<int>(signal.size());
+  max_lag = std::min(max_lag, n - 2);
+  std::vector<double> r(static_cast<size_t>(max_lag) + 2, 0.0);
+  for (int lag = 0; lag <= max_lag + 1; ++lag) {
+    for (int i = 0; i + lag < n; ++i) r[lag] += (signal[i] - mean) * (signal[i + lag] - mean);
+    r[lag] /= n - lag;
+  }
+  int first = 1;
+  while (first <= max_lag && r[first] > 0.0) ++first;
+  if (first >= max_lag) return max_lag;
+  const double highest = *std::max_element(r.begin() + first, r.begin() + max_lag + 1);
+  for (int lag = first + 1; lag <= max_lag; ++lag)
+    if (r[lag] >= r[lag - 1] && r[lag] >= r[lag + 1] && r[lag] >= 0.8 * highest) return lag;
+  return max_lag;
+}
+
+}  // namespace stewart::test
