@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <sstream>
 #include <tuple>
 #include <utility>
@@ -112,15 +113,8 @@ class Scanner {
     if (!b.limited()) return;
     LimitSummary::Entry& entry = summary_.actuators[actuator][static_cast<int>(kind)];
     entry.checked = true;
-    int reports = 0;
-    TrajectoryViolation open;
-    bool is_open = false;
-    auto close = [&] {
-      if (!is_open) return;
-      is_open = false;
-      ++entry.intervals;
-      if (reports++ < max_reports_) out_.push_back(open);
-    };
+    Interval interval(*this, entry, actuator, kind);
+    TrajectoryViolation& open = interval.violation;
     // The common case (inside the limits, no interval open) is one min and two
     // compares per sample; NaN margins compare false and close an interval.
     const size_t count = times_.size();
@@ -134,65 +128,48 @@ class Scanner {
         worst_k = k;
       }
       if (!(margin < 0.0)) {
-        close();
+        interval.close();
         continue;
       }
-      ++entry.violating_samples;
-      if (!is_open) {
-        open = startInterval(times_[k], actuator, kind);
-        is_open = true;
-      }
+      interval.extend(times_[k]);
       if (margin < open.margin) {
         open.value = v;
         open.limit = v - b.lo < b.hi - v ? b.lo : b.hi;
         open.margin = margin;
       }
-      open.end_time = times_[k];
-      ++open.samples;
     }
     if (worst_k < count) {
       entry.margin = worst;
       entry.time = times_[worst_k];
       entry.value = values[static_cast<Eigen::Index>(worst_k) * stride];
     }
-    close();
+    interval.close();
   }
 
   // Legs that cannot close: NaN actuator coordinates.
   void scanUnreachable(int actuator, const double* q, Eigen::Index stride) {
     LimitSummary::Entry& entry = summary_.actuators[actuator][static_cast<int>(Kind::Unreachable)];
     entry.checked = true;
-    int reports = 0;
-    TrajectoryViolation open;
-    bool is_open = false;
-    auto close = [&] {
-      if (!is_open) return;
-      is_open = false;
-      ++entry.intervals;
-      open.value = open.samples;
-      open.limit = 0.0;
-      open.margin = -open.samples;
-      if (-open.samples < entry.margin) {
-        entry.margin = -open.samples;
-        entry.time = open.time;
-        entry.value = open.samples;
+    Interval interval(*this, entry, actuator, Kind::Unreachable);
+    // No distance is measured for a leg that cannot close: value and margin
+    // count the samples of the interval instead.
+    interval.before_report = [&entry](TrajectoryViolation& v) {
+      v.value = v.samples;
+      v.limit = 0.0;
+      v.margin = -v.samples;
+      if (-v.samples < entry.margin) {
+        entry.margin = -v.samples;
+        entry.time = v.time;
+        entry.value = v.samples;
       }
-      if (reports++ < max_reports_) out_.push_back(open);
     };
     for (size_t k = 0; k < times_.size(); ++k) {
-      if (!std::isnan(q[static_cast<Eigen::Index>(k) * stride])) {
-        close();
-        continue;
-      }
-      ++entry.violating_samples;
-      if (!is_open) {
-        open = startInterval(times_[k], actuator, Kind::Unreachable);
-        is_open = true;
-      }
-      open.end_time = times_[k];
-      ++open.samples;
+      if (std::isnan(q[static_cast<Eigen::Index>(k) * stride]))
+        interval.extend(times_[k]);
+      else
+        interval.close();
     }
-    close();
+    interval.close();
   }
 
   std::vector<TrajectoryViolation> finish(LimitSummary* summary) {
@@ -204,6 +181,36 @@ class Scanner {
   }
 
  private:
+  // One run of consecutive violating samples of one actuator and kind: opened
+  // by the first violating sample, reported (up to max_reports_) when closed.
+  struct Interval {
+    Interval(Scanner& s, LimitSummary::Entry& e, int a, Kind k) : scanner(s), entry(e), actuator(a), kind(k) {}
+    void extend(double time) {
+      ++entry.violating_samples;
+      if (!is_open) {
+        violation = scanner.startInterval(time, actuator, kind);
+        is_open = true;
+      }
+      violation.end_time = time;
+      ++violation.samples;
+    }
+    void close() {
+      if (!is_open) return;
+      is_open = false;
+      ++entry.intervals;
+      if (before_report) before_report(violation);
+      if (reports++ < scanner.max_reports_) scanner.out_.push_back(violation);
+    }
+    Scanner& scanner;
+    LimitSummary::Entry& entry;
+    int actuator;
+    Kind kind;
+    TrajectoryViolation violation;
+    bool is_open = false;
+    int reports = 0;
+    std::function<void(TrajectoryViolation&)> before_report;
+  };
+
   TrajectoryViolation startInterval(double time, int actuator, Kind kind) const {
     TrajectoryViolation v;
     v.time = v.end_time = time;

@@ -16,6 +16,7 @@
 #include "engine/kinematics/kinematics.hpp"
 #include "engine/kinematics/workspace.hpp"
 #include "engine/project/project.hpp"
+#include "tests/bench/bench_support.hpp"
 
 namespace {
 
@@ -45,16 +46,7 @@ const std::vector<Pose>& posesNearHome() {
   return poses;
 }
 
-// Runs the body, reporting a load failure (e.g. a missing project file) as the
-// benchmark's error rather than aborting the whole program.
-template <typename Body>
-void guarded(benchmark::State& state, Body&& body) {
-  try {
-    body();
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-  }
-}
+using bench::guarded;
 
 // (1) 6-UPS IK, one pose per call.
 void BM_HexapodIkPerCall(benchmark::State& state) {

@@ -15,6 +15,7 @@
 #include "engine/project/project.hpp"
 #include "engine/trajectory/cubic_planner.hpp"
 #include "engine/trajectory/trajectory_limits.hpp"
+#include "tests/bench/bench_support.hpp"
 
 namespace {
 
@@ -62,14 +63,7 @@ const std::vector<double>& sampleTimes() {
   return times;
 }
 
-template <typename Body>
-void guarded(benchmark::State& state, Body&& body) {
-  try {
-    body();
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-  }
-}
+using bench::guarded;
 
 // (1) The clamped cubic spline through 480 knots for 6 joints.
 void BM_PlanFit480x6(benchmark::State& state) {
