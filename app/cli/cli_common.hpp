@@ -31,6 +31,7 @@ Command addIkCommand(CLI::App& root);
 Command addFkCommand(CLI::App& root);
 Command addWorkspaceCommand(CLI::App& root);
 Command addRunCommand(CLI::App& root);
+Command addTrajectoryCommand(CLI::App& root);
 
 // Adds the repeatable `--set PATH=VALUE` option.
 void addOverrideOption(CLI::App& app, std::vector<std::string>& overrides);

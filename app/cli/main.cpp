@@ -24,7 +24,8 @@ int runCli(int argc, char** argv) {
       "Run `stewart SUBCOMMAND --help` for the options of a subcommand.");
 
   const std::vector<Command> commands = {addValidateCommand(app), addDescribeCommand(app),  addIkCommand(app),
-                                         addFkCommand(app),       addWorkspaceCommand(app), addRunCommand(app)};
+                                         addFkCommand(app),       addWorkspaceCommand(app), addTrajectoryCommand(app),
+                                         addRunCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

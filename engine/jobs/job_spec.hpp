@@ -27,10 +27,17 @@ struct WorkspaceJobSpec {
   int samples_per_axis = 41;          // for automatic bounds
 };
 
+// Builds one of the project's trajectories, checks it against the limits and
+// writes its poses and actuator values.
+struct TrajectoryJobSpec {
+  std::string trajectory;  // name in the project's "trajectories"
+  int max_reports = 8;     // violation intervals reported per kind and actuator
+};
+
 struct JobSpec {
   std::string name;  // unique within the project
-  std::string kind;  // "ik", "workspace"
-  std::variant<IkJobSpec, WorkspaceJobSpec> spec;
+  std::string kind;  // "ik", "workspace", "trajectory"
+  std::variant<IkJobSpec, WorkspaceJobSpec, TrajectoryJobSpec> spec;
 };
 
 }  // namespace stewart

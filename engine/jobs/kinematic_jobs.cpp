@@ -236,6 +236,7 @@ std::filesystem::path JobContext::outputFile(const std::string& file_name) const
   for (const JobSpec& j : project.jobs) {
     if (const auto* ik = std::get_if<IkJobSpec>(&j.spec)) clash = clash || samePath(path, ik->source_file);
   }
+  for (const TrajectorySpec& t : project.trajectories) clash = clash || samePath(path, trajectorySourceFile(t));
   if (clash)
     throw InputError("job '" + job.name + "': output file '" + path.string() +
                      "' is one of the project's inputs; choose another output folder");

@@ -1,5 +1,5 @@
 #pragma once
-// Internal to the job runner (engine/jobs/run.cpp): the ik and workspace jobs.
+// Internal to the job runner (engine/jobs/run.cpp): the ik, workspace and trajectory jobs.
 
 #include <filesystem>
 
@@ -26,5 +26,9 @@ void runIkJob(const JobContext& context, const IkJobSpec& spec, JobOutcome& outc
 
 // Position or orientation workspace: <job>_workspace.csv and volume/box/limit metrics.
 void runWorkspaceJob(const JobContext& context, const WorkspaceJobSpec& spec, JobOutcome& outcome);
+
+// Builds, checks and writes one trajectory: <job>_trajectory.csv and range/limit metrics.
+// Status "skipped" when its optional source file is absent.
+void runTrajectoryJob(const JobContext& context, const TrajectoryJobSpec& spec, JobOutcome& outcome);
 
 }  // namespace stewart

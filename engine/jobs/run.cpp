@@ -22,6 +22,8 @@ JobOutcome runJob(const Project& project, const JobSpec& job, const std::filesys
       runIkJob(context, *ik, outcome);
     } else if (const auto* ws = std::get_if<WorkspaceJobSpec>(&job.spec)) {
       runWorkspaceJob(context, *ws, outcome);
+    } else if (const auto* trajectory = std::get_if<TrajectoryJobSpec>(&job.spec)) {
+      runTrajectoryJob(context, *trajectory, outcome);
     } else {
       throw InputError("job '" + job.name + "': kind '" + job.kind + "' cannot be run yet");
     }

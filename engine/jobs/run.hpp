@@ -4,10 +4,10 @@
 //
 // A job never throws for a failed solve: it returns status "failed" and says
 // why ("failed" = the job could not produce its result: an empty workspace, a
-// solver error). An IK job is a report: poses outside the limits are counted in
-// its metrics (all_within_limits) and named in its message, and it stays "ok".
-// Only bad input (an output file that cannot be written or would overwrite an
-// input, times that do not increase, ...) throws InputError.
+// solver error). A job whose optional input file is absent (a trajectory with
+// "if_missing": "skip") is "skipped" and does not fail the run. An IK job is a report: poses outside the limits are
+// counted in its metrics (all_within_limits) and named in its message, and it stays "ok". Only bad input (an output
+// file that cannot be written or would overwrite an input, times that do not increase, ...) throws InputError.
 
 #include <filesystem>
 #include <functional>
@@ -23,14 +23,14 @@ namespace stewart {
 struct JobOutcome {
   std::string name;
   std::string kind;
-  std::string status = "ok";  // "ok" | "failed"
+  std::string status = "ok";  // "ok" | "skipped" (an optional input is absent) | "failed"
   std::string message;        // one line: what was found, or why it failed
   double wall_time_s = 0.0;
   nlohmann::json metrics = nlohmann::json::object();  // flat; dimensional keys end in a unit suffix
   nlohmann::json units = nlohmann::json::object();    // metric key -> unit ("m/s", "rad^2", ...)
   std::vector<std::string> files;                     // written files, relative to the output folder
 
-  bool ok() const { return status == "ok"; }
+  bool ok() const { return status != "failed"; }  // a skipped job does not fail the run
 };
 
 // Called with fractions in [0, 1] while a job runs (from the job's thread).

@@ -18,6 +18,7 @@ using JobVariant = decltype(JobSpec::spec);
 
 struct JobContext {
   const Model& model;
+  const std::vector<TrajectorySpec>& trajectories;
   const std::filesystem::path& base_dir;
 };
 
@@ -118,12 +119,31 @@ JobVariant parseWorkspaceJob(ObjectReader& job, const JobContext& context) {
   return spec;
 }
 
+// --- "trajectory" ----------------------------------------------------------------
+
+JobVariant parseTrajectoryJob(ObjectReader& job, const JobContext& context) {
+  TrajectoryJobSpec spec;
+  spec.trajectory = job.string("trajectory");
+  std::string names;
+  bool found = false;
+  for (const TrajectorySpec& t : context.trajectories) {
+    found = found || t.name == spec.trajectory;
+    names += (names.empty() ? "\"" : ", \"") + t.name + "\"";
+  }
+  if (!found)
+    fail(job.at("trajectory"), "no trajectory of that name", spec.trajectory,
+         names.empty() ? "a name from \"trajectories\" (the project has none)" : "one of " + names);
+  spec.max_reports = job.integer("max_reports", spec.max_reports, 1, 100000);
+  return spec;
+}
+
 // --- Registry --------------------------------------------------------------------
 
 using JobKindParser = JobVariant (*)(ObjectReader&, const JobContext&);
 
 const std::map<std::string, JobKindParser>& jobKinds() {
-  static const std::map<std::string, JobKindParser> kinds{{"ik", parseIkJob}, {"workspace", parseWorkspaceJob}};
+  static const std::map<std::string, JobKindParser> kinds{
+      {"ik", parseIkJob}, {"workspace", parseWorkspaceJob}, {"trajectory", parseTrajectoryJob}};
   return kinds;
 }
 
@@ -140,9 +160,9 @@ std::string knownKinds() {
 }  // namespace
 
 std::vector<JobSpec> parseJobs(const json& jobs, const Location& at, const Model& model,
-                               const std::filesystem::path& base_dir) {
+                               const std::vector<TrajectorySpec>& trajectories, const std::filesystem::path& base_dir) {
   requireArray(jobs, at, 0, std::numeric_limits<std::size_t>::max(), "job objects {\"name\", \"kind\", ...}");
-  const JobContext context{model, base_dir};
+  const JobContext context{model, trajectories, base_dir};
   std::vector<JobSpec> specs;
   std::map<std::string, std::size_t> names;
   for (std::size_t i = 0; i < jobs.size(); ++i) {

@@ -17,6 +17,7 @@
 #include "engine/project/job_parser.hpp"
 #include "engine/project/json_reader.hpp"
 #include "engine/project/platform_parser.hpp"
+#include "engine/project/trajectory_parser.hpp"
 
 namespace stewart {
 
@@ -210,8 +211,11 @@ Project parseProject(const nlohmann::json& document, const std::string& source, 
   }
   project.model =
       project_detail::parsePlatform(top.required("platform", "an object"), top.at("platform"), project.name);
+  if (const nlohmann::json* trajectories = top.optional("trajectories"))
+    project.trajectories =
+        project_detail::parseTrajectories(*trajectories, top.at("trajectories"), project.model, base_dir);
   project.jobs = project_detail::parseJobs(top.required("jobs", "an array of job objects"), top.at("jobs"),
-                                           project.model, base_dir);
+                                           project.model, project.trajectories, base_dir);
   top.finish();
   project.document = document;
   return project;
@@ -223,6 +227,17 @@ Project loadProject(const std::filesystem::path& path, const std::vector<std::st
   Project project = parseProject(document, path.string(), path.parent_path());
   project.path = path;
   return project;
+}
+
+const TrajectorySpec& findTrajectory(const Project& project, const std::string& name) {
+  std::string names;
+  for (const TrajectorySpec& t : project.trajectories) {
+    if (t.name == name) return t;
+    names += (names.empty() ? "" : ", ") + t.name;
+  }
+  const std::string where = project.path.empty() ? "project '" + project.name + "'" : project.path.string();
+  throw InputError(where + ": no trajectory '" + name +
+                   "'; its trajectories are: " + (names.empty() ? "(none)" : names));
 }
 
 std::string serializeProject(const nlohmann::json& document) {

@@ -12,6 +12,7 @@
 #include "engine/core/error.hpp"
 #include "engine/jobs/job_spec.hpp"
 #include "engine/model/model.hpp"
+#include "engine/trajectory/trajectory_spec.hpp"
 
 namespace stewart {
 
@@ -23,8 +24,12 @@ struct Project {
   std::string description;
   nlohmann::json document;  // the document as validated (overrides applied)
   Model model;
+  std::vector<TrajectorySpec> trajectories;
   std::vector<JobSpec> jobs;
 };
+
+// The trajectory of that name, or InputError listing the project's trajectories.
+const TrajectorySpec& findTrajectory(const Project& project, const std::string& name);
 
 // Reads and parses JSON; a syntax error names the file, line and column.
 nlohmann::json readJsonFile(const std::filesystem::path& path);

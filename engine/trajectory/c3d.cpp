@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -489,7 +490,7 @@ C3dFile parseC3d(std::span<const std::uint8_t> bytes, const std::string& source_
 C3dFile readC3d(const std::filesystem::path& path) {
   const std::string name = path.string();
   std::ifstream stream(path, std::ios::binary);
-  if (!stream) throw InputError(name + ": cannot open file");
+  if (!stream) throw InputError(name + ": cannot open C3D file: " + std::strerror(errno));
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) throw InputError(name + ": cannot read file size: " + ec.message());

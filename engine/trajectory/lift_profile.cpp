@@ -172,33 +172,39 @@ PoseTrajectory sampleLiftProfile(const LiftProfile& profile, double rate, double
   return trajectory;
 }
 
+Paper002Test paper002Test(int test, int speed_index, double speed, const Paper002Options& o) {
+  if (test < 1 || test > 6) throw InputError("paper 002 test: got test " + std::to_string(test) + ", expected 1..6");
+  if (speed_index < 1 || speed_index > 3)
+    throw InputError("paper 002 test: got speed index " + std::to_string(speed_index) + ", expected 1..3 (V1..V3)");
+  if (!(speed > 0.0) || !std::isfinite(speed))
+    throw InputError("paper 002 test: speed: got " + number(speed) + ", expected a number > 0 [m/s]");
+  static const char* const kKinds[3] = {"unloaded", "loaded", "tilted"};
+  Paper002Test t;
+  t.test = test;
+  t.speed_index = speed_index;
+  t.loaded = test >= 3;
+  t.up = test % 2 == 1;
+  const bool tilted = test >= 5;
+  LiftProfile& p = t.profile;
+  p.name = "test" + std::to_string(test) + "_" + kKinds[(test - 1) / 2] + (t.up ? "_up" : "_down") + "_V" +
+           std::to_string(speed_index);
+  p.start_height = t.up ? o.low : o.high;
+  p.start_roll = tilted ? o.tilt_roll : 0.0;
+  p.start_pitch = tilted ? o.tilt_pitch : 0.0;
+  p.segments = {LiftHold{o.hold_before},
+                LiftMove{t.up ? o.high : o.low, speed, o.acceleration, o.jerk, p.start_roll, p.start_pitch},
+                LiftHold{o.hold_after}};
+  return t;
+}
+
 std::vector<Paper002Test> paper002Tests(double v1, double v2, double v3, const Paper002Options& o) {
   if (!(v1 > 0.0 && v1 < v2 && v2 < v3 && std::isfinite(v3)))
     throw InputError("paper 002 tests: speeds: got V1 = " + number(v1) + ", V2 = " + number(v2) +
                      ", V3 = " + number(v3) + ", expected 0 < V1 < V2 < V3 [m/s]");
   const double speeds[3] = {v1, v2, v3};
-  static const char* const kKinds[3] = {"unloaded", "loaded", "tilted"};
   std::vector<Paper002Test> tests;
-  for (int n = 1; n <= 6; ++n) {
-    for (int k = 1; k <= 3; ++k) {
-      Paper002Test t;
-      t.test = n;
-      t.speed_index = k;
-      t.loaded = n >= 3;
-      t.up = n % 2 == 1;
-      const bool tilted = n >= 5;
-      LiftProfile& p = t.profile;
-      p.name =
-          "test" + std::to_string(n) + "_" + kKinds[(n - 1) / 2] + (t.up ? "_up" : "_down") + "_V" + std::to_string(k);
-      p.start_height = t.up ? o.low : o.high;
-      p.start_roll = tilted ? o.tilt_roll : 0.0;
-      p.start_pitch = tilted ? o.tilt_pitch : 0.0;
-      p.segments = {LiftHold{o.hold_before},
-                    LiftMove{t.up ? o.high : o.low, speeds[k - 1], o.acceleration, o.jerk, p.start_roll, p.start_pitch},
-                    LiftHold{o.hold_after}};
-      tests.push_back(std::move(t));
-    }
-  }
+  for (int n = 1; n <= 6; ++n)
+    for (int k = 1; k <= 3; ++k) tests.push_back(paper002Test(n, k, speeds[k - 1], o));
   return tests;
 }
 

@@ -113,6 +113,9 @@ struct Paper002Test {
   LiftProfile profile;  // name "test<n>_<unloaded|loaded|tilted>_<up|down>_V<k>"
 };
 
+// One run: test 1..6 at speed index 1..3 (V1..V3, used in the name) with `speed` [m/s].
+Paper002Test paper002Test(int test, int speed_index, double speed, const Paper002Options& options = {});
+
 // The 18 runs, ordered test-major (test1 V1, V2, V3, test2 V1, ...). The tilted tests
 // hold phi/theta for the whole run (the paper's controlled variables), i.e. start tilted.
 std::vector<Paper002Test> paper002Tests(double v1, double v2, double v3, const Paper002Options& options = {});

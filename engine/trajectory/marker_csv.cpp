@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -336,7 +337,7 @@ MarkerRecording parsePlain(std::string_view text, const std::string& source, con
   // Only the rate check needs the header; it names the header's line.
   if (!(options.rate_hz > 0.0))
     throw InputError(source +
-                     ": the rate must be given (MarkerCsvOptions::rate_hz > 0): a plain marker CSV (header "
+                     ": the sampling rate must be given (a rate > 0 Hz): a plain marker CSV (header "
                      "on line " +
                      std::to_string(header.number) + ") does not state its sampling rate");
   recording.rate_hz = options.rate_hz;
@@ -412,7 +413,7 @@ MarkerRecording parseVicon(std::string_view text, const std::string& source, con
     failLine(source, rate_line.number, "expected the Trajectories rate in Hz, got " + inQuotes(rate_text));
   if (options.rate_hz > 0.0 && std::abs(options.rate_hz - file_rate) > 1e-9 * file_rate)
     failLine(source, rate_line.number,
-             "the file's rate is " + formatNumber(file_rate) + " Hz but MarkerCsvOptions::rate_hz is " +
+             "the file's rate is " + formatNumber(file_rate) + " Hz but the rate given is " +
                  formatNumber(options.rate_hz) + " (give 0 to use the file's rate)");
 
   const Line names_line = nextLine("the marker names row");
@@ -540,7 +541,7 @@ MarkerRecording parseMarkerCsv(std::string_view text, const std::string& source_
                      " (MarkerCsvOptions::length_unit); accepted: \"mm\", \"cm\", \"m\"");
   if (std::isnan(options.rate_hz) || options.rate_hz < 0.0 || std::isinf(options.rate_hz))
     throw InputError(source_name + ": rate " + formatNumber(options.rate_hz) +
-                     " Hz (MarkerCsvOptions::rate_hz) must be a positive number, or 0 where the file states it");
+                     " Hz must be a positive number, or 0 where the file states it");
   text = withoutBom(text);
   MarkerCsvDetails local;
   MarkerCsvDetails& d = details ? *details : local;
@@ -553,7 +554,7 @@ MarkerRecording readMarkerCsv(const std::filesystem::path& path, const MarkerCsv
                               MarkerCsvDetails* details) {
   const std::string source = path.string();
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(source + ": cannot open the marker CSV file");
+  if (!in) throw InputError(source + ": cannot open the marker CSV file: " + std::strerror(errno));
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   if (size < 0) throw InputError(source + ": cannot read the marker CSV file");

@@ -38,13 +38,13 @@ const char* trajectoryViolationKindName(Kind kind) {
 std::string TrajectoryViolation::describe() const {
   char buf[256];
   if (kind == Kind::Unreachable) {
-    std::snprintf(buf, sizeof buf, "leg %d cannot close at t = %.4g s (to %.4g s, %d samples)", actuator, time,
+    std::snprintf(buf, sizeof buf, "leg %d cannot close at t = %.4g s (to %.4g s, %d samples)", actuator + 1, time,
                   end_time, samples);
   } else {
     std::snprintf(buf, sizeof buf,
-                  "leg %d %s %.6g %s beyond %.6g %s (margin %.4g %s) at t = %.4g s (to %.4g s, %d samples)", actuator,
-                  trajectoryViolationKindName(kind), value, unit.c_str(), limit, unit.c_str(), margin, unit.c_str(),
-                  time, end_time, samples);
+                  "leg %d %s %.6g %s beyond %.6g %s (margin %.4g %s) at t = %.4g s (to %.4g s, %d samples)",
+                  actuator + 1, trajectoryViolationKindName(kind), value, unit.c_str(), limit, unit.c_str(), margin,
+                  unit.c_str(), time, end_time, samples);
   }
   return buf;
 }

@@ -39,6 +39,7 @@ struct TrajectoryViolation {
   int samples = 0;        // violating samples in the interval
   std::string unit;       // unit of value, limit and margin ("m/s", "rad", "samples", ...)
 
+  // Legs are numbered from 1 in the text (actuator + 1), as everywhere a user reads them,
   // e.g. "leg 2 velocity 0.7123 m/s beyond 0.6000 m/s (margin -0.1123 m/s) at t = 1.250 s (to 1.500 s, 11 samples)"
   std::string describe() const;
 };

@@ -287,7 +287,7 @@ TEST(CliRun, WritesResultsAndCsvFiles) {
   const fs::path dir = scratchDir() / "out";
   const CliResult r = runCli({"run", project("dlr_8dof.json").string(), "--out", dir.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("[1/2] ik 'ik_around_home' ok"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[1/5] ik 'ik_around_home' ok"), std::string::npos) << r.err;
   const json results = json::parse(readFile(dir / "results.json"));
   EXPECT_EQ(results["project"], "DLR 8-DOF motion simulator");
   EXPECT_EQ(fs::path(results["project_file"].get<std::string>()).filename(), "dlr_8dof.json");
@@ -295,7 +295,7 @@ TEST(CliRun, WritesResultsAndCsvFiles) {
   EXPECT_FALSE(results["software"]["version"].get<std::string>().empty());
   EXPECT_EQ(results["started_utc"].get<std::string>().size(), 20u);  // 2024-05-01T12:34:56Z
   EXPECT_TRUE(results["overrides"].is_array());
-  ASSERT_EQ(results["jobs"].size(), 2u);
+  ASSERT_EQ(results["jobs"].size(), 5u);  // ik, workspace, three trajectories
   for (const json& job : results["jobs"]) {
     for (const char* key : {"name", "kind", "status", "message", "wall_time_s", "metrics", "units", "files"})
       EXPECT_TRUE(job.contains(key)) << key;

@@ -119,8 +119,10 @@ TEST(Project, HexapodExampleCompilesWithSerialAxes) {
   EXPECT_NEAR(f8.linear().col(2).dot(Vec3::UnitZ()), 0.0, 1e-12);
   EXPECT_NEAR(m.cabin.mass, 500.0, 0);
 
-  ASSERT_EQ(p.jobs.size(), 2u);
+  ASSERT_EQ(p.jobs.size(), 5u);  // ik, workspace and three trajectory jobs
   EXPECT_EQ(p.jobs[0].kind, "ik");
+  EXPECT_EQ(p.jobs[2].kind, "trajectory");
+  ASSERT_EQ(p.trajectories.size(), 3u);
   const auto& ik = std::get<IkJobSpec>(p.jobs[0].spec);
   ASSERT_EQ(ik.poses.size(), 5u);
   EXPECT_TRUE(ik.times.empty());
@@ -304,7 +306,7 @@ TEST(Project, MalformedDocumentsNameTheField) {
        [](json& d) { d["platform"]["actuators"]["per_leg"] = json::array({json::object()}); },
        "/platform/actuators/per_leg", "an array of 6"},
       {"unknown job kind", "organ_breathing.json", [](json& d) { d["jobs"][0]["kind"] = "simulate"; }, "/jobs/0/kind",
-       "one of \"ik\", \"workspace\""},
+       "one of \"ik\", \"trajectory\", \"workspace\""},
       {"ik job without poses", "organ_breathing.json", [](json& d) { d["jobs"][0].erase("poses"); }, "/jobs/0/poses",
        "exactly one of"},
       {"pose without position", "dlr_8dof.json", [](json& d) { d["jobs"][0]["poses"][3].erase("position"); },
@@ -399,7 +401,7 @@ TEST(Project, ApplyOverrideRejectsBadPaths) {
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "platform.nothing.here=1"); }),
               HasSubstr("override \"platform.nothing.here=1\": the parent /platform/nothing does not exist"));
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "jobs.7=x"); }),
-              HasSubstr("\"7\" is not an index of the array /jobs (size 2)"));
+              HasSubstr("\"7\" is not an index of the array /jobs (size 4)"));
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "name.first=x"); }), HasSubstr("not an object or array"));
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "no_equals_sign"); }), HasSubstr("expected PATH=VALUE"));
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "platform..family=x"); }), HasSubstr("empty path component"));
@@ -457,14 +459,14 @@ TEST(Project, WorkspaceJobWithExplicitGrids) {
   EXPECT_NEAR(ws.fixed[2], 10 * kDeg, 1e-15);
   EXPECT_EQ(ws.grid->counts, (std::array<int, 3>{11, 11, 6}));
   EXPECT_DOUBLE_EQ(ws.grid->upper[2], 0.15);
-  const auto& orient = std::get<WorkspaceJobSpec>(p.jobs[2].spec);
+  const auto& orient = std::get<WorkspaceJobSpec>(p.jobs.back().spec);
   EXPECT_EQ(orient.mode, WorkspaceResult::Mode::Orientation);
   EXPECT_NEAR(orient.grid->lower[0], -20 * kDeg, 1e-15);
   EXPECT_NEAR(orient.fixed[2], 0.125, 1e-15);  // defaults to the home position
 
-  doc["jobs"][2]["grid"]["upper_deg"][1] = -30;
+  doc["jobs"].back()["grid"]["upper_deg"][1] = -30;
   EXPECT_THAT(errorOf([&] { parseProject(doc, "x.json", projectsDir()); }),
-              HasSubstr("/jobs/2/grid/upper_deg/1: must not be below the lower bound"));
+              HasSubstr("/jobs/4/grid/upper_deg/1: must not be below the lower bound"));
 }
 
 }  // namespace

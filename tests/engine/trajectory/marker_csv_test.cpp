@@ -222,7 +222,7 @@ TEST(MarkerCsvErrors, UnknownUnitNamesItAndTheAcceptedOnes) {
 TEST(MarkerCsvErrors, MissingRateForPlainCsv) {
   const auto path = writeTemp(".csv", "M01 X,M01 Y,M01 Z\n1,2,3\n");
   const std::string message = readError(path, MarkerCsvOptions{});
-  EXPECT_THAT(message, HasSubstr(path.string() + ": the rate must be given"));
+  EXPECT_THAT(message, HasSubstr(path.string() + ": the sampling rate must be given"));
   EXPECT_THAT(message, HasSubstr("header on line 1"));
   MarkerCsvOptions negative;
   negative.rate_hz = -5;
@@ -263,7 +263,7 @@ TEST(MarkerCsvErrors, EmptyFileAndHeaderOnly) {
 
 TEST(MarkerCsvErrors, MissingFile) {
   const auto path = std::filesystem::temp_directory_path() / "stewart_no_such_marker_file.csv";
-  EXPECT_EQ(readError(path, at100Hz()), path.string() + ": cannot open the marker CSV file");
+  EXPECT_EQ(readError(path, at100Hz()), path.string() + ": cannot open the marker CSV file: No such file or directory");
 }
 
 // A Vicon Nexus export: a Devices section first, then Trajectories with blank cells where markers dropped out.
@@ -320,7 +320,7 @@ TEST(MarkerCsvVicon, DetectedFromItsFirstLineAndRateMustAgree) {
   MarkerCsvOptions other;
   other.rate_hz = 120;
   EXPECT_EQ(readError(path, other), path.string() +
-                                        ": line 10: the file's rate is 100 Hz but MarkerCsvOptions::rate_hz is 120 "
+                                        ": line 10: the file's rate is 100 Hz but the rate given is 120 "
                                         "(give 0 to use the file's rate)");
 }
 

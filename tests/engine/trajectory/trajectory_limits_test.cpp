@@ -75,7 +75,7 @@ TEST(TrajectoryLimits, VelocityExcursionIsReportedOnceWithTimeValueAndMargin) {
   EXPECT_DOUBLE_EQ(v[0].limit, 0.6);
   EXPECT_NEAR(v[0].margin, -0.2, 1e-12);
   EXPECT_EQ(v[0].unit, "m/s");
-  EXPECT_THAT(v[0].describe(), ::testing::HasSubstr("leg 2 velocity 0.8"));
+  EXPECT_THAT(v[0].describe(), ::testing::HasSubstr("leg 3 velocity 0.8"));  // 1-based in text
   EXPECT_FALSE(summary.withinLimits());
   EXPECT_EQ(summary.at(2, Kind::Velocity).intervals, 1);
   EXPECT_NEAR(summary.at(2, Kind::Velocity).margin, -0.2, 1e-12);
