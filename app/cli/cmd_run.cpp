@@ -111,8 +111,21 @@ ProjectRun runProject(const PlannedProject& p, const RunOptions& o, int& counter
     ++counter;
     const std::string label = fmt::format("[{}/{}] {} '{}'", counter, total, job->kind, job->name);
     ProgressLine line(label);
-    const JobOutcome outcome =
-        runJob(p.project, *job, p.out_dir, [&line](const std::string&, double f) { line.update(f); });
+    JobOutcome outcome;
+    try {
+      outcome = runJob(p.project, *job, p.out_dir, [&line](const std::string&, double f) { line.update(f); });
+    } catch (const InputError& e) {
+      // Bad input found while running (a malformed recording): keep what the
+      // earlier jobs produced in results.json, then stop with exit code 2.
+      line.finish();
+      outcome.name = job->name;
+      outcome.kind = job->kind;
+      outcome.status = "failed";
+      outcome.message = std::string("bad input: ") + e.what();
+      run.jobs.push_back(outcome);
+      writeJsonFileAtomically(resultsDocument(run), p.out_dir / "results.json");
+      throw;
+    }
     line.finish();
     const std::string prefix = p.folder.empty() ? "" : p.folder + ": ";
     fmt::print(stderr, "[{}/{}] {}{} '{}' {} {:.3f} s{}\n", counter, total, prefix, job->kind, job->name,

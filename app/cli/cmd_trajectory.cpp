@@ -84,6 +84,9 @@ std::string textSummary(const nlohmann::json& s, const Model& model) {
   const auto& limits = s["limits"];
   text += fmt::format("  limits     {}\n", limits["within_limits"].get<bool>() ? "within every limit" : "VIOLATED");
   for (const auto& [kind, entry] : limits["kinds"].items()) {
+    if (kind == "unreachable" && entry["violating_samples"].get<int>() > 0)
+      text += fmt::format("             {:<13} {} samples where a leg cannot close\n", kind,
+                          entry["violating_samples"].get<int>());
     for (const auto& [key, value] : entry.items()) {
       if (key.rfind("worst_margin_", 0) != 0 || !value.is_number()) continue;
       const auto [margin, margin_unit] = displayUnit(value.get<double>(), unitFromSuffix(key.substr(13)));

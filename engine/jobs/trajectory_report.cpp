@@ -64,8 +64,13 @@ nlohmann::json rangeJson(const TrajectoryAnalysis& a) {
   for (int c = 0; c < 6; ++c) {
     const bool angle = c >= kRoll;
     const double scale = angle ? kRadToDeg : 1.0;
-    range[std::string(kAxisNames[c]) + (angle ? "_deg" : "_m")] = {
-        {"min", a.minimum[c] * scale}, {"max", a.maximum[c] * scale}, {"span", (a.maximum[c] - a.minimum[c]) * scale}};
+    const auto put = [&](const std::string& suffix, double factor) {
+      range[std::string(kAxisNames[c]) + suffix] = {{"min", a.minimum[c] * factor},
+                                                    {"max", a.maximum[c] * factor},
+                                                    {"span", (a.maximum[c] - a.minimum[c]) * factor}};
+    };
+    put(angle ? "_rad" : "_m", 1.0);
+    if (angle) put("_deg", scale);
   }
   return range;
 }
@@ -94,12 +99,13 @@ nlohmann::json limitsJson(const Model& model, const TrajectoryAnalysis& a) {
   for (Kind kind : kKinds) {
     const WorstEntry w = worstOf(a.summary, kind);
     if (!w.entry) continue;
-    const std::string unit = violationUnitSuffix(model, kind);
-    kinds[trajectoryViolationKindName(kind)] = {{"worst_margin_" + unit, finiteOrNull(w.entry->margin)},
-                                                {"at_time_s", finiteOrNull(w.entry->time)},
-                                                {"actuator", w.actuator + 1},
-                                                {"violating_samples", w.violating_samples},
-                                                {"intervals", w.intervals}};
+    nlohmann::json& entry = kinds[trajectoryViolationKindName(kind)];
+    entry = {{"violating_samples", w.violating_samples}, {"intervals", w.intervals}};
+    // Closure has no margin: a leg closes or it does not.
+    if (kind == Kind::Unreachable) continue;
+    entry["worst_margin_" + violationUnitSuffix(model, kind)] = finiteOrNull(w.entry->margin);
+    entry["at_time_s"] = finiteOrNull(w.entry->time);
+    entry["actuator"] = w.actuator + 1;
   }
   nlohmann::json violations = nlohmann::json::array();
   for (const TrajectoryViolation& v : a.violations) violations.push_back(v.describe());
@@ -164,11 +170,13 @@ void trajectoryMetrics(const Model& model, const BuiltTrajectory& built, const T
   put("duration_s", t.duration(), "s");
   put("rate_hz", analysis.mean_rate_hz, "Hz");
   for (int c = 0; c < 6; ++c) {
+    const std::string axis = kAxisNames[c];
     const bool angle = c >= kRoll;
-    const std::string suffix = angle ? "_deg" : "_m";
-    const double scale = angle ? kRadToDeg : 1.0;
-    put(std::string(kAxisNames[c]) + "_min" + suffix, analysis.minimum[c] * scale, angle ? "deg" : "m");
-    put(std::string(kAxisNames[c]) + "_max" + suffix, analysis.maximum[c] * scale, angle ? "deg" : "m");
+    put(axis + "_min" + (angle ? "_rad" : "_m"), analysis.minimum[c], angle ? "rad" : "m");
+    put(axis + "_max" + (angle ? "_rad" : "_m"), analysis.maximum[c], angle ? "rad" : "m");
+    if (!angle) continue;
+    put(axis + "_min_deg", analysis.minimum[c] * kRadToDeg, "deg");
+    put(axis + "_max_deg", analysis.maximum[c] * kRadToDeg, "deg");
   }
   put("peak_actuator_velocity_" + actuatorUnitSuffix(model, 1), absMax(analysis.actuators.velocity),
       unitFromSuffix(actuatorUnitSuffix(model, 1)));

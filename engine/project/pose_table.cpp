@@ -17,6 +17,7 @@ namespace stewart {
 namespace {
 
 constexpr int kTimeColumn = -1;
+constexpr int kIgnoredColumn = -2;  // read over, not parsed
 
 struct Column {
   std::string name;  // as written in the header
@@ -93,10 +94,26 @@ std::optional<Column> columnFromName(std::string_view name) {
   return std::nullopt;
 }
 
+// Actuator columns written by the ik and trajectory jobs (q1_m, qd3_rad_per_s,
+// qdd6_m_per_s2): "q", "qd" or "qdd", a leg number, then a unit suffix.
+bool isActuatorColumn(std::string_view name) {
+  for (std::string_view stem : {"qdd", "qd", "q"}) {
+    if (name.substr(0, stem.size()) != stem) continue;
+    std::size_t digits = stem.size();
+    while (digits < name.size() && name[digits] >= '0' && name[digits] <= '9') ++digits;
+    if (digits > stem.size() && digits < name.size() && name[digits] == '_') return true;
+  }
+  return false;
+}
+
 std::vector<Column> parseHeader(const std::vector<std::string_view>& fields, const TableError& error) {
   std::vector<Column> columns;
   std::array<bool, 7> seen{};
   for (std::size_t f = 0; f < fields.size(); ++f) {
+    if (isActuatorColumn(fields[f])) {
+      columns.push_back(Column{std::string(fields[f]), kIgnoredColumn, 0.0});
+      continue;
+    }
     const auto column = columnFromName(fields[f]);
     if (!column)
       error.raise(
@@ -135,6 +152,7 @@ PoseTable parsePoseTable(std::istream& in, const std::string& source_name) {
                   std::to_string(columns.size()) + " (one per header column)");
     Pose pose = Pose::Zero();
     for (std::size_t f = 0; f < fields.size(); ++f) {
+      if (columns[f].index == kIgnoredColumn) continue;
       const auto value = parseFiniteNumber(fields[f]);
       if (!value)
         error.raise("column \"" + columns[f].name + "\" (field " + std::to_string(f + 1) + "): not a number: got \"" +

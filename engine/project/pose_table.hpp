@@ -7,7 +7,9 @@
 //     pitch, yaw, each optionally with a unit suffix: t/t_s/t_ms, x/x_m/x_mm
 //     (likewise y, z), roll/roll_rad/roll_deg (likewise pitch, yaw). Bare names
 //     are SI (s, m, rad);
-//   - missing pose columns are 0; t is optional, and strictly increasing if present.
+//   - missing pose columns are 0; t is optional, and strictly increasing if present;
+//   - actuator columns as the ik and trajectory jobs write them (q<i>_<unit>,
+//     qd<i>_<unit>, qdd<i>_<unit>) are skipped, so their CSV files read back as poses.
 // Errors are InputError naming the file, the line, the column and the bad text.
 
 #include <filesystem>

@@ -105,8 +105,11 @@ TrajectorySource parseMarkers(ObjectReader& r, const TrajectoryContext& context)
   s.pose.max_gap_frames = r.integer("max_gap_frames", s.pose.max_gap_frames, 0, 1000000);
   s.pose.scale = r.number("scale", 1.0, positive());
   s.pose.rotation_rpy = r.vec3("rotation_deg", Vec3::Zero(), closedRange(-360, 360, "deg")) * kDeg;
-  s.pose.offset = r.vec3("offset", Vec3::Zero(), anyNumber("m"));
   s.pose.centre_on = r.boolean("centre_on_home", true);
+  if (s.pose.centre_on && r.has("offset"))
+    fail(r.at("offset"), "has no effect while centre_on_home is true (centring moves the mean onto home)",
+         *r.optional("offset"), "\"centre_on_home\": false with an offset, or no offset");
+  s.pose.offset = r.vec3("offset", Vec3::Zero(), anyNumber("m"));
   return s;
 }
 
@@ -196,14 +199,21 @@ TrajectorySource parseLiftTest(ObjectReader& r, const TrajectoryContext& context
     fail(r.at("high"), "must exceed low (" + formatNumber(o.low) + " m)", o.high, "a larger height");
   o.acceleration = r.number("acceleration", o.acceleration, positive("m/s^2"));
   o.jerk = r.number("jerk", 0.0, nonNegative("m/s^3"));
+  for (const char* key : {"tilt_roll_deg", "tilt_pitch_deg"})
+    if (test < 5 && r.has(key))
+      fail(r.at(key), "only the tilted tests 5 and 6 are tilted", *r.optional(key),
+           "no tilt for test " + std::to_string(test));
   o.tilt_roll = r.angleDeg("tilt_roll_deg", o.tilt_roll / kDeg, closedRange(-90, 90, "deg"));
   o.tilt_pitch = r.angleDeg("tilt_pitch_deg", o.tilt_pitch / kDeg, closedRange(-90, 90, "deg"));
   o.hold_before = r.number("hold_before", o.hold_before, closedRange(0.0, 1e6, "s"));
   o.hold_after = r.number("hold_after", o.hold_after, closedRange(0.0, 1e6, "s"));
   LiftProfileSourceSpec s;
-  const Paper002Test run = paper002Test(test, speed_index, speed, o);
-  s.profile = run.profile;
-  s.loaded = run.loaded;
+  checkedAt(r.location(), [&] {
+    const Paper002Test run = paper002Test(test, speed_index, speed, o);
+    LiftPlan plan(run.profile);
+    s.profile = run.profile;
+    s.loaded = run.loaded;
+  });
   s.rate_hz = rate(r, 1000.0);
   return s;
 }
@@ -346,6 +356,8 @@ std::vector<TrajectorySpec> parseTrajectories(const json& trajectories, const Lo
     if (parser == sourceTypes().end())
       fail(r.at("type"), "unknown trajectory type", spec.type, knownNames(sourceTypes()));
     spec.source = parser->second(r, context);
+    if (auto* lift = std::get_if<LiftProfileSourceSpec>(&spec.source); lift && lift->profile.name.empty())
+      lift->profile.name = spec.name;
     if (const json* steps = r.optional("conditioning")) {
       requireArray(*steps, r.at("conditioning"), 0, kUnbounded, "steps {\"step\": \"resample\", ...}");
       for (std::size_t k = 0; k < steps->size(); ++k)

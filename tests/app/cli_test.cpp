@@ -15,96 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "tests/app/cli_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-struct CliResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string shellQuote(const std::string& arg) {
-  std::string quoted = "'";
-  for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-fs::path sourceDir() {
-  return fs::path(STEWART_SOURCE_DIR);
-}
-fs::path project(const std::string& name) {
-  return sourceDir() / "projects" / name;
-}
-
-// A fresh scratch folder named after the running test.
-fs::path scratchDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      fs::path(STEWART_TEST_OUTPUT_DIR) / "cli" / (std::string(info->test_suite_name()) + "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// Runs the CLI with arguments through the shell, capturing stdout, stderr and the exit code.
-CliResult runCli(const std::vector<std::string>& args) {
-  static int counter = 0;
-  // Strings are appended, not built with "literal" + string: g++ 12 warns falsely (-Wrestrict) on that.
-  // ctest runs each test in its own process, in parallel: the pid keeps names apart.
-  std::string err_name = "stderr_";
-  err_name += std::to_string(getpid());
-  err_name += '_';
-  err_name += std::to_string(++counter);
-  err_name += ".txt";
-  const fs::path err_file = fs::path(STEWART_TEST_OUTPUT_DIR) / "cli" / err_name;
-  fs::create_directories(err_file.parent_path());
-  std::string command = shellQuote(STEWART_CLI);
-  for (const std::string& a : args) {
-    command += ' ';
-    command += shellQuote(a);
-  }
-  command += " 2>";
-  command += shellQuote(err_file.string());
-  command += " </dev/null";
-  CliResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.out.append(buffer, n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.err = readFile(err_file);
-  fs::remove(err_file);
-  return result;
-}
-
-json parseOut(const CliResult& r) {
-  try {
-    return json::parse(r.out);
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "stdout is not JSON: " << e.what() << "\n" << r.out << "\nstderr: " << r.err;
-    return json();
-  }
-}
-
-std::size_t lineCount(const fs::path& path) {
-  std::ifstream in(path);
-  std::size_t lines = 0;
-  std::string line;
-  while (std::getline(in, line)) lines += line.empty() ? 0 : 1;
-  return lines;
-}
+using namespace stewart::test::cli;
 
 // The pose of the JSON as x y z roll pitch yaw [m, rad].
 std::vector<double> poseOf(const json& pose) {

@@ -74,6 +74,17 @@ TEST(PoseTable, AcceptsWhitespaceSeparatedFieldsAndNoTimeColumn) {
   EXPECT_DOUBLE_EQ(t.poses[1][kY], -0.2);
 }
 
+TEST(PoseTable, SkipsTheActuatorColumnsOfJobOutputs) {
+  // As a trajectory job writes them; NaN in an actuator column (unreachable) is fine.
+  const PoseTable t = parse("t_s,z_m,q1_m,qd1_m_per_s,qdd12_rad_per_s2\n0,2,2.1,nan,0\n0.5,2.1,2.2,0.2,1\n");
+  ASSERT_EQ(t.poses.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.times[1], 0.5);
+  EXPECT_DOUBLE_EQ(t.poses[1][kZ], 2.1);
+  // Only q/qd/qdd with a leg number and a unit suffix are actuator columns.
+  EXPECT_THAT(errorOf("t,q_m\n0,1\n"), HasSubstr("unknown column: got \"q_m\""));
+  EXPECT_THAT(errorOf("t,q1\n0,1\n"), HasSubstr("unknown column: got \"q1\""));
+}
+
 TEST(PoseTable, BadNumberNamesLineColumnAndText) {
   const std::string e = errorOf("# header next\nt,x_mm,z\n0,1,2\n1,abc,2\n");
   EXPECT_THAT(e, HasSubstr("table.csv:4:"));

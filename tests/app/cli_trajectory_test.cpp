@@ -1,0 +1,218 @@
+// `stewart trajectory` and trajectory jobs through the built binary: the
+// summary, the CSV, the exit codes, and malformed source files (truncated C3D,
+// a bad CSV row, NaN, an unknown unit) exiting 2 with the file and the row or
+// byte offset in the message.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "tests/app/cli_support.hpp"
+#include "tests/test_data.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using ::testing::HasSubstr;
+using namespace stewart::test::cli;
+
+void writeText(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+// The organ example's platform with the given trajectories, one job per trajectory.
+fs::path writeProject(const fs::path& dir, const json& trajectories) {
+  json doc = json::parse(readFile(project("organ_breathing.json")));
+  doc["trajectories"] = trajectories;
+  doc["jobs"] = json::array();
+  for (const json& t : trajectories)
+    doc["jobs"].push_back({{"name", t["name"]}, {"kind", "trajectory"}, {"trajectory", t["name"]}});
+  const fs::path path = dir / "project.json";
+  writeText(path, doc.dump(2));
+  return path;
+}
+
+// A plain marker CSV of three markers moving slowly in z, 50 frames.
+std::string markerCsv(int bad_line = -1, const std::string& bad_cell = "") {
+  std::string text = "A X,A Y,A Z,B X,B Y,B Z,C X,C Y,C Z\n";
+  for (int f = 0; f < 50; ++f) {
+    const std::string z = std::to_string(0.1 * f);
+    std::string row = "0,0," + z + ",100,0," + z + ",50,80," + z;
+    if (f + 2 == bad_line) row = "0," + bad_cell + "," + z + ",100,0," + z + ",50,80," + z;
+    text += row + "\n";
+  }
+  return text;
+}
+
+json markerSource(const std::string& file) {
+  return {{"name", "rec"}, {"type", "markers"}, {"file", file}, {"markers", {"A", "B", "C"}}, {"rate", 100}};
+}
+
+TEST(CliTrajectory, PrintsASummaryAndWritesTheCsv) {
+  const fs::path dir = scratchDir();
+  const fs::path csv = dir / "breathing.csv";
+  const CliResult r = runCli(
+      {"trajectory", project("organ_breathing.json").string(), "--source", "breathing_model", "--out", csv.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("trajectory 'breathing_model' (breathing_model) on 'Organ-motion platform (6-RSS)'"));
+  EXPECT_THAT(r.out, HasSubstr("samples    6001 over 60 s from t = 0 s, 100 Hz"));
+  EXPECT_THAT(r.out, HasSubstr("limits     within every limit"));
+  EXPECT_THAT(r.out, HasSubstr("wrote      " + csv.string()));
+  EXPECT_EQ(lineCount(csv), 6001u + 1);
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.substr(0, 50), "t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,q1_rad,");
+}
+
+TEST(CliTrajectory, JsonSummaryHasRangesLimitsAndNotes) {
+  const CliResult r =
+      runCli({"trajectory", project("stewart_lift.json").string(), "--source", "test5_tilted_up_V2", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json s = parseOut(r);
+  EXPECT_EQ(s["family"], "rss3_lift");
+  EXPECT_EQ(s["type"], "lift_test");
+  EXPECT_NEAR(s["range"]["z_m"]["span"].get<double>(), 0.240, 1e-12);  // 10 mm -> 250 mm
+  EXPECT_NEAR(s["range"]["roll_deg"]["min"].get<double>(), -2.5, 1e-4);
+  EXPECT_NEAR(s["range"]["roll_rad"]["min"].get<double>(), -0.043633, 1e-6);
+  EXPECT_EQ(s["limits"]["within_limits"], true);
+  EXPECT_TRUE(s["limits"]["kinds"].contains("velocity"));
+  EXPECT_EQ(s["actuators"].size(), 3u);
+  EXPECT_DOUBLE_EQ(s["rate_hz"].get<double>(), 1000.0);
+}
+
+TEST(CliTrajectory, ListsSourcesAndAsksWhichWhenThereAreSeveral) {
+  const CliResult list = runCli({"trajectory", project("dlr_8dof.json").string(), "--list"});
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_EQ(parseOut(list)["trajectories"].size(), 3u);
+  const CliResult ambiguous = runCli({"trajectory", project("dlr_8dof.json").string()});
+  EXPECT_EQ(ambiguous.exit_code, 2);
+  EXPECT_THAT(ambiguous.err, HasSubstr("3 trajectories; choose one with --source NAME: heave_sine, roll_chirp"));
+  const CliResult unknown = runCli({"trajectory", project("dlr_8dof.json").string(), "--source", "yaw"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("no trajectory 'yaw'; its trajectories are: heave_sine, roll_chirp, leg1_step"));
+}
+
+TEST(CliTrajectory, ViolationsAreAReportUnlessAskedToFail) {
+  const std::vector<std::string> args = {"trajectory", project("dlr_8dof.json").string(), "--source", "roll_chirp"};
+  const CliResult report = runCli(args);
+  EXPECT_EQ(report.exit_code, 0) << report.err;
+  EXPECT_THAT(report.out, HasSubstr("limits     VIOLATED"));
+  EXPECT_THAT(report.out, HasSubstr("violation  leg "));
+  EXPECT_THAT(report.out, HasSubstr("more reported intervals (--json lists them all)"));
+  std::vector<std::string> strict = args;
+  strict.push_back("--fail-on-violation");
+  EXPECT_EQ(runCli(strict).exit_code, 1);
+}
+
+TEST(CliTrajectory, RefusesToWriteOverItsSource) {
+  const fs::path dir = scratchDir();
+  writeText(dir / "rec.csv", markerCsv());
+  const fs::path p = writeProject(dir, json::array({markerSource("rec.csv")}));
+  const std::string before = readFile(dir / "rec.csv");
+  const CliResult r = runCli({"trajectory", p.string(), "--out", (dir / "rec.csv").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("is an input of this run"));
+  EXPECT_EQ(readFile(dir / "rec.csv"), before);
+}
+
+TEST(CliTrajectory, BadCsvRowNamesTheFileLineAndColumn) {
+  const fs::path dir = scratchDir();
+  writeText(dir / "rec.csv", markerCsv(17, "1.2.3"));
+  const fs::path p = writeProject(dir, json::array({markerSource("rec.csv")}));
+  const CliResult r = runCli({"trajectory", p.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("trajectory 'rec': " + (dir / "rec.csv").string() + ": line 17"));
+  EXPECT_THAT(r.err, HasSubstr("A Y"));
+  EXPECT_THAT(r.err, HasSubstr("1.2.3"));
+  EXPECT_TRUE(r.out.empty());
+}
+
+TEST(CliTrajectory, NanInAPoseTraceNamesTheFileAndLine) {
+  const fs::path dir = scratchDir();
+  writeText(dir / "trace.txt", "t x y z rx ry rz\n0 0 0 0 0 0 0\n0.1 0 0 nan 0 0 0\n0.2 0 0 0 0 0 0\n");
+  const fs::path p =
+      writeProject(dir, json::array({{{"name", "trace"}, {"type", "pose_trace"}, {"file", "trace.txt"}}}));
+  const CliResult r = runCli({"trajectory", p.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr((dir / "trace.txt").string() + ":3"));
+  EXPECT_THAT(r.err, HasSubstr("nan"));
+}
+
+TEST(CliTrajectory, NanInASurrogateTraceNamesTheFileAndLine) {
+  const fs::path dir = scratchDir();
+  writeText(dir / "belt.csv", "time;belt\n0;0,5\n0,5;NaN\n1;0,2\n");
+  const fs::path p = writeProject(
+      dir, json::array({{{"name", "belt"}, {"type", "surrogate"}, {"file", "belt.csv"}, {"gain", 0.001}}}));
+  const CliResult r = runCli({"trajectory", p.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr((dir / "belt.csv").string() + ":3"));
+}
+
+TEST(CliTrajectory, UnknownUnitIsNamedByItsJsonPointer) {
+  const fs::path dir = scratchDir();
+  writeText(dir / "trace.txt", "0 0 0 0 0 0 0\n1 0 0 0 0 0 0\n2 0 0 0 0 0 0\n");
+  const fs::path p = writeProject(
+      dir, json::array({{{"name", "trace"}, {"type", "pose_trace"}, {"file", "trace.txt"}, {"length_unit", "inch"}}}));
+  const CliResult r = runCli({"trajectory", p.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr(p.string() + ": /trajectories/0/length_unit: "));
+  EXPECT_THAT(r.err, HasSubstr("\"inch\""));
+  EXPECT_THAT(r.err, HasSubstr("\"mm\""));
+}
+
+TEST(CliTrajectory, TruncatedC3dNamesTheFileAndByteOffset) {
+  STEWART_REQUIRE_SHARED_DATA();
+  const fs::path dir = scratchDir();
+  const std::string whole = readFile(stewart::test::sharedDataDir() / "c3d" / "ezc3d_Qualisys.c3d");
+  ASSERT_GT(whole.size(), 100000u);
+  writeText(dir / "cut.c3d", whole.substr(0, 100000));  // ends inside the point data
+  json source = {{"name", "cut"}, {"type", "markers"}, {"file", "cut.c3d"}, {"markers", {"a", "b", "c"}}};
+  const fs::path p = writeProject(dir, json::array({source}));
+  const CliResult r = runCli({"trajectory", p.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("trajectory 'cut': " + (dir / "cut.c3d").string() + ": byte "));
+  writeText(dir / "cut.c3d", whole.substr(0, 300));  // inside the header
+  const CliResult header = runCli({"trajectory", p.string()});
+  EXPECT_EQ(header.exit_code, 2);
+  EXPECT_THAT(header.err, HasSubstr((dir / "cut.c3d").string() + ": byte "));
+}
+
+TEST(CliTrajectory, RunSkipsAnAbsentOptionalRecording) {
+  const fs::path dir = scratchDir();
+  const CliResult r = runCli({"run", project("organ_breathing.json").string(), "--out", (dir / "out").string(), "--set",
+                              "trajectories.1.file=absent.csv", "--jobs", "chest_recording"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("trajectory 'chest_recording' skipped"));
+  const json results = json::parse(readFile(dir / "out" / "results.json"));
+  EXPECT_EQ(results["status"], "ok");
+  EXPECT_EQ(results["jobs"][0]["status"], "skipped");
+}
+
+TEST(CliTrajectory, RunStopsAtAMalformedRecordingButKeepsTheResultsSoFar) {
+  const fs::path dir = scratchDir();
+  writeText(dir / "good.csv", markerCsv());
+  writeText(dir / "bad.csv", markerCsv(30, "x"));
+  json good = markerSource("good.csv"), bad = markerSource("bad.csv");
+  good["name"] = "good";
+  bad["name"] = "bad";
+  const fs::path p = writeProject(dir, json::array({good, bad}));
+  const CliResult r = runCli({"run", p.string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("bad.csv: line 30"));
+  const json results = json::parse(readFile(dir / "out" / "results.json"));
+  ASSERT_EQ(results["jobs"].size(), 2u);
+  EXPECT_EQ(results["jobs"][0]["status"], "ok");
+  EXPECT_EQ(results["jobs"][1]["status"], "failed");
+  EXPECT_THAT(results["jobs"][1]["message"].get<std::string>(), HasSubstr("bad input: trajectory 'bad'"));
+  EXPECT_EQ(results["status"], "failed");
+  EXPECT_TRUE(fs::exists(dir / "out" / "good_trajectory.csv"));
+}
+
+}  // namespace
