@@ -10,6 +10,21 @@
 namespace stewart::cli {
 namespace {
 
+// Source files are read only when a trajectory is built; validation checks that
+// they exist. An absent optional one is a note, an absent required one an error.
+void checkTrajectoryFiles(const Project& project) {
+  for (const TrajectorySpec& t : project.trajectories) {
+    const std::filesystem::path& source = trajectorySourceFile(t);
+    std::error_code ec;
+    if (source.empty() || std::filesystem::exists(source, ec)) continue;
+    if (!t.skip_if_missing)
+      throw InputError(
+          fmt::format("{}: trajectory '{}': source file {} not found", project.path.string(), t.name, source.string()));
+    fmt::print(stderr, "note: {}: trajectory '{}': source file {} not found; its jobs will be skipped\n",
+               project.path.string(), t.name, source.string());
+  }
+}
+
 struct ValidateOptions {
   std::vector<std::string> projects;
   std::vector<std::string> overrides;
@@ -21,8 +36,9 @@ int runValidate(const ValidateOptions& options) {
   for (const std::string& file : options.projects) {
     try {
       const Project project = loadProjectChecked(file, options.overrides);
-      fmt::print("ok {}: {}, {} legs, {} jobs\n", file, familyName(project.model.family), project.model.legCount(),
-                 project.jobs.size());
+      checkTrajectoryFiles(project);
+      fmt::print("ok {}: {}, {} legs, {} trajectories, {} jobs\n", file, familyName(project.model.family),
+                 project.model.legCount(), project.trajectories.size(), project.jobs.size());
     } catch (const InputError& e) {
       fmt::print(stderr, "error: {}\n", e.what());
       ++failures;

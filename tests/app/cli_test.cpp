@@ -65,7 +65,7 @@ TEST(CliValidate, AllExampleProjectsAreValid) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("dlr_8dof.json: hexapod, 6 legs"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("organ_breathing.json: rss6, 6 legs"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("stewart_lift.json: rss3_lift, 3 legs"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("stewart_lift.json: rss3_lift, 3 legs, 19 trajectories, 21 jobs"), std::string::npos) << r.out;
 }
 
 TEST(CliValidate, ContinuesAfterABadFileAndExits2) {

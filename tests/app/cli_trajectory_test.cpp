@@ -184,6 +184,18 @@ TEST(CliTrajectory, TruncatedC3dNamesTheFileAndByteOffset) {
   EXPECT_THAT(header.err, HasSubstr((dir / "cut.c3d").string() + ": byte "));
 }
 
+TEST(CliTrajectory, ValidateChecksThatSourceFilesExist) {
+  const std::string organ = project("organ_breathing.json").string();
+  const CliResult optional = runCli({"validate", organ, "--set", "trajectories.1.file=absent.csv"});
+  EXPECT_EQ(optional.exit_code, 0) << optional.err;
+  EXPECT_THAT(optional.err, HasSubstr("note: " + organ + ": trajectory 'chest_recording': source file "));
+  EXPECT_THAT(optional.err, HasSubstr("absent.csv not found; its jobs will be skipped"));
+  const CliResult required = runCli(
+      {"validate", organ, "--set", "trajectories.1.file=absent.csv", "--set", "trajectories.1.if_missing=error"});
+  EXPECT_EQ(required.exit_code, 2);
+  EXPECT_THAT(required.err, HasSubstr("error: " + organ + ": trajectory 'chest_recording': source file "));
+}
+
 TEST(CliTrajectory, RunSkipsAnAbsentOptionalRecording) {
   const fs::path dir = scratchDir();
   const CliResult r = runCli({"run", project("organ_breathing.json").string(), "--out", (dir / "out").string(), "--set",
