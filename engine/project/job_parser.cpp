@@ -147,16 +147,6 @@ const std::map<std::string, JobKindParser>& jobKinds() {
   return kinds;
 }
 
-std::string knownKinds() {
-  std::string text = "one of ";
-  bool first = true;
-  for (const auto& [kind, parser] : jobKinds()) {
-    text += (first ? "\"" : ", \"") + kind + "\"";
-    first = false;
-  }
-  return text;
-}
-
 }  // namespace
 
 std::vector<JobSpec> parseJobs(const json& jobs, const Location& at, const Model& model,
@@ -168,14 +158,10 @@ std::vector<JobSpec> parseJobs(const json& jobs, const Location& at, const Model
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     ObjectReader job(jobs[i], at.child(i));
     JobSpec spec;
-    spec.name = job.string("name");
-    if (spec.name.empty()) fail(job.at("name"), "empty", spec.name, "a non-empty job name");
-    if (const auto [it, inserted] = names.emplace(spec.name, i); !inserted)
-      fail(job.at("name"), "duplicate job name (also at " + at.child(it->second).where() + ")", spec.name,
-           "a name unique within the project");
+    spec.name = readUniqueName(job, at, i, names, "job");
     spec.kind = job.string("kind");
     const auto parser = jobKinds().find(spec.kind);
-    if (parser == jobKinds().end()) fail(job.at("kind"), "unknown job kind", spec.kind, knownKinds());
+    if (parser == jobKinds().end()) fail(job.at("kind"), "unknown job kind", spec.kind, oneOfKeys(jobKinds()));
     spec.spec = parser->second(job, context);
     job.finish();
     specs.push_back(std::move(spec));

@@ -276,4 +276,14 @@ void ObjectReader::finish() const {
   }
 }
 
+std::string readUniqueName(ObjectReader& element, const Location& array_at, std::size_t index,
+                           std::map<std::string, std::size_t>& seen, const std::string& what) {
+  const std::string name = element.string("name");
+  if (name.empty()) fail(element.at("name"), "empty", name, "a non-empty " + what + " name");
+  if (const auto [it, inserted] = seen.emplace(name, index); !inserted)
+    fail(element.at("name"), "duplicate " + what + " name (also at " + array_at.child(it->second).where() + ")", name,
+         "a name unique within the project");
+  return name;
+}
+
 }  // namespace stewart::project_detail

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -107,5 +108,23 @@ class ObjectReader {
   Location at_;
   std::set<std::string, std::less<>> read_;
 };
+
+// "one of \"a\", \"b\"" for the keys of a registry map, for messages.
+template <class Map>
+std::string oneOfKeys(const Map& map) {
+  std::string text = "one of ";
+  bool first = true;
+  for (const auto& entry : map) {
+    text += (first ? "\"" : ", \"") + entry.first + "\"";
+    first = false;
+  }
+  return text;
+}
+
+// The "name" of element `index` of the array at `array_at`: non-empty and
+// not used by an earlier element (`seen` maps names to their indices).
+// `what` names the kind of element in messages ("job", "trajectory").
+std::string readUniqueName(ObjectReader& element, const Location& array_at, std::size_t index,
+                           std::map<std::string, std::size_t>& seen, const std::string& what);
 
 }  // namespace stewart::project_detail

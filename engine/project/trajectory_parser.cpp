@@ -182,7 +182,10 @@ TrajectorySource parseLiftProfile(ObjectReader& r, const TrajectoryContext& cont
   for (std::size_t k = 0; k < segments.size(); ++k)
     s.profile.segments.push_back(parseLiftSegment(ObjectReader(segments[k], r.at("segments").child(k)), roll, pitch));
   s.rate_hz = rate(r, 1000.0);
-  checkedAt(r.at("segments"), [&] { LiftPlan plan(s.profile); });
+  checkedAt(r.at("segments"), [&] {
+    if (LiftPlan(s.profile).duration() * s.rate_hz > 1e8)
+      throw InputError("the profile lasts too long for its rate: more than 1e8 samples");
+  });
   return s;
 }
 
@@ -282,17 +285,6 @@ const std::map<std::string, SourceParser>& sourceTypes() {
   return types;
 }
 
-template <class Map>
-std::string knownNames(const Map& map) {
-  std::string text = "one of ";
-  bool first = true;
-  for (const auto& [name, value] : map) {
-    text += (first ? "\"" : ", \"") + name + "\"";
-    first = false;
-  }
-  return text;
-}
-
 // --- Conditioning and plan -------------------------------------------------------------
 
 ConditioningStep parseStep(ObjectReader s) {
@@ -346,15 +338,11 @@ std::vector<TrajectorySpec> parseTrajectories(const json& trajectories, const Lo
   for (std::size_t i = 0; i < trajectories.size(); ++i) {
     ObjectReader r(trajectories[i], at.child(i));
     TrajectorySpec spec;
-    spec.name = r.string("name");
-    if (spec.name.empty()) fail(r.at("name"), "empty", spec.name, "a non-empty trajectory name");
-    if (const auto [it, inserted] = names.emplace(spec.name, i); !inserted)
-      fail(r.at("name"), "duplicate trajectory name (also at " + at.child(it->second).where() + ")", spec.name,
-           "a name unique within the project");
+    spec.name = readUniqueName(r, at, i, names, "trajectory");
     spec.type = r.string("type");
     const auto parser = sourceTypes().find(spec.type);
     if (parser == sourceTypes().end())
-      fail(r.at("type"), "unknown trajectory type", spec.type, knownNames(sourceTypes()));
+      fail(r.at("type"), "unknown trajectory type", spec.type, oneOfKeys(sourceTypes()));
     spec.source = parser->second(r, context);
     if (auto* lift = std::get_if<LiftProfileSourceSpec>(&spec.source); lift && lift->profile.name.empty())
       lift->profile.name = spec.name;

@@ -156,6 +156,9 @@ PoseTrajectory sampleLiftProfile(const LiftProfile& profile, double rate, double
     throw InputError("lift profile \"" + profile.name + "\": sample rate: got " + number(rate) + ", expected > 0 Hz");
   const LiftPlan plan(profile);
   const double T = plan.duration();
+  if (T * rate > 1e8)
+    throw InputError("lift profile \"" + profile.name + "\": " + number(T) + " s at " + number(rate) +
+                     " Hz gives more than 1e8 samples");
   PoseTrajectory trajectory;
   trajectory.origin = "lift profile " + profile.name;
   const auto last = static_cast<long>(std::floor(T * rate + 1e-9));

@@ -204,6 +204,9 @@ void planInJointSpace(const Model& model, const JointPlanSpec& plan_spec, BuiltT
 
   ActuatorTrajectory planned;
   const double t0 = plan.startTime(), duration = plan.endTime() - t0;
+  if (duration * plan_spec.rate_hz > 1e8)
+    throw InputError(source.origin + ": joint plan over " + number(duration) + " s at " + number(plan_spec.rate_hz) +
+                     " Hz gives more than 1e8 samples");
   const auto steps = static_cast<std::size_t>(std::floor(duration * plan_spec.rate_hz + 1e-9));
   for (std::size_t k = 0; k <= steps; ++k) planned.time.push_back(t0 + static_cast<double>(k) / plan_spec.rate_hz);
   if (planned.time.back() < plan.endTime() - 1e-9) planned.time.push_back(plan.endTime());

@@ -220,6 +220,10 @@ TEST(TrajectoryParser, MistakesAreNamedByPointerValueAndExpectation) {
       "speed": 0.1}])"),
                        "stewart_lift.json"),
               HasSubstr("/trajectories/0/test: "));
+  EXPECT_THAT(errorFor(json::parse(R"([{"name": "a", "type": "lift_profile",
+      "segments": [{"move_to": 1e12, "speed": 1}]}])"),
+                       "stewart_lift.json"),
+              HasSubstr("/trajectories/0/segments: the profile lasts too long for its rate"));
   EXPECT_THAT(errorFor(json::parse(R"([{"name": "a", "type": "lift_test", "test": 1, "speed_index": 1,
       "speed": 0.1, "tilt_roll_deg": 2}])"),
                        "stewart_lift.json"),
