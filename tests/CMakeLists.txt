@@ -43,6 +43,20 @@ if(STEWART_BUILD_TESTS)
     message(STATUS "tests/app: no `stewart` target in this build, CLI tests not built")
   endif()
 
+  # Graphics-layer tests, one executable per app library (tests/app/<lib>/*_test.cpp).
+  foreach(_lib render video)
+    file(GLOB _lib_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/${_lib}/*_test.cpp)
+    if(_lib_tests AND TARGET stewart_${_lib})
+      add_executable(stewart_${_lib}_tests ${_lib_tests})
+      target_link_libraries(stewart_${_lib}_tests PRIVATE stewart_${_lib} stewart_engine GTest::gtest GTest::gmock
+                                                          GTest::gtest_main)
+      target_compile_definitions(stewart_${_lib}_tests PRIVATE ${_test_definitions})
+      gtest_discover_tests(stewart_${_lib}_tests
+        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+        DISCOVERY_TIMEOUT 60)
+    endif()
+  endforeach()
+
   add_test(NAME engine_include_boundary
     COMMAND ${CMAKE_COMMAND} -DENGINE_DIR=${PROJECT_SOURCE_DIR}/engine
             -P ${PROJECT_SOURCE_DIR}/cmake/check_engine_includes.cmake)

@@ -1,0 +1,51 @@
+#pragma once
+// Headless frames of a Scene: an OSMesa context, a SceneRenderer and a
+// multisampled framebuffer resolved into RGBA8 images (top-down rows).
+//
+//   OffscreenRenderer renderer(1280, 720);      // 4x MSAA
+//   Image frame = renderer.render(scene);
+//   writePng(frame, "frame.png");
+
+#include <memory>
+
+#include "app/render/image.hpp"
+#include "engine/scene/scene.hpp"
+
+namespace stewart::render {
+
+class OffscreenContext;
+class SceneRenderer;
+struct GlApi;
+
+class OffscreenRenderer {
+ public:
+  static constexpr int kMinSize = 16;
+  static constexpr int kMaxSize = 8192;
+
+  // Throws stewart::InputError for a size outside kMinSize..kMaxSize (or above
+  // the GL limits), std::runtime_error if the context or framebuffer cannot be
+  // made. msaa_samples <= 1 renders without multisampling; larger values are
+  // clamped to GL_MAX_SAMPLES.
+  OffscreenRenderer(int width, int height, int msaa_samples = 4);
+  ~OffscreenRenderer();
+  OffscreenRenderer(const OffscreenRenderer&) = delete;
+  OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+
+  // Makes the renderer's context current and draws one frame.
+  Image render(const Scene& scene);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int samples() const { return samples_; }  // 0 = no multisampling
+  std::string glVersion() const;
+
+ private:
+  int width_, height_, samples_ = 0;
+  std::unique_ptr<OffscreenContext> context_;
+  std::unique_ptr<GlApi> gl_;
+  std::unique_ptr<SceneRenderer> scene_renderer_;
+  unsigned msaa_fbo_ = 0, msaa_color_ = 0, msaa_depth_ = 0;
+  unsigned resolve_fbo_ = 0, resolve_color_ = 0, resolve_depth_ = 0;
+};
+
+}  // namespace stewart::render
