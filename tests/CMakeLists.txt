@@ -44,7 +44,7 @@ if(STEWART_BUILD_TESTS)
   endif()
 
   # Graphics-layer tests, one executable per app library (tests/app/<lib>/*_test.cpp).
-  foreach(_lib render video)
+  foreach(_lib render video media)
     file(GLOB _lib_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/${_lib}/*_test.cpp)
     if(_lib_tests AND TARGET stewart_${_lib})
       add_executable(stewart_${_lib}_tests ${_lib_tests})

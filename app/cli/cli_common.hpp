@@ -32,6 +32,7 @@ Command addFkCommand(CLI::App& root);
 Command addWorkspaceCommand(CLI::App& root);
 Command addRunCommand(CLI::App& root);
 Command addTrajectoryCommand(CLI::App& root);
+Command addRenderCommand(CLI::App& root);
 
 // Adds the repeatable `--set PATH=VALUE` option.
 void addOverrideOption(CLI::App& app, std::vector<std::string>& overrides);

@@ -6,12 +6,14 @@
 #include <exception>
 
 #include "app/cli/cli_common.hpp"
+#include "app/media/render_job.hpp"
 #include "engine/core/error.hpp"
 
 namespace {
 
 int runCli(int argc, char** argv) {
   using namespace stewart::cli;
+  stewart::media::registerRenderJobRunner();
   CLI::App app{
       "Stewart Workbench: design and simulate Stewart-type parallel platforms.\n"
       "Poses are x y z [m] roll pitch yaw [rad], R = Rz(yaw) Ry(pitch) Rx(roll), platform frame relative "
@@ -25,7 +27,7 @@ int runCli(int argc, char** argv) {
 
   const std::vector<Command> commands = {addValidateCommand(app), addDescribeCommand(app),  addIkCommand(app),
                                          addFkCommand(app),       addWorkspaceCommand(app), addTrajectoryCommand(app),
-                                         addRunCommand(app)};
+                                         addRenderCommand(app),   addRunCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "app/render/chart_renderer.hpp"
 #include "app/render/gl_api.hpp"
 #include "app/render/offscreen_context.hpp"
 #include "app/render/scene_renderer.hpp"
@@ -85,6 +86,7 @@ OffscreenRenderer::~OffscreenRenderer() {
     return;  // GL objects die with the context
   }
   scene_renderer_.reset();
+  chart_renderer_.reset();
   if (gl_ && gl_->DeleteFramebuffers != nullptr) {
     const GlApi& gl = *gl_;
     gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -107,6 +109,20 @@ Image OffscreenRenderer::render(const Scene& scene) {
   const unsigned draw_fbo = samples_ > 0 ? msaa_fbo_ : resolve_fbo_;
   gl.BindFramebuffer(GL_FRAMEBUFFER, draw_fbo);
   scene_renderer_->draw(scene, width_, height_);
+  return readFrame();
+}
+
+Image OffscreenRenderer::renderChart(const Chart& chart) {
+  context_->makeCurrent();
+  const GlApi& gl = *gl_;
+  if (!chart_renderer_) chart_renderer_ = std::make_unique<ChartRenderer>(gl);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, samples_ > 0 ? msaa_fbo_ : resolve_fbo_);
+  chart_renderer_->draw(chart, width_, height_);
+  return readFrame();
+}
+
+Image OffscreenRenderer::readFrame() {
+  const GlApi& gl = *gl_;
   if (samples_ > 0) {
     gl.BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
     gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);

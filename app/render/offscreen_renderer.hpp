@@ -9,12 +9,14 @@
 #include <memory>
 
 #include "app/render/image.hpp"
+#include "engine/plot/chart.hpp"
 #include "engine/scene/scene.hpp"
 
 namespace stewart::render {
 
 class OffscreenContext;
 class SceneRenderer;
+class ChartRenderer;
 struct GlApi;
 
 class OffscreenRenderer {
@@ -33,6 +35,9 @@ class OffscreenRenderer {
 
   // Makes the renderer's context current and draws one frame.
   Image render(const Scene& scene);
+  // Makes the context current and draws a chart (ChartRenderer, created on
+  // first use) into the same framebuffers.
+  Image renderChart(const Chart& chart);
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -44,6 +49,8 @@ class OffscreenRenderer {
   std::unique_ptr<OffscreenContext> context_;
   std::unique_ptr<GlApi> gl_;
   std::unique_ptr<SceneRenderer> scene_renderer_;
+  std::unique_ptr<ChartRenderer> chart_renderer_;
+  Image readFrame();  // resolves the MSAA framebuffer and reads it top-down
   unsigned msaa_fbo_ = 0, msaa_color_ = 0, msaa_depth_ = 0;
   unsigned resolve_fbo_ = 0, resolve_color_ = 0, resolve_depth_ = 0;
 };

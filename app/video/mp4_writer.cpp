@@ -4,11 +4,13 @@ extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <libavutil/frame.h>
+#include <libavutil/log.h>
 #include <libavutil/opt.h>
 #include <libswscale/swscale.h>
 }
 
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 #include <system_error>
 #include <utility>
@@ -80,6 +82,18 @@ struct Mp4Writer::Impl {
 
 namespace {
 
+// FFmpeg and x264 print informational lines (encoder settings, "moving the moov
+// atom") to stderr; a batch tool should print only what went wrong. Set once;
+// STEWART_FFMPEG_LOG=1 keeps FFmpeg's own level for debugging.
+void quietFfmpegLogging() {
+  static const bool once = [] {
+    const char* keep = std::getenv("STEWART_FFMPEG_LOG");
+    if (keep == nullptr || std::string(keep) != "1") av_log_set_level(AV_LOG_ERROR);
+    return true;
+  }();
+  (void)once;
+}
+
 const AVCodec* findH264Encoder() {
   if (const AVCodec* codec = avcodec_find_encoder_by_name("libx264")) return codec;
   return avcodec_find_encoder(AV_CODEC_ID_H264);
@@ -89,6 +103,7 @@ const AVCodec* findH264Encoder() {
 
 Mp4Writer::Mp4Writer(const fs::path& path, int width, int height, const VideoOptions& options)
     : impl_(std::make_unique<Impl>()) {
+  quietFfmpegLogging();
   Impl& m = *impl_;
   m.final_path = path;
   m.width = width;

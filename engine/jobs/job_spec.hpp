@@ -34,10 +34,23 @@ struct TrajectoryJobSpec {
   int max_reports = 8;     // violation intervals reported per kind and actuator
 };
 
+// Renders one of the project's trajectories to an MP4 video or PNG frames
+// (run by the app layer: the engine has no renderer, see registerJobRunner).
+struct RenderJobSpec {
+  std::string trajectory;          // name in the project's "trajectories"
+  std::string file;                // output in the results folder: "<name>.mp4", "<name>.png" or a folder for frames
+  int width = 1280, height = 720;  // pixels
+  int fps = 30;
+  std::string camera = "isometric";  // a preset or one of the project's cameras
+  std::optional<double> from, to;    // s: the time window; default the whole trajectory
+  std::string colouring = "worst";   // "position", "velocity", "worst", "none"
+  double trail = 2.0;                // s of point-of-interest path behind the platform
+};
+
 struct JobSpec {
   std::string name;  // unique within the project
-  std::string kind;  // "ik", "workspace", "trajectory"
-  std::variant<IkJobSpec, WorkspaceJobSpec, TrajectoryJobSpec> spec;
+  std::string kind;  // "ik", "workspace", "trajectory", "render"
+  std::variant<IkJobSpec, WorkspaceJobSpec, TrajectoryJobSpec, RenderJobSpec> spec;
 };
 
 }  // namespace stewart

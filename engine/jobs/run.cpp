@@ -3,12 +3,26 @@
 #include <chrono>
 #include <ctime>
 #include <fstream>
+#include <map>
 #include <system_error>
 
 #include "engine/core/error.hpp"
 #include "engine/jobs/kinematic_jobs.hpp"
 
 namespace stewart {
+
+namespace {
+
+std::map<std::string, JobRunner>& jobRunners() {
+  static std::map<std::string, JobRunner> runners;
+  return runners;
+}
+
+}  // namespace
+
+void registerJobRunner(const std::string& kind, JobRunner runner) {
+  jobRunners()[kind] = std::move(runner);
+}
 
 JobOutcome runJob(const Project& project, const JobSpec& job, const std::filesystem::path& out_dir,
                   const ProgressFn& progress) {
@@ -24,8 +38,10 @@ JobOutcome runJob(const Project& project, const JobSpec& job, const std::filesys
       runWorkspaceJob(context, *ws, outcome);
     } else if (const auto* trajectory = std::get_if<TrajectoryJobSpec>(&job.spec)) {
       runTrajectoryJob(context, *trajectory, outcome);
+    } else if (const auto runner = jobRunners().find(job.kind); runner != jobRunners().end()) {
+      runner->second(project, job, out_dir, progress, outcome);
     } else {
-      throw InputError("job '" + job.name + "': kind '" + job.kind + "' cannot be run yet");
+      throw InputError("job '" + job.name + "': kind '" + job.kind + "' cannot be run by this program");
     }
   } catch (const InputError&) {
     throw;

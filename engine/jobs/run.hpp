@@ -36,7 +36,19 @@ struct JobOutcome {
 // Called with fractions in [0, 1] while a job runs (from the job's thread).
 using ProgressFn = std::function<void(const std::string& job, double fraction)>;
 
-// Runs one job and writes its files into out_dir (which must exist).
+// Runs a job of a kind the engine cannot run itself (it has no renderer):
+// fills the outcome's status, message, metrics and files; throws InputError for
+// bad input, like the engine's own kinds.
+using JobRunner = std::function<void(const Project& project, const JobSpec& job, const std::filesystem::path& out_dir,
+                                     const ProgressFn& progress, JobOutcome& outcome)>;
+
+// Registers the runner of a job kind ("render", by the app at start-up). A
+// later registration of the same kind replaces the earlier one.
+void registerJobRunner(const std::string& kind, JobRunner runner);
+
+// Runs one job and writes its files into out_dir (which must exist). A kind
+// with no runner (a render job in a program without the renderer) is an
+// InputError naming the job and the kind.
 JobOutcome runJob(const Project& project, const JobSpec& job, const std::filesystem::path& out_dir,
                   const ProgressFn& progress = {});
 

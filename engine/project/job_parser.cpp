@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engine/project/pose_table.hpp"
+#include "engine/scene/scene_builder.hpp"
 
 namespace stewart::project_detail {
 
@@ -19,6 +20,7 @@ using JobVariant = decltype(JobSpec::spec);
 struct JobContext {
   const Model& model;
   const std::vector<TrajectorySpec>& trajectories;
+  const std::vector<Camera>& cameras;
   const std::filesystem::path& base_dir;
 };
 
@@ -121,19 +123,65 @@ JobVariant parseWorkspaceJob(ObjectReader& job, const JobContext& context) {
 
 // --- "trajectory" ----------------------------------------------------------------
 
-JobVariant parseTrajectoryJob(ObjectReader& job, const JobContext& context) {
-  TrajectoryJobSpec spec;
-  spec.trajectory = job.string("trajectory");
+// The "trajectory" key of a job: the name of one of the project's trajectories.
+std::string trajectoryName(ObjectReader& job, const JobContext& context) {
+  const std::string name = job.string("trajectory");
   std::string names;
-  bool found = false;
   for (const TrajectorySpec& t : context.trajectories) {
-    found = found || t.name == spec.trajectory;
+    if (t.name == name) return name;
     names += (names.empty() ? "\"" : ", \"") + t.name + "\"";
   }
-  if (!found)
-    fail(job.at("trajectory"), "no trajectory of that name", spec.trajectory,
-         names.empty() ? "a name from \"trajectories\" (the project has none)" : "one of " + names);
+  fail(job.at("trajectory"), "no trajectory of that name", name,
+       names.empty() ? "a name from \"trajectories\" (the project has none)" : "one of " + names);
+}
+
+JobVariant parseTrajectoryJob(ObjectReader& job, const JobContext& context) {
+  TrajectoryJobSpec spec;
+  spec.trajectory = trajectoryName(job, context);
   spec.max_reports = job.integer("max_reports", spec.max_reports, 1, 100000);
+  return spec;
+}
+
+// --- "render" -------------------------------------------------------------------
+
+std::string renderFileName(ObjectReader& job, const std::string& job_name) {
+  const std::string file = job.string("file", job_name + ".mp4");
+  const std::filesystem::path path(file);
+  if (file.empty() || path.is_absolute() || path.has_parent_path() || file == "." || file == "..")
+    fail(job.at("file"), "not a plain file name", file,
+         "a name in the results folder: NAME.mp4, NAME.png (one frame) or NAME (a folder of PNG frames)");
+  return file;
+}
+
+JobVariant parseRenderJob(ObjectReader& job, const JobContext& context) {
+  RenderJobSpec spec;
+  spec.trajectory = trajectoryName(job, context);
+  spec.file = renderFileName(job, job.string("name"));
+  if (const json* size = job.optional("size")) {
+    requireArray(*size, job.at("size"), 2, 2, "[width, height] in pixels");
+    spec.width = readInteger((*size)[0], job.at("size").child(0), 16, 8192);
+    spec.height = readInteger((*size)[1], job.at("size").child(1), 16, 8192);
+  }
+  spec.fps = job.integer("fps", spec.fps, 1, 240);
+  spec.camera = job.string("camera", spec.camera);
+  bool known = false;
+  std::string names;
+  for (const std::string& preset : cameraPresetNames()) {
+    known = known || preset == spec.camera;
+    names += (names.empty() ? "\"" : ", \"") + preset + "\"";
+  }
+  for (const Camera& c : context.cameras) {
+    known = known || c.name == spec.camera;
+    names += ", \"" + c.name + "\"";
+  }
+  if (!known) fail(job.at("camera"), "unknown camera", spec.camera, "one of " + names);
+  if (job.has("from")) spec.from = job.number("from", anyNumber("s"));
+  if (job.has("to")) spec.to = job.number("to", anyNumber("s"));
+  if (spec.from && spec.to && !(*spec.to > *spec.from))
+    fail(job.at("to"), "must be after from (" + formatNumber(*spec.from) + " s)", *spec.to, "a later time");
+  static constexpr std::array<std::string_view, 4> kColourings{"worst", "position", "velocity", "none"};
+  spec.colouring = job.choice("colouring", spec.colouring, kColourings);
+  spec.trail = job.number("trail", spec.trail, closedRange(0.0, 1e6, "s"));
   return spec;
 }
 
@@ -142,17 +190,20 @@ JobVariant parseTrajectoryJob(ObjectReader& job, const JobContext& context) {
 using JobKindParser = JobVariant (*)(ObjectReader&, const JobContext&);
 
 const std::map<std::string, JobKindParser>& jobKinds() {
-  static const std::map<std::string, JobKindParser> kinds{
-      {"ik", parseIkJob}, {"workspace", parseWorkspaceJob}, {"trajectory", parseTrajectoryJob}};
+  static const std::map<std::string, JobKindParser> kinds{{"ik", parseIkJob},
+                                                          {"workspace", parseWorkspaceJob},
+                                                          {"trajectory", parseTrajectoryJob},
+                                                          {"render", parseRenderJob}};
   return kinds;
 }
 
 }  // namespace
 
 std::vector<JobSpec> parseJobs(const json& jobs, const Location& at, const Model& model,
-                               const std::vector<TrajectorySpec>& trajectories, const std::filesystem::path& base_dir) {
+                               const std::vector<TrajectorySpec>& trajectories, const std::vector<Camera>& cameras,
+                               const std::filesystem::path& base_dir) {
   requireArray(jobs, at, 0, std::numeric_limits<std::size_t>::max(), "job objects {\"name\", \"kind\", ...}");
-  const JobContext context{model, trajectories, base_dir};
+  const JobContext context{model, trajectories, cameras, base_dir};
   std::vector<JobSpec> specs;
   std::map<std::string, std::size_t> names;
   for (std::size_t i = 0; i < jobs.size(); ++i) {

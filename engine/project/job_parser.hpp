@@ -8,6 +8,7 @@
 #include "engine/jobs/job_spec.hpp"
 #include "engine/model/model.hpp"
 #include "engine/project/json_reader.hpp"
+#include "engine/scene/scene.hpp"
 #include "engine/trajectory/trajectory_spec.hpp"
 
 namespace stewart::project_detail {
@@ -15,6 +16,7 @@ namespace stewart::project_detail {
 // Validates the jobs array (unique names, known kinds) against the compiled
 // model and the project's trajectories; relative file paths resolve against base_dir.
 std::vector<JobSpec> parseJobs(const json& jobs, const Location& at, const Model& model,
-                               const std::vector<TrajectorySpec>& trajectories, const std::filesystem::path& base_dir);
+                               const std::vector<TrajectorySpec>& trajectories, const std::vector<Camera>& cameras,
+                               const std::filesystem::path& base_dir);
 
 }  // namespace stewart::project_detail

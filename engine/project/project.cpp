@@ -14,10 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "engine/project/camera_parser.hpp"
 #include "engine/project/job_parser.hpp"
 #include "engine/project/json_reader.hpp"
 #include "engine/project/platform_parser.hpp"
 #include "engine/project/trajectory_parser.hpp"
+#include "engine/scene/scene_builder.hpp"
 
 namespace stewart {
 
@@ -214,8 +216,10 @@ Project parseProject(const nlohmann::json& document, const std::string& source, 
   if (const nlohmann::json* trajectories = top.optional("trajectories"))
     project.trajectories =
         project_detail::parseTrajectories(*trajectories, top.at("trajectories"), project.model, base_dir);
+  if (const nlohmann::json* cameras = top.optional("cameras"))
+    project.cameras = project_detail::parseCameras(*cameras, top.at("cameras"));
   project.jobs = project_detail::parseJobs(top.required("jobs", "an array of job objects"), top.at("jobs"),
-                                           project.model, project.trajectories, base_dir);
+                                           project.model, project.trajectories, project.cameras, base_dir);
   top.finish();
   project.document = document;
   return project;
@@ -238,6 +242,17 @@ const TrajectorySpec& findTrajectory(const Project& project, const std::string& 
   const std::string where = project.path.empty() ? "project '" + project.name + "'" : project.path.string();
   throw InputError(where + ": no trajectory '" + name +
                    "'; its trajectories are: " + (names.empty() ? "(none)" : names));
+}
+
+Camera findCamera(const Project& project, const std::string& name) {
+  for (const Camera& c : project.cameras)
+    if (c.name == name) return c;
+  for (const std::string& preset : cameraPresetNames())
+    if (preset == name) return cameraPreset(project.model, name);
+  std::string names;
+  for (const std::string& preset : cameraPresetNames()) names += (names.empty() ? "" : ", ") + preset;
+  for (const Camera& c : project.cameras) names += ", " + c.name;
+  throw InputError("camera '" + name + "': not a preset or a camera of the project; expected one of " + names);
 }
 
 std::string serializeProject(const nlohmann::json& document) {

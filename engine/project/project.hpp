@@ -12,6 +12,7 @@
 #include "engine/core/error.hpp"
 #include "engine/jobs/job_spec.hpp"
 #include "engine/model/model.hpp"
+#include "engine/scene/scene.hpp"
 #include "engine/trajectory/trajectory_spec.hpp"
 
 namespace stewart {
@@ -25,8 +26,13 @@ struct Project {
   nlohmann::json document;  // the document as validated (overrides applied)
   Model model;
   std::vector<TrajectorySpec> trajectories;
+  std::vector<Camera> cameras;  // views defined by the project, beside the presets
   std::vector<JobSpec> jobs;
 };
+
+// The camera of that name: a preset (cameraPreset) or one of the project's;
+// InputError listing both otherwise.
+Camera findCamera(const Project& project, const std::string& name);
 
 // The trajectory of that name, or InputError listing the project's trajectories.
 const TrajectorySpec& findTrajectory(const Project& project, const std::string& name);

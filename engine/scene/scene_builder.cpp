@@ -14,7 +14,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const Rgba kBasePlate{0.36f, 0.39f, 0.44f, 1.0f};
 const Rgba kTopPlate{0.62f, 0.67f, 0.75f, 1.0f};
 const Rgba kJoint{0.22f, 0.22f, 0.25f, 1.0f};
-const Rgba kHousing{0.27f, 0.28f, 0.31f, 1.0f};
+const Rgba kHousing{0.33f, 0.34f, 0.38f, 1.0f};
 const Rgba kNeutral{0.70f, 0.71f, 0.73f, 1.0f};
 const Rgba kUnreachable{0.85f, 0.05f, 0.05f, 1.0f};
 const Rgba kGrid{0.78f, 0.80f, 0.83f, 1.0f};
@@ -154,8 +154,8 @@ void addRotaryLeg(const Model& model, const SceneState& state, const SceneOption
   housing.linear().col(0) = leg.crank_u;
   housing.linear().col(1) = leg.crank_v;
   housing.linear().col(2) = w;
-  housing.translation() = leg.base - w * (0.45 * r);
-  scene.shapes.push_back({ShapeKind::Box, housing, Vec3(0.7 * r, 0.7 * r, 0.6 * r), kHousing, legName(i) + " motor"});
+  housing.translation() = leg.base - w * (0.3 * r);
+  scene.shapes.push_back({ShapeKind::Box, housing, Vec3(0.45 * r, 0.45 * r, 0.4 * r), kHousing, legName(i) + " motor"});
   // Crank/arm: a bar from the pivot to the tip, in the crank plane.
   const Vec3 along = (tip - leg.base) / r;
   Eigen::Isometry3d crank = Eigen::Isometry3d::Identity();
@@ -250,6 +250,14 @@ void addGroundGrid(const Dimensions& d, double z, Scene& scene) {
 
 }  // namespace
 
+LimitColouring parseLimitColouring(const std::string& name) {
+  if (name == "position") return LimitColouring::Position;
+  if (name == "velocity") return LimitColouring::Velocity;
+  if (name == "worst") return LimitColouring::Worst;
+  if (name == "none") return LimitColouring::None;
+  throw InputError("colouring \"" + name + "\": expected one of position, velocity, worst, none");
+}
+
 const std::vector<std::string>& cameraPresetNames() {
   static const std::vector<std::string> names{"front", "side", "top", "isometric"};
   return names;
@@ -282,7 +290,7 @@ Scene buildScene(const Model& model, const SceneState& state, const SceneOptions
   // Rotary pivots sit on motor housings, so the base plate goes below those.
   double housing_depth = d.joint_radius;
   for (const Leg& leg : model.legs)
-    if (model.isRotary()) housing_depth = std::max(housing_depth, 0.8 * leg.crank_length);
+    if (model.isRotary()) housing_depth = std::max(housing_depth, 0.55 * leg.crank_length);
   addBasePlate(d, housing_depth, scene);
   for (int i = 0; i < model.legCount(); ++i) {
     const Vec3 P = platform * model.legs[i].platform;

@@ -43,6 +43,9 @@ enum class LimitColouring {
   Worst,     // the smaller of the two
 };
 
+// "position", "velocity", "worst", "none"; InputError listing them otherwise.
+LimitColouring parseLimitColouring(const std::string& name);
+
 struct SceneOptions {
   LimitColouring colouring = LimitColouring::Position;
   bool frames = true;  // base and platform coordinate frames
