@@ -87,6 +87,15 @@ if(STEWART_BUILD_BENCHMARKS)
     target_link_libraries(stewart_bench PRIVATE stewart_engine benchmark::benchmark_main)
     target_compile_definitions(stewart_bench PRIVATE STEWART_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
+  # Rendering and encoding: a program of its own, run without core pinning so
+  # llvmpipe can use its two threads (scripts/bench.sh).
+  file(GLOB STEWART_RENDER_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/render/*.cpp)
+  if(STEWART_RENDER_BENCH_SOURCES AND TARGET stewart_media)
+    add_executable(stewart_render_bench ${STEWART_RENDER_BENCH_SOURCES})
+    target_link_libraries(stewart_render_bench PRIVATE stewart_media benchmark::benchmark_main)
+    target_compile_definitions(stewart_render_bench PRIVATE STEWART_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                            STEWART_TEST_OUTPUT_DIR="${STEWART_TEST_OUTPUT_DIR}")
+  endif()
 endif()
 
 if(STEWART_BUILD_FUZZERS)

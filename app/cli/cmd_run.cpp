@@ -8,7 +8,9 @@
 #include <set>
 
 #include "app/cli/cli_common.hpp"
+#include "app/render/chart_renderer.hpp"
 #include "engine/core/error.hpp"
+#include "engine/jobs/report_markdown.hpp"
 
 namespace stewart::cli {
 namespace {
@@ -20,6 +22,7 @@ struct RunOptions {
   std::string out;
   std::vector<std::string> overrides;
   std::vector<std::string> jobs;
+  bool figures = true;
 };
 
 struct PlannedProject {
@@ -101,6 +104,19 @@ std::vector<PlannedProject> plan(const RunOptions& o) {
   return planned;
 }
 
+// Draws the charts a job produced into PNG files beside its other outputs.
+void writeFigures(JobOutcome& outcome, const fs::path& out_dir) {
+  for (const Figure& figure : outcome.figures) {
+    render::writeChartPng(figure.chart, out_dir / figure.file);
+    outcome.files.push_back(figure.file);
+  }
+}
+
+void writeResults(const ProjectRun& run, const fs::path& out_dir) {
+  writeJsonFileAtomically(resultsDocument(run), out_dir / "results.json");
+  writeTextFileAtomically(runReportMarkdown(run), out_dir / "report.md");
+}
+
 ProjectRun runProject(const PlannedProject& p, const RunOptions& o, int& counter, int total) {
   ProjectRun run;
   run.project_name = p.project.name;
@@ -123,16 +139,17 @@ ProjectRun runProject(const PlannedProject& p, const RunOptions& o, int& counter
       outcome.status = "failed";
       outcome.message = std::string("bad input: ") + e.what();
       run.jobs.push_back(outcome);
-      writeJsonFileAtomically(resultsDocument(run), p.out_dir / "results.json");
+      writeResults(run, p.out_dir);
       throw;
     }
     line.finish();
+    if (o.figures) writeFigures(outcome, p.out_dir);
     const std::string prefix = p.folder.empty() ? "" : p.folder + ": ";
     fmt::print(stderr, "[{}/{}] {}{} '{}' {} {:.3f} s{}\n", counter, total, prefix, job->kind, job->name,
                outcome.status, outcome.wall_time_s, outcome.message.empty() ? "" : " -- " + outcome.message);
     run.jobs.push_back(outcome);
   }
-  writeJsonFileAtomically(resultsDocument(run), p.out_dir / "results.json");
+  writeResults(run, p.out_dir);
   return run;
 }
 
@@ -189,9 +206,12 @@ Command addRunCommand(CLI::App& root) {
       ->delimiter(',')
       ->allow_extra_args(false)
       ->type_name("NAME,...");
+  app->add_flag("--figures,!--no-figures", options->figures,
+                "Draw the jobs' charts (actuator positions, rates, platform motion) to PNG files (default on)");
   addOverrideOption(*app, options->overrides);
   app->footer(
-      "Layout: one project -> DIR/results.json and DIR/<job>_<kind>.csv; several -> DIR/<project-stem>/... and an "
+      "Layout: one project -> DIR/results.json, DIR/report.md (Markdown with the figures) and the jobs' CSV, PNG and "
+      "MP4 files; several -> DIR/<project-stem>/... and an "
       "index DIR/results.json.\nExit codes: 0 all jobs ok, 1 a job failed, 2 bad usage or bad input.");
   return {app, [options] { return runRun(*options); }};
 }

@@ -130,13 +130,13 @@ std::string utcTimestampNow() {
   return text;
 }
 
-void writeJsonFileAtomically(const nlohmann::json& document, const std::filesystem::path& path) {
+void writeTextFileAtomically(const std::string& text, const std::filesystem::path& path) {
   std::filesystem::path temporary = path;
   temporary += ".tmp";
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) throw InputError("cannot write '" + temporary.string() + "'");
-    out << document.dump(2) << '\n';
+    out << text;
     out.flush();
     if (!out) throw InputError("failed writing '" + temporary.string() + "'");
   }
@@ -147,6 +147,10 @@ void writeJsonFileAtomically(const nlohmann::json& document, const std::filesyst
     std::filesystem::remove(temporary, ec);
     throw InputError("cannot replace '" + path.string() + "': " + why);
   }
+}
+
+void writeJsonFileAtomically(const nlohmann::json& document, const std::filesystem::path& path) {
+  writeTextFileAtomically(document.dump(2) + "\n", path);
 }
 
 }  // namespace stewart

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "engine/jobs/job_spec.hpp"
+#include "engine/plot/trajectory_charts.hpp"
 #include "engine/project/project.hpp"
 
 namespace stewart {
@@ -29,6 +30,10 @@ struct JobOutcome {
   nlohmann::json metrics = nlohmann::json::object();  // flat; dimensional keys end in a unit suffix
   nlohmann::json units = nlohmann::json::object();    // metric key -> unit ("m/s", "rad^2", ...)
   std::vector<std::string> files;                     // written files, relative to the output folder
+  // Charts the job produced, to be drawn as PNG files of these names in the
+  // output folder by a program that has a renderer (stewart run does; the
+  // names are added to `files` once written).
+  std::vector<Figure> figures;
 
   bool ok() const { return status != "failed"; }  // a skipped job does not fail the run
 };
@@ -87,5 +92,8 @@ std::string utcTimestampNow();
 // Writes JSON (indent 2, trailing newline) through a temporary file and a
 // rename, so a reader never sees half a file. Throws InputError on failure.
 void writeJsonFileAtomically(const nlohmann::json& document, const std::filesystem::path& path);
+
+// The same for any text (report.md).
+void writeTextFileAtomically(const std::string& text, const std::filesystem::path& path);
 
 }  // namespace stewart

@@ -3,6 +3,7 @@
 #include "engine/jobs/kinematic_jobs.hpp"
 #include "engine/jobs/report.hpp"
 #include "engine/jobs/trajectory_report.hpp"
+#include "engine/plot/trajectory_charts.hpp"
 #include "engine/trajectory/trajectory_build.hpp"
 
 namespace stewart {
@@ -45,6 +46,8 @@ void runTrajectoryJob(const JobContext& context, const TrajectoryJobSpec& spec, 
   writeTrajectoryCsv(model, built, analysis, csv);
   outcome.files.push_back(file_name);
   trajectoryMetrics(model, built, analysis, outcome.metrics, outcome.units);
+  outcome.figures = trajectoryFigures(model, built, analysis, trajectory.name, fileStemForJob(context.job.name));
+  for (const Figure& figure : outcome.figures) context.outputFile(figure.file);  // never over an input
   outcome.message = summaryLine(built, analysis);
   context.report(1.0);
 }

@@ -219,9 +219,11 @@ TEST(CliRun, WritesResultsAndCsvFiles) {
     for (const char* key : {"name", "kind", "status", "message", "wall_time_s", "metrics", "units", "files"})
       EXPECT_TRUE(job.contains(key)) << key;
     EXPECT_EQ(job["status"], "ok") << job["message"];
-    ASSERT_EQ(job["files"].size(), 1u);
-    EXPECT_TRUE(fs::exists(dir / job["files"][0].get<std::string>()));
+    // One file each, plus five figures per trajectory job.
+    ASSERT_EQ(job["files"].size(), job["kind"] == "trajectory" ? 6u : 1u) << job["name"];
+    for (const json& file : job["files"]) EXPECT_TRUE(fs::exists(dir / file.get<std::string>())) << file;
   }
+  EXPECT_TRUE(fs::exists(dir / "report.md"));
   const json& ik = results["jobs"][0];
   EXPECT_EQ(ik["kind"], "ik");
   EXPECT_EQ(ik["metrics"]["pose_count"], 5);

@@ -196,6 +196,28 @@ TEST(CliTrajectory, ValidateChecksThatSourceFilesExist) {
   EXPECT_THAT(required.err, HasSubstr("error: " + organ + ": trajectory 'chest_recording': source file "));
 }
 
+TEST(CliTrajectory, RunWritesFiguresAndAReport) {
+  const fs::path dir = scratchDir() / "out";
+  const CliResult r =
+      runCli({"run", project("dlr_8dof.json").string(), "--out", dir.string(), "--jobs", "heave_sine,leg1_step"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json results = json::parse(readFile(dir / "results.json"));
+  const json& files = results["jobs"][0]["files"];
+  ASSERT_EQ(files.size(), 6u);  // the CSV and five charts
+  for (const json& f : files) EXPECT_TRUE(fs::exists(dir / f.get<std::string>())) << f;
+  const std::string report = readFile(dir / "report.md");
+  EXPECT_THAT(report, HasSubstr("# DLR 8-DOF motion simulator"));
+  EXPECT_THAT(report, HasSubstr("## heave_sine (trajectory): ok"));
+  EXPECT_THAT(report, HasSubstr("![heave_sine_actuator_velocities.png](heave_sine_actuator_velocities.png)"));
+  EXPECT_THAT(report, HasSubstr("| duration_s | 10 | s |"));
+  const fs::path bare = scratchDir() / "bare";
+  const CliResult no_figures = runCli(
+      {"run", project("dlr_8dof.json").string(), "--out", bare.string(), "--jobs", "heave_sine", "--no-figures"});
+  ASSERT_EQ(no_figures.exit_code, 0) << no_figures.err;
+  EXPECT_FALSE(fs::exists(bare / "heave_sine_actuator_positions.png"));
+  EXPECT_TRUE(fs::exists(bare / "report.md"));
+}
+
 TEST(CliTrajectory, RunSkipsAnAbsentOptionalRecording) {
   const fs::path dir = scratchDir();
   const CliResult r = runCli({"run", project("organ_breathing.json").string(), "--out", (dir / "out").string(), "--set",

@@ -1,4 +1,5 @@
-// Golden images: one per platform family at a fixed pose and camera, rendered
+// Golden images: one per platform family at a fixed pose and camera, and one
+// chart, rendered
 // offscreen and compared with tests/golden/*.png with a tolerance that survives
 // small rasteriser differences. On failure the actual image and a diff image
 // are written under the build's test-output/render/golden/ and named in the
@@ -12,6 +13,7 @@
 
 #include "app/render/image.hpp"
 #include "app/render/offscreen_renderer.hpp"
+#include "engine/plot/trajectory_charts.hpp"
 #include "engine/project/project.hpp"
 #include "engine/scene/scene_builder.hpp"
 
@@ -88,6 +90,17 @@ TEST_P(GoldenFamily, MatchesTheGoldenImage) {
 INSTANTIATE_TEST_SUITE_P(Families, GoldenFamily,
                          ::testing::Values("dlr_8dof.json", "organ_breathing.json", "stewart_lift.json"),
                          [](const auto& info) { return fs::path(info.param).stem().string(); });
+
+// The actuator-position chart of paper 002's test 1 at V2: axes, ticks, labels,
+// legend, three series and two limit lines, text included.
+TEST(GoldenChart, LiftActuatorPositionsMatchTheGoldenImage) {
+  const Project p = loadProject(fs::path(STEWART_SOURCE_DIR) / "projects" / "stewart_lift.json");
+  const TrajectorySpec& spec = findTrajectory(p, "test1_unloaded_up_V2");
+  const BuiltTrajectory built = buildTrajectory(p.model, spec);
+  const auto figures = trajectoryFigures(p.model, built, analyzeTrajectory(p.model, built), spec.name, "chart");
+  OffscreenRenderer renderer(800, 400);
+  expectMatchesGolden(renderer.renderChart(figures[0].chart), "chart_lift_actuator_positions");
+}
 
 TEST(RenderedFrame, ChangesWhenThePoseChanges) {
   for (const char* file : {"dlr_8dof.json", "organ_breathing.json", "stewart_lift.json"}) {

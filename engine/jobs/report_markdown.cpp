@@ -1,0 +1,73 @@
+#include "engine/jobs/report_markdown.hpp"
+
+#include <sstream>
+
+namespace stewart {
+namespace {
+
+bool isPng(const std::string& file) {
+  return file.size() > 4 && file.compare(file.size() - 4, 4, ".png") == 0;
+}
+
+// Markdown table cells must not contain '|' or newlines.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (char c : text) out += c == '|' ? std::string("\\|") : c == '\n' ? std::string(" ") : std::string(1, c);
+  return out;
+}
+
+std::string valueText(const nlohmann::json& v) {
+  if (v.is_number_float()) {
+    std::ostringstream s;
+    s.precision(6);
+    s << v.get<double>();
+    return s.str();
+  }
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
+void writeJob(const JobOutcome& job, std::ostringstream& md) {
+  md << "## " << job.name << " (" << job.kind << "): " << job.status << "\n\n";
+  if (!job.message.empty()) md << job.message << "\n\n";
+  if (!job.metrics.empty()) {
+    md << "| metric | value | unit |\n|---|---|---|\n";
+    for (const auto& [key, value] : job.metrics.items()) {
+      const std::string unit = job.units.contains(key) ? job.units[key].get<std::string>() : "";
+      md << "| " << cell(key) << " | " << cell(valueText(value)) << " | " << cell(unit) << " |\n";
+    }
+    md << "\n";
+  }
+  for (const std::string& file : job.files)
+    if (isPng(file)) md << "![" << file << "](" << file << ")\n\n";
+  bool any_other = false;
+  for (const std::string& file : job.files) any_other = any_other || !isPng(file);
+  if (any_other) {
+    md << "Files:";
+    for (const std::string& file : job.files)
+      if (!isPng(file)) md << " [" << file << "](" << file << ")";
+    md << "\n\n";
+  }
+}
+
+}  // namespace
+
+std::string runReportMarkdown(const ProjectRun& run) {
+  std::ostringstream md;
+  md << "# " << run.project_name << "\n\n";
+  md << "Project file `" << run.project_file.string() << "`, run " << run.started_utc << " with stewart "
+     << STEWART_VERSION << ": **" << (run.ok() ? "ok" : "failed") << "**";
+  if (!run.overrides.empty()) {
+    md << ", overrides:";
+    for (const std::string& o : run.overrides) md << " `" << o << "`";
+  }
+  md << ".\n\n";
+  md << "| job | kind | status | time [s] |\n|---|---|---|---|\n";
+  for (const JobOutcome& job : run.jobs)
+    md << "| " << cell(job.name) << " | " << job.kind << " | " << job.status << " | " << valueText(job.wall_time_s)
+       << " |\n";
+  md << "\n";
+  for (const JobOutcome& job : run.jobs) writeJob(job, md);
+  return md.str();
+}
+
+}  // namespace stewart
