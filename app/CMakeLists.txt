@@ -7,7 +7,7 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
 
-foreach(_stewart_app_library render video media)
+foreach(_stewart_app_library render window video media)
   add_subdirectory(${_stewart_app_library})
 endforeach()
 

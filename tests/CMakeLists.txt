@@ -44,16 +44,36 @@ if(STEWART_BUILD_TESTS)
   endif()
 
   # Graphics-layer tests, one executable per app library (tests/app/<lib>/*_test.cpp).
-  foreach(_lib render video media)
+  foreach(_lib render window video media)
     file(GLOB _lib_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/${_lib}/*_test.cpp)
     if(_lib_tests AND TARGET stewart_${_lib})
       add_executable(stewart_${_lib}_tests ${_lib_tests})
       target_link_libraries(stewart_${_lib}_tests PRIVATE stewart_${_lib} stewart_engine GTest::gtest GTest::gmock
                                                           GTest::gtest_main)
       target_compile_definitions(stewart_${_lib}_tests PRIVATE ${_test_definitions})
-      gtest_discover_tests(stewart_${_lib}_tests
-        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-        DISCOVERY_TIMEOUT 60)
+      if(_lib STREQUAL "window")
+        # Window tests need a display: one ctest test running the whole binary
+        # under its own Xvfb server (-a picks a free display number; 24-bit
+        # screen, xvfb-run's default is 8-bit). Without xvfb-run the binary
+        # runs as is and its tests skip when there is no DISPLAY.
+        find_program(XVFB_RUN xvfb-run)
+        if(XVFB_RUN)
+          add_test(NAME window_tests
+            COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24 -nolisten tcp" $<TARGET_FILE:stewart_window_tests>)
+        else()
+          message(STATUS "tests/app/window: xvfb-run not found, window tests need a DISPLAY or skip")
+          add_test(NAME window_tests COMMAND stewart_window_tests)
+        endif()
+        set_tests_properties(window_tests PROPERTIES
+          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+          TIMEOUT 120
+          RESOURCE_LOCK xvfb
+          SKIP_REGULAR_EXPRESSION "SKIPPED: no display")
+      else()
+        gtest_discover_tests(stewart_${_lib}_tests
+          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+          DISCOVERY_TIMEOUT 60)
+      endif()
     endif()
   endforeach()
 

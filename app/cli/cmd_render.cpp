@@ -148,8 +148,9 @@ Command addRenderCommand(CLI::App& root) {
       ->capture_default_str();
   addOverrideOption(*app, o->overrides);
   app->footer(
-      "Renders offscreen through OSMesa (llvmpipe): no display or GPU needed. Exit codes: 0 written, 2 bad input "
-      "(unknown trajectory or camera, bad size, malformed source file, unwritable output).");
+      "Renders offscreen through OSMesa (llvmpipe): no display or GPU needed. Exit codes: 0 written, 1 no offscreen "
+      "GL context could be made, 2 bad input (unknown trajectory or camera, bad size, malformed source file, "
+      "unwritable output).");
   return {app, [o] { return runRender(*o); }};
 }
 

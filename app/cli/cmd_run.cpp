@@ -105,10 +105,18 @@ std::vector<PlannedProject> plan(const RunOptions& o) {
 }
 
 // Draws the charts a job produced into PNG files beside its other outputs.
+// A figure that cannot be drawn (no offscreen context, no font) fails the job
+// with the reason; the run goes on and still writes results.json and report.md.
 void writeFigures(JobOutcome& outcome, const fs::path& out_dir) {
   for (const Figure& figure : outcome.figures) {
-    render::writeChartPng(figure.chart, out_dir / figure.file);
-    outcome.files.push_back(figure.file);
+    try {
+      render::writeChartPng(figure.chart, out_dir / figure.file);
+      outcome.files.push_back(figure.file);
+    } catch (const std::exception& e) {
+      outcome.status = "failed";
+      outcome.message += std::string(outcome.message.empty() ? "" : "; ") + "figure " + figure.file + ": " + e.what();
+      return;
+    }
   }
 }
 

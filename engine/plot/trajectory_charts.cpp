@@ -92,7 +92,7 @@ Chart poseChart(const Model& model, const PoseTrajectory& t, bool angles, int ma
 void reduceSeries(std::vector<double>& x, std::vector<double>& y, int max_points) {
   const std::size_t n = x.size();
   if (max_points < 3 || n <= static_cast<std::size_t>(max_points)) return;
-  const std::size_t buckets = static_cast<std::size_t>(max_points) / 3;
+  const std::size_t buckets = static_cast<std::size_t>(max_points - 1) / 3;  // 3 per bucket + the last sample
   std::vector<double> rx, ry;
   rx.reserve(3 * buckets + 1);
   ry.reserve(3 * buckets + 1);

@@ -1,7 +1,7 @@
 #pragma once
 // The figures of a checked trajectory, as backend-neutral charts: actuator
 // positions, velocities and accelerations against their limits, and the
-// platform's position and orientation relative to home. The trajectory job
+// platform's position relative to home and its orientation. The trajectory job
 // attaches them to its outcome; the app layer draws them to PNG.
 
 #include <string>

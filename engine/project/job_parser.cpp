@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string>
 
+#include "engine/jobs/run.hpp"
 #include "engine/project/pose_table.hpp"
 #include "engine/scene/scene_builder.hpp"
 
@@ -145,7 +146,7 @@ JobVariant parseTrajectoryJob(ObjectReader& job, const JobContext& context) {
 // --- "render" -------------------------------------------------------------------
 
 std::string renderFileName(ObjectReader& job, const std::string& job_name) {
-  const std::string file = job.string("file", job_name + ".mp4");
+  const std::string file = job.string("file", fileStemForJob(job_name) + ".mp4");
   const std::filesystem::path path(file);
   if (file.empty() || path.is_absolute() || path.has_parent_path() || file == "." || file == "..")
     fail(job.at("file"), "not a plain file name", file,
@@ -177,8 +178,12 @@ JobVariant parseRenderJob(ObjectReader& job, const JobContext& context) {
   if (!known) fail(job.at("camera"), "unknown camera", spec.camera, "one of " + names);
   if (job.has("from")) spec.from = job.number("from", anyNumber("s"));
   if (job.has("to")) spec.to = job.number("to", anyNumber("s"));
-  if (spec.from && spec.to && !(*spec.to > *spec.from))
-    fail(job.at("to"), "must be after from (" + formatNumber(*spec.from) + " s)", *spec.to, "a later time");
+  if (spec.from && spec.to && !(*spec.to >= *spec.from))
+    fail(job.at("to"), "must not be before from (" + formatNumber(*spec.from) + " s)", *spec.to,
+         "a time >= " + formatNumber(*spec.from) + " (s)");
+  const bool video = spec.file.size() > 4 && spec.file.substr(spec.file.size() - 4) == ".mp4";
+  if (video && (spec.width % 2 != 0 || spec.height % 2 != 0))
+    fail(job.at("size"), "odd size for an H.264 video", *job.optional("size"), "an even width and height");
   static constexpr std::array<std::string_view, 4> kColourings{"worst", "position", "velocity", "none"};
   spec.colouring = job.choice("colouring", spec.colouring, kColourings);
   spec.trail = job.number("trail", spec.trail, closedRange(0.0, 1e6, "s"));

@@ -9,8 +9,8 @@
 //   rss6 / rss3_lift: base plate, per leg a motor housing at the pivot, the
 //            crank/arm to its tip, the rod to the platform joint, ball joints,
 //            and the top plate;
-//   all:     base and platform coordinate frames, a ground grid at z = 0 (the
-//            base plane), the path of the point of interest.
+//   all:     base and platform coordinate frames, a ground grid just under the
+//            lowest shape (the base plate), the path of the point of interest.
 //
 // Limit colouring: each leg's cylinder/piston, or crank and rod, is coloured by
 // its remaining margin as a fraction of its half-range: green (>= 50 % left)
@@ -59,10 +59,10 @@ struct SceneOptions {
 // (down -z), "isometric" (from -y, -x and above).
 const std::vector<std::string>& cameraPresetNames();
 
-// A preset camera framing the model's workspace at home: the target is the
-// midpoint between the base and the home pose, the distance fits the larger of
-// the base and platform extents and the home height into the view. Throws
-// InputError for an unknown name, listing the presets.
+// A preset camera framing the model at home: it aims at the centre of the
+// bounding box of the home scene (cabin and serial axes included) from a
+// distance at which the box's bounding sphere fills the vertical field of view
+// with 10 % to spare. Throws InputError for an unknown name, listing the presets.
 Camera cameraPreset(const Model& model, const std::string& name);
 
 // The colour of a remaining-margin fraction (1 = centre of the range, 0 = at the

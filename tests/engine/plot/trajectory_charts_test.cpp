@@ -23,7 +23,7 @@ TEST(ReduceSeries, KeepsEndsAndExtremesInTimeOrder) {
   }
   const double last_x = x.back(), last_y = y.back();
   reduceSeries(x, y, 3000);
-  EXPECT_LE(x.size(), 3001u);
+  EXPECT_LE(x.size(), 3000u);
   EXPECT_GT(x.size(), 1000u);
   EXPECT_DOUBLE_EQ(x.front(), 0.0);
   EXPECT_DOUBLE_EQ(x.back(), last_x);
@@ -73,7 +73,7 @@ TEST(TrajectoryFigures, PrismaticLegsInMillimetres) {
   EXPECT_EQ(figures[0].chart.y_unit, "mm");
   EXPECT_EQ(figures[0].chart.series.size(), 6u);
   EXPECT_EQ(figures[0].chart.series[0].name, "leg 1");
-  EXPECT_LE(figures[0].chart.series[0].x.size(), 601u);  // 10001 samples reduced
+  EXPECT_LE(figures[0].chart.series[0].x.size(), 600u);  // 10001 samples reduced
   EXPECT_NEAR(figures[0].chart.limits[1].y, 2450.0, 1e-9);
 }
 
