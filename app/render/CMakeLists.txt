@@ -29,6 +29,7 @@ add_library(stewart_render STATIC
   chart_renderer.cpp chart_renderer.hpp
   font_atlas.cpp font_atlas.hpp
   gl_api.cpp gl_api.hpp
+  gl_program.cpp gl_program.hpp
   image.cpp image.hpp
   offscreen_context.cpp offscreen_context.hpp
   offscreen_renderer.cpp offscreen_renderer.hpp

@@ -12,6 +12,7 @@
 #include "app/render/offscreen_renderer.hpp"
 #include "app/window/window_context.hpp"
 #include "app/window/window_renderer.hpp"
+#include "tests/app/render/render_test_support.hpp"
 
 namespace stewart::window {
 namespace {
@@ -35,17 +36,9 @@ std::filesystem::path outputDir() {
   return dir;
 }
 
-// tests/app/render/render_test_support.hpp's straightOnScene plus a red box.
+// The render tests' straight-on camera and light, plus a red box.
 Scene redBoxScene() {
-  Scene scene;
-  scene.camera.eye = Vec3(0, -4, 0);
-  scene.camera.target = Vec3::Zero();
-  scene.camera.up = Vec3::UnitZ();
-  scene.camera.fov_y = 0.7;
-  scene.camera.near_clip = 0.1;
-  scene.camera.far_clip = 20.0;
-  scene.lighting.direction = Vec3(0, 1, 0);
-  scene.lighting.ambient = 0.25f;
+  Scene scene = render::test::straightOnScene();
   Shape box;
   box.kind = ShapeKind::Box;
   box.transform = Eigen::Isometry3d::Identity();
