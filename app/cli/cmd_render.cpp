@@ -17,6 +17,7 @@ namespace {
 struct RenderOptions {
   std::string project;
   std::string source;
+  std::string overlay;
   std::string out;
   std::string size = "1280x720";
   int fps = 30;
@@ -97,6 +98,14 @@ int runRender(const RenderOptions& o) {
     throw InputError(fmt::format("trajectory '{}': {}", spec.name, *missing));
   const BuiltTrajectory built = buildTrajectory(project.model, spec);
   const TrajectoryAnalysis analysis = analyzeTrajectory(project.model, built);
+  std::optional<BuiltTrajectory> overlay;
+  if (!o.overlay.empty()) {
+    const TrajectorySpec& other = findTrajectory(project, o.overlay);
+    if (const auto missing = missingOptionalSource(other))
+      throw InputError(fmt::format("--overlay: trajectory '{}': {}", other.name, *missing));
+    overlay = buildTrajectory(project.model, other);
+    settings.overlay = &overlay->trajectory;
+  }
   ProgressLine line(fmt::format("render '{}'", spec.name));
   const media::RenderReport report =
       media::renderTrajectory(project.model, built, analysis, settings, o.out, [&](double f) { line.update(f); });
@@ -104,6 +113,7 @@ int runRender(const RenderOptions& o) {
   fmt::print("rendered trajectory '{}' of '{}': {} frame{} {}x{} at {} fps, t = {:.6g} .. {:.6g} s, camera {}\n",
              spec.name, project.name, report.frames, report.frames == 1 ? "" : "s", width, height, o.fps,
              report.start_s, report.end_s, settings.camera.name);
+  if (overlay) fmt::print("  overlay  trajectory '{}' as a translucent ghost\n", o.overlay);
   fmt::print("  wrote    {} ({}{})\n", o.out, targetName(report.target),
              report.target == media::RenderTarget::Mp4 ? ", " + report.encoder + " preset " + o.preset : "");
   fmt::print("  time     {:.2f} s: {:.1f} ms/frame rendering, {:.1f} ms/frame {}\n", report.wall_s,
@@ -124,6 +134,9 @@ Command addRenderCommand(CLI::App& root) {
       "render", "Render a project trajectory offscreen to an MP4 video, one PNG frame or a folder of PNG frames");
   app->add_option("project", o->project, "Project file (.json)")->required()->type_name("PROJECT");
   app->add_option("--source", o->source, "Trajectory to render (default: the project's first)")->type_name("NAME");
+  app->add_option("--overlay", o->overlay,
+                  "Another trajectory of the project drawn as a translucent ghost over the first, to compare them")
+      ->type_name("NAME");
   app->add_option("--out", o->out,
                   "FILE.mp4 (H.264 video), FILE.png (one frame at --from) or DIR (frame_00000.png, ...)")
       ->required()

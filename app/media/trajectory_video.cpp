@@ -134,8 +134,11 @@ RenderReport renderTrajectory(const Model& model, const BuiltTrajectory& built, 
   double render_ms = 0.0, write_ms = 0.0;
   for (std::size_t f = 0; f < times.size(); ++f) {
     auto t0 = Clock::now();
-    const render::Image frame =
-        renderer.render(buildScene(model, stateAt(built.trajectory, rates, times[f], settings.trail), scene_options));
+    SceneState state = stateAt(built.trajectory, rates, times[f], settings.trail);
+    if (settings.overlay && settings.overlay->sampleCount() >= 2 && times[f] >= settings.overlay->times.front() &&
+        times[f] <= settings.overlay->times.back())
+      state.reference_pose = stateAt(*settings.overlay, nullptr, times[f], 0.0).pose;
+    const render::Image frame = renderer.render(buildScene(model, state, scene_options));
     render_ms += msSince(t0);
     t0 = Clock::now();
     if (video) {

@@ -31,6 +31,9 @@ struct RenderSettings {
   LimitColouring colouring = LimitColouring::Worst;
   double trail = 2.0;  // s of point-of-interest path shown behind the platform
   VideoOptions video;  // preset and crf; its fps is taken from `fps`
+  // A second motion drawn as a ghost over the first (SceneState::reference_pose),
+  // e.g. the commanded trajectory over a simulated one; only where it has samples.
+  const PoseTrajectory* overlay = nullptr;
 };
 
 struct RenderReport {

@@ -221,6 +221,23 @@ void addSerialAxes(const Model& model, const SceneState& state, const Dimensions
   }
 }
 
+// The reference pose as a ghost: a translucent plate and thin lines to its joints.
+void addReference(const Model& model, const Dimensions& d, const Pose& pose, Scene& scene) {
+  const Eigen::Isometry3d platform = poseTransform(pose);
+  const Rgba ghost{0.2f, 0.45f, 0.95f, 0.35f};
+  Scene plate;
+  addTopPlate(model, d, platform, plate);
+  plate.shapes.back().colour = ghost;
+  plate.shapes.back().label = "reference platform plate";
+  scene.shapes.push_back(plate.shapes.back());
+  for (int i = 0; i < model.legCount(); ++i)
+    scene.lines.push_back({{model.legs[i].base, platform * model.legs[i].platform},
+                           {0.2f, 0.45f, 0.95f, 0.9f},
+                           2.0f,
+                           false,
+                           "reference " + legName(i)});
+}
+
 void addFrame(const Eigen::Isometry3d& frame, double length, const std::string& name, Scene& scene) {
   static const char* const kAxisNames[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
@@ -304,6 +321,7 @@ Scene buildScene(const Model& model, const SceneState& state, const SceneOptions
   }
   addTopPlate(model, d, platform, scene);
   addSerialAxes(model, state, d, scene);
+  if (state.reference_pose) addReference(model, d, *state.reference_pose, scene);
   if (options.frames) {
     addFrame(Eigen::Isometry3d::Identity(), 0.35 * d.scale, "base frame", scene);
     addFrame(platform, 0.35 * d.scale, "platform frame", scene);
@@ -339,7 +357,7 @@ Camera cameraPreset(const Model& model, const std::string& name) {
   SceneOptions plain;
   plain.frames = plain.ground_grid = plain.path = false;
   plain.custom_camera = Camera{};
-  const Scene home = buildScene(model, SceneState{model.home, {}, {}, {}}, plain);
+  const Scene home = buildScene(model, SceneState{model.home, {}, {}, {}, std::nullopt}, plain);
   Camera camera;
   camera.name = name;
   camera.target = (home.bounds_min + home.bounds_max) / 2.0;

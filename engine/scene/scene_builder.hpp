@@ -34,6 +34,10 @@ struct SceneState {
   std::vector<double> actuator_velocities;
   // Past positions of the point of interest (platform origin), oldest first, base frame.
   std::vector<Vec3> path;
+  // A second pose drawn as a translucent ghost over the first (its platform
+  // plate and lines from the base joints to its platform joints): the
+  // commanded pose beside the simulated one, or another trajectory to compare.
+  std::optional<Pose> reference_pose;
 };
 
 enum class LimitColouring {

@@ -41,6 +41,25 @@ TEST(CliRender, FirstTrajectoryByDefaultAndOnePngAtFrom) {
   EXPECT_TRUE(fs::exists(out));
 }
 
+TEST(CliRender, OverlayDrawsASecondTrajectoryAsAGhost) {
+  const fs::path dir = scratchDir();
+  const std::vector<std::string> base = {
+      "render", project("stewart_lift.json").string(), "--source", "test1_unloaded_up_V1", "--from", "2", "--size",
+      "320x180"};
+  std::vector<std::string> alone = base, ghost = base;
+  alone.insert(alone.end(), {"--out", (dir / "alone.png").string()});
+  ghost.insert(ghost.end(), {"--out", (dir / "ghost.png").string(), "--overlay", "test1_unloaded_up_V3"});
+  ASSERT_EQ(runCli(alone).exit_code, 0);
+  const CliResult r = runCli(ghost);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("overlay  trajectory 'test1_unloaded_up_V3' as a translucent ghost"));
+  EXPECT_NE(readFile(dir / "alone.png"), readFile(dir / "ghost.png"));
+  const CliResult unknown =
+      runCli({"render", project("stewart_lift.json").string(), "--out", (dir / "x.png").string(), "--overlay", "nope"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("no trajectory 'nope'"));
+}
+
 TEST(CliRender, BadInputExits2WithAPreciseMessage) {
   const std::string lift = project("stewart_lift.json").string();
   const fs::path dir = scratchDir();

@@ -44,7 +44,7 @@ TEST(SceneBuilder, HexapodLegsJoinTheirJointsAndCarryTheSerialAxesAndCabin) {
   const Project p = example("dlr_8dof.json");
   const Model& m = p.model;
   const Pose pose = makePose(0.05, -0.03, 2.05, 0.03, -0.02, 0.1);
-  const Scene scene = buildScene(m, SceneState{pose, {0.4, 0.2}, {}, {}});
+  const Scene scene = buildScene(m, SceneState{pose, {0.4, 0.2}, {}, {}, std::nullopt});
   EXPECT_EQ(countLabelsContaining(scene, " cylinder"), 6);
   EXPECT_EQ(countLabelsContaining(scene, " piston"), 6);
   const Mat3 R = rotationOf(pose);
@@ -79,7 +79,7 @@ TEST(SceneBuilder, RotaryCranksEndAtTheIkTipAndRodsReachThePlatform) {
     Pose pose = m.home;
     pose[kZ] += 0.02 * m.characteristic_length;
     pose[kRoll] += 0.03;
-    const Scene scene = buildScene(m, SceneState{pose, {}, {}, {}});
+    const Scene scene = buildScene(m, SceneState{pose, {}, {}, {}, std::nullopt});
     const IkResult ik = inverseKinematics(m, pose);
     ASSERT_TRUE(ik.reachable);
     for (int i = 0; i < m.legCount(); ++i) {
@@ -97,13 +97,13 @@ TEST(SceneBuilder, RotaryCranksEndAtTheIkTipAndRodsReachThePlatform) {
 
 TEST(SceneBuilder, ColoursShowTheRemainingStroke) {
   const Project p = example("dlr_8dof.json");
-  const Scene home = buildScene(p.model, SceneState{p.model.home, {}, {}, {}});
+  const Scene home = buildScene(p.model, SceneState{p.model.home, {}, {}, {}, std::nullopt});
   for (int i = 1; i <= 6; ++i)
     EXPECT_TRUE(isGreen(shapeLabelled(home, "leg " + std::to_string(i) + " cylinder").colour)) << i;
   // Raised beyond the top of the stroke (legs at 2.57 m > 2.45 m, see the example's ik job): red.
   Pose high = p.model.home;
   high[kZ] = 2.45;
-  const Scene top = buildScene(p.model, SceneState{high, {}, {}, {}});
+  const Scene top = buildScene(p.model, SceneState{high, {}, {}, {}, std::nullopt});
   const IkResult ik = inverseKinematics(p.model, high);
   for (int i = 0; i < 6; ++i) {
     EXPECT_LT(positionMarginFraction(p.model.actuator_limits[i], ik.actuators[i]), 0.0) << i;
@@ -112,7 +112,7 @@ TEST(SceneBuilder, ColoursShowTheRemainingStroke) {
   // Halfway between mid-stroke and the top the legs are yellow: neither green nor red.
   Pose middle = p.model.home;
   middle[kZ] = 2.2;
-  const Scene between = buildScene(p.model, SceneState{middle, {}, {}, {}});
+  const Scene between = buildScene(p.model, SceneState{middle, {}, {}, {}, std::nullopt});
   const Rgba c = shapeLabelled(between, "leg 1 piston").colour;
   const double fraction =
       positionMarginFraction(p.model.actuator_limits[0], inverseKinematics(p.model, middle).actuators[0]);
@@ -122,7 +122,7 @@ TEST(SceneBuilder, ColoursShowTheRemainingStroke) {
   EXPECT_FALSE(isGreen(c));
   SceneOptions plain;
   plain.colouring = LimitColouring::None;
-  const Scene neutral = buildScene(p.model, SceneState{high, {}, {}, {}}, plain);
+  const Scene neutral = buildScene(p.model, SceneState{high, {}, {}, {}, std::nullopt}, plain);
   EXPECT_FALSE(isRed(shapeLabelled(neutral, "leg 1 piston").colour));
 }
 
@@ -148,7 +148,7 @@ TEST(SceneBuilder, MarginFractionsAndColours) {
 TEST(SceneBuilder, VelocityColouringUsesTheGivenRates) {
   const Project p = example("organ_breathing.json");
   const double vmax = p.model.actuator_limits[0].max_velocity;
-  SceneState state{p.model.home, {}, std::vector<double>(6, 0.0), {}};
+  SceneState state{p.model.home, {}, std::vector<double>(6, 0.0), {}, std::nullopt};
   state.actuator_velocities[2] = vmax;  // at its limit
   SceneOptions options;
   options.colouring = LimitColouring::Velocity;
@@ -161,7 +161,7 @@ TEST(SceneBuilder, UnreachablePoseShowsTheOpenLegsAsRedLines) {
   const Project p = example("organ_breathing.json");
   Pose far = p.model.home;
   far[kZ] += 0.2;  // far above what 30 mm cranks and 110 mm rods reach
-  const Scene scene = buildScene(p.model, SceneState{far, {}, {}, {}});
+  const Scene scene = buildScene(p.model, SceneState{far, {}, {}, {}, std::nullopt});
   int open = 0;
   for (const Polyline& line : scene.lines) open += line.label.find("cannot close") != std::string::npos ? 1 : 0;
   EXPECT_EQ(open, 6);
@@ -170,7 +170,7 @@ TEST(SceneBuilder, UnreachablePoseShowsTheOpenLegsAsRedLines) {
 
 TEST(SceneBuilder, FramesGridAndPathAreLines) {
   const Project p = example("stewart_lift.json");
-  SceneState state{p.model.home, {}, {}, {Vec3(0, 0, 0.3), Vec3(0, 0, 0.35), Vec3(0, 0, 0.4)}};
+  SceneState state{p.model.home, {}, {}, {Vec3(0, 0, 0.3), Vec3(0, 0, 0.35), Vec3(0, 0, 0.4)}, std::nullopt};
   const Scene scene = buildScene(p.model, state);
   int frame_axes = 0, grid = 0, path = 0;
   for (const Polyline& line : scene.lines) {
@@ -186,10 +186,30 @@ TEST(SceneBuilder, FramesGridAndPathAreLines) {
   EXPECT_TRUE(buildScene(p.model, state, none).lines.empty());
 }
 
+TEST(SceneBuilder, ReferencePoseIsAGhostAtThatPose) {
+  const Project p = example("stewart_lift.json");
+  Pose reference = p.model.home;
+  reference[kZ] += 0.2;
+  const Scene plain = buildScene(p.model, SceneState{p.model.home, {}, {}, {}, std::nullopt});
+  const Scene both = buildScene(p.model, SceneState{p.model.home, {}, {}, {}, reference});
+  EXPECT_EQ(both.shapes.size(), plain.shapes.size() + 1);
+  const Shape& ghost = shapeLabelled(both, "reference platform plate");
+  const Shape& real = shapeLabelled(both, "platform plate");
+  EXPECT_NEAR(ghost.transform.translation().z() - real.transform.translation().z(), 0.2, 1e-12);
+  EXPECT_LT(ghost.colour.a, 0.5f);  // translucent
+  int lines = 0;
+  for (const Polyline& line : both.lines) {
+    if (line.label.rfind("reference leg", 0) != 0) continue;
+    ++lines;
+    EXPECT_NEAR(line.points.back().z(), reference[kZ] + p.model.legs[0].platform.z(), 1e-12);
+  }
+  EXPECT_EQ(lines, 3);
+}
+
 TEST(SceneBuilder, CameraPresetsFrameTheWholePlatform) {
   for (const char* file : {"dlr_8dof.json", "organ_breathing.json", "stewart_lift.json"}) {
     const Project p = example(file);
-    const Scene scene = buildScene(p.model, SceneState{p.model.home, {}, {}, {}});
+    const Scene scene = buildScene(p.model, SceneState{p.model.home, {}, {}, {}, std::nullopt});
     for (const std::string& name : cameraPresetNames()) {
       SCOPED_TRACE(std::string(file) + " " + name);
       const Camera c = cameraPreset(p.model, name);
@@ -212,7 +232,7 @@ TEST(SceneBuilder, CameraPresetsFrameTheWholePlatform) {
 
 TEST(SceneBuilder, BoundsEncloseEveryShape) {
   const Project p = example("dlr_8dof.json");
-  const Scene scene = buildScene(p.model, SceneState{p.model.home, {}, {}, {}});
+  const Scene scene = buildScene(p.model, SceneState{p.model.home, {}, {}, {}, std::nullopt});
   for (const Shape& s : scene.shapes) {
     const Vec3 c = s.transform.translation();
     EXPECT_TRUE((c.array() >= scene.bounds_min.array() - 1e-12).all()) << s.label;
