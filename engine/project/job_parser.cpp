@@ -181,7 +181,9 @@ JobVariant parseRenderJob(ObjectReader& job, const JobContext& context) {
   if (spec.from && spec.to && !(*spec.to >= *spec.from))
     fail(job.at("to"), "must not be before from (" + formatNumber(*spec.from) + " s)", *spec.to,
          "a time >= " + formatNumber(*spec.from) + " (s)");
-  const bool video = spec.file.size() > 4 && spec.file.substr(spec.file.size() - 4) == ".mp4";
+  std::string extension = std::filesystem::path(spec.file).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool video = extension == ".mp4";
   if (video && (spec.width % 2 != 0 || spec.height % 2 != 0))
     fail(job.at("size"), "odd size for an H.264 video", *job.optional("size"), "an even width and height");
   static constexpr std::array<std::string_view, 4> kColourings{"worst", "position", "velocity", "none"};

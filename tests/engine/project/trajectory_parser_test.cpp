@@ -248,3 +248,46 @@ TEST(TrajectoryParser, TrajectoryJobsMustNameAnExistingTrajectory) {
 
 }  // namespace
 }  // namespace stewart
+
+namespace stewart {
+namespace {
+
+TEST(RenderJobParser, DefaultsChecksAndProjectCameras) {
+  nlohmann::json doc = readJsonFile(test::sourceDir() / "projects" / "dlr_8dof.json");
+  doc["jobs"] = nlohmann::json::parse(R"([{"name": "my video/1", "kind": "render", "trajectory": "heave_sine"}])");
+  Project p = parseProject(doc, "p.json", "/base");
+  const auto& spec = std::get<RenderJobSpec>(p.jobs[0].spec);
+  EXPECT_EQ(spec.file, "my_video_1.mp4");  // the job name made a safe file name
+  EXPECT_EQ(spec.width, 1280);
+  EXPECT_EQ(spec.camera, "isometric");
+  EXPECT_EQ(findCamera(p, "operator").name, "operator");
+  EXPECT_NEAR(findCamera(p, "operator").fov_y, 40.0 * std::numbers::pi / 180.0, 1e-15);
+  const auto error = [&](const char* job) {
+    nlohmann::json d = doc;
+    d["jobs"] = nlohmann::json::array({nlohmann::json::parse(job)});
+    return test::errorOf([&] { parseProject(d, "p.json", "/base"); });
+  };
+  EXPECT_THAT(error(R"({"name": "v", "kind": "render", "trajectory": "heave_sine", "size": [321, 180]})"),
+              HasSubstr("p.json: /jobs/0/size: odd size for an H.264 video"));
+  EXPECT_THAT(
+      error(R"({"name": "v", "kind": "render", "trajectory": "heave_sine", "file": "V.MP4", "size": [322, 181]})"),
+      HasSubstr("/jobs/0/size: odd size for an H.264 video"));  // the extension in any case
+  EXPECT_THAT(error(R"({"name": "v", "kind": "render", "trajectory": "heave_sine", "size": [8, 180]})"),
+              HasSubstr("/jobs/0/size/0: "));
+  EXPECT_THAT(error(R"({"name": "v", "kind": "render", "trajectory": "heave_sine", "camera": "drone"})"),
+              HasSubstr("/jobs/0/camera: unknown camera: got \"drone\", expected one of \"front\""));
+  EXPECT_THAT(error(R"({"name": "v", "kind": "render", "trajectory": "heave_sine", "file": "../x.mp4"})"),
+              HasSubstr("/jobs/0/file: not a plain file name"));
+  EXPECT_THAT(error(R"({"name": "v", "kind": "render", "trajectory": "heave_sine", "from": 5, "to": 2})"),
+              HasSubstr("/jobs/0/to: must not be before from (5 s)"));
+  doc["cameras"][0]["name"] = "top";
+  EXPECT_THAT(test::errorOf([&] { parseProject(doc, "p.json", "/base"); }),
+              HasSubstr("p.json: /cameras/0/name: is a preset's name"));
+  doc["cameras"][0]["name"] = "operator";
+  doc["cameras"][0]["target"] = doc["cameras"][0]["eye"];
+  EXPECT_THAT(test::errorOf([&] { parseProject(doc, "p.json", "/base"); }),
+              HasSubstr("/cameras/0/target: equals the eye position"));
+}
+
+}  // namespace
+}  // namespace stewart
