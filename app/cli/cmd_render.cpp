@@ -57,14 +57,6 @@ const TrajectorySpec& chooseTrajectory(const Project& project, const std::string
   return project.trajectories.front();  // the rule: no source named = the first trajectory
 }
 
-void refuseInputs(const std::filesystem::path& out, const Project& project, const TrajectorySpec& spec) {
-  std::error_code ec;
-  for (const std::filesystem::path& input : {project.path, trajectorySourceFile(spec)}) {
-    if (!input.empty() && std::filesystem::exists(out, ec) && std::filesystem::equivalent(out, input, ec))
-      throw InputError(fmt::format("--out {}: is an input of this run; choose another file", out.string()));
-  }
-}
-
 const char* targetName(media::RenderTarget target) {
   switch (target) {
     case media::RenderTarget::Mp4:
@@ -93,7 +85,8 @@ int runRender(const RenderOptions& o) {
   settings.trail = o.trail;
   settings.video.preset = o.preset;
   settings.video.crf = o.crf;
-  refuseInputs(o.out, project, spec);
+  if (isProjectInput(project, o.out))
+    throw InputError(fmt::format("--out {}: is an input of this run; choose another file", o.out));
   if (const auto missing = missingOptionalSource(spec))
     throw InputError(fmt::format("trajectory '{}': {}", spec.name, *missing));
   const BuiltTrajectory built = buildTrajectory(project.model, spec);

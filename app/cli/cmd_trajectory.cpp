@@ -117,12 +117,10 @@ const TrajectorySpec& chooseSource(const Project& project, const std::string& na
                                project.trajectories.size(), names.empty() ? "(none)" : names));
 }
 
-void checkOutput(const std::filesystem::path& out, const Project& project, const TrajectorySpec& spec) {
+void checkOutput(const std::filesystem::path& out, const Project& project) {
+  if (isProjectInput(project, out))
+    throw InputError(fmt::format("--out {}: is an input of this run; choose another file", out.string()));
   std::error_code ec;
-  for (const std::filesystem::path& input : {project.path, trajectorySourceFile(spec)}) {
-    if (!input.empty() && std::filesystem::exists(out, ec) && std::filesystem::equivalent(out, input, ec))
-      throw InputError(fmt::format("--out {}: is an input of this run; choose another file", out.string()));
-  }
   if (std::filesystem::is_directory(out, ec))
     throw InputError(fmt::format("--out {}: is a directory, expected a CSV file name", out.string()));
 }
@@ -134,7 +132,7 @@ int runTrajectory(const TrajectoryOptions& o) {
     return kExitOk;
   }
   const TrajectorySpec& spec = chooseSource(project, o.source);
-  if (!o.out.empty()) checkOutput(o.out, project, spec);
+  if (!o.out.empty()) checkOutput(o.out, project);
   if (const auto missing = missingOptionalSource(spec))
     throw InputError(fmt::format("trajectory '{}': {}", spec.name, *missing));
   ProgressLine line("trajectory '" + spec.name + "'");

@@ -7,18 +7,7 @@
 #include "engine/core/error.hpp"
 
 namespace stewart::media {
-namespace {
-
-void refuseInputs(const Project& project, const TrajectorySpec& trajectory, const std::filesystem::path& out,
-                  const std::string& job) {
-  std::error_code ec;
-  for (const std::filesystem::path& input : {project.path, trajectorySourceFile(trajectory)}) {
-    if (!input.empty() && std::filesystem::exists(out, ec) && std::filesystem::equivalent(out, input, ec))
-      throw InputError("job '" + job + "': output '" + out.string() + "' is one of the project's inputs");
-  }
-}
-
-}  // namespace
+namespace {}  // namespace
 
 void runRenderJob(const Project& project, const JobSpec& job, const std::filesystem::path& out_dir,
                   const ProgressFn& progress, JobOutcome& outcome) {
@@ -30,7 +19,8 @@ void runRenderJob(const Project& project, const JobSpec& job, const std::filesys
     return;
   }
   const std::filesystem::path out = out_dir / spec.file;
-  refuseInputs(project, trajectory, out, job.name);
+  if (isProjectInput(project, out))
+    throw InputError("job '" + job.name + "': output '" + out.string() + "' is one of the project's inputs");
   const BuiltTrajectory built = buildTrajectory(project.model, trajectory);
   const TrajectoryAnalysis analysis = analyzeTrajectory(project.model, built);
   RenderSettings settings;

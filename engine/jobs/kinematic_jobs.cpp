@@ -18,13 +18,6 @@ namespace {
 
 constexpr int kKindCount = 7;  // LimitViolation::Kind values
 
-bool samePath(const std::filesystem::path& a, const std::filesystem::path& b) {
-  if (a.empty() || b.empty()) return false;
-  std::error_code ec;
-  const bool same = std::filesystem::equivalent(a, b, ec);
-  return !ec && same;
-}
-
 // The largest |value| of each actuator column (NaN samples skipped) and where it occurs.
 struct ColumnPeak {
   double value = 0.0;
@@ -232,12 +225,7 @@ void summarizeIk(const IkJobSpec& spec, std::size_t within, bool rates_ok, JobOu
 
 std::filesystem::path JobContext::outputFile(const std::string& file_name) const {
   const std::filesystem::path path = out_dir / file_name;
-  bool clash = samePath(path, project.path);
-  for (const JobSpec& j : project.jobs) {
-    if (const auto* ik = std::get_if<IkJobSpec>(&j.spec)) clash = clash || samePath(path, ik->source_file);
-  }
-  for (const TrajectorySpec& t : project.trajectories) clash = clash || samePath(path, trajectorySourceFile(t));
-  if (clash)
+  if (isProjectInput(project, path))
     throw InputError("job '" + job.name + "': output file '" + path.string() +
                      "' is one of the project's inputs; choose another output folder");
   return path;

@@ -12,6 +12,7 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "engine/project/camera_parser.hpp"
@@ -242,6 +243,19 @@ const TrajectorySpec& findTrajectory(const Project& project, const std::string& 
   const std::string where = project.path.empty() ? "project '" + project.name + "'" : project.path.string();
   throw InputError(where + ": no trajectory '" + name +
                    "'; its trajectories are: " + (names.empty() ? "(none)" : names));
+}
+
+bool isProjectInput(const Project& project, const std::filesystem::path& path) {
+  const auto same = [&](const std::filesystem::path& input) {
+    std::error_code ec;
+    return !input.empty() && std::filesystem::equivalent(path, input, ec) && !ec;
+  };
+  if (same(project.path)) return true;
+  for (const JobSpec& job : project.jobs)
+    if (const auto* ik = std::get_if<IkJobSpec>(&job.spec); ik && same(ik->source_file)) return true;
+  for (const TrajectorySpec& t : project.trajectories)
+    if (same(trajectorySourceFile(t))) return true;
+  return false;
 }
 
 Camera findCamera(const Project& project, const std::string& name) {

@@ -30,6 +30,10 @@ struct Project {
   std::vector<JobSpec> jobs;
 };
 
+// True if `path` names a file the project reads (the project file, an ik
+// job's pose table, a trajectory's source file): outputs must never go there.
+bool isProjectInput(const Project& project, const std::filesystem::path& path);
+
 // The camera of that name: a preset (cameraPreset) or one of the project's;
 // InputError listing both otherwise.
 Camera findCamera(const Project& project, const std::string& name);

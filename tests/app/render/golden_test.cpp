@@ -55,7 +55,7 @@ Pose testPose(const Model& m) {
 }
 
 Image renderFamily(const Model& m, const Pose& pose, OffscreenRenderer& renderer) {
-  SceneState state{pose, std::vector<double>(m.serial_axes.size(), 0.3), {}, {}};
+  SceneState state{pose, std::vector<double>(m.serial_axes.size(), 0.3), {}, {}, std::nullopt};
   return renderer.render(buildScene(m, state));
 }
 
