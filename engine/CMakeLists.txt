@@ -1,5 +1,6 @@
-# The engine: model, kinematics, project files and jobs. It links Eigen,
-# nlohmann-json (and later Bullet and Ipopt) only. It never sees the include
+# The engine: model, kinematics, dynamics, simulation, project files and
+# jobs. It links Eigen, nlohmann-json, Bullet (double precision; later Ipopt)
+# only. It never sees the include
 # paths of GL, GLFW, OSMesa or ImGui: those packages are found in app/ alone,
 # and the check below fails the configure step if one leaks in.
 file(GLOB_RECURSE STEWART_ENGINE_SOURCES CONFIGURE_DEPENDS
@@ -10,6 +11,12 @@ file(GLOB_RECURSE STEWART_ENGINE_HEADERS CONFIGURE_DEPENDS
 add_library(stewart_engine STATIC ${STEWART_ENGINE_SOURCES} ${STEWART_ENGINE_HEADERS})
 target_include_directories(stewart_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(stewart_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+# Bullet's own BulletConfig.cmake is broken on Debian 12 (DESIGN.md): pkg-config.
+# Private: only engine/simulation includes Bullet headers (behind a pimpl), so
+# BT_USE_DOUBLE_PRECISION never reaches other targets; static linking still
+# passes the libraries on.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+target_link_libraries(stewart_engine PRIVATE PkgConfig::BULLET)
 target_compile_definitions(stewart_engine PUBLIC
   STEWART_VERSION="${PROJECT_VERSION}")
 

@@ -33,6 +33,7 @@ Command addWorkspaceCommand(CLI::App& root);
 Command addRunCommand(CLI::App& root);
 Command addTrajectoryCommand(CLI::App& root);
 Command addRenderCommand(CLI::App& root);
+Command addSimulateCommand(CLI::App& root);
 
 // Adds the repeatable `--set PATH=VALUE` option.
 void addOverrideOption(CLI::App& app, std::vector<std::string>& overrides);

@@ -2,6 +2,7 @@
 // Job specifications as read from a project file's "jobs" array. Later issues
 // add simulate, tune, optimise and render kinds to the variant.
 
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -10,6 +11,8 @@
 
 #include "engine/core/pose.hpp"
 #include "engine/kinematics/workspace.hpp"
+#include "engine/model/model.hpp"
+#include "engine/simulation/simulate.hpp"
 
 namespace stewart {
 
@@ -47,10 +50,53 @@ struct RenderJobSpec {
   double trail = 2.0;                // s of point-of-interest path behind the platform
 };
 
+// Simulates following one of the project's trajectories (Bullet, PID,
+// actuator models) and reports tracking and effort metrics.
+struct SimulateJobSpec {
+  std::string trajectory;                  // name in the project's "trajectories"
+  SimulationOptions options;               // step, gains, feed-forward, drift tolerance
+  std::optional<RigidBodyInertia> payload;  // replaces the model's payload for this run
+  double metrics_from = 0.0;               // s: metrics skip the start-up before this time
+  double csv_rate_hz = 100.0;              // rows per second in the time-series CSV (0 = every step)
+  // R^2 of x, y, z that the run is compared with (paper 001: Patel et al.'s 0.69, 0.49, 0.14).
+  std::optional<std::array<double, 3>> reference_r_squared;
+};
+
+// Paper 002's experiment on the lift: its lift_test trajectories simulated one
+// by one, loaded ones with the test payload, and the indices laid out like the
+// paper's Tables 2-7.
+struct LiftStudyJobSpec {
+  std::vector<std::string> trajectories;  // lift_test trajectories; empty = all of the project's
+  RigidBodyInertia test_payload;          // the paper's 40.3 kg (com from the model's payload unless given)
+  SimulationOptions options;
+  double csv_rate_hz = 100.0;  // rows per second of each run's time-series CSV
+};
+
+// PID tuning of one actuator: the starting gains and any named gain sets to
+// compare, relay feedback with Ziegler-Nichols, optimisation of a weighted
+// ISE on a trajectory; every set evaluated side by side (step, frequency
+// response, tracking of the trajectory).
+struct TuneJobSpec {
+  struct GainSet {
+    std::string name;
+    PidGains gains;
+  };
+  std::string trajectory;        // the trajectory the ISE is measured on
+  int actuator = 0;              // 0-based actuator for step, frequency and relay experiments
+  SimulationOptions options;     // step, drift tolerance, control (the starting gains: control.gains[0])
+  std::vector<GainSet> compare;  // extra sets shown beside the tuned ones (paper 001's 500/0.1/50, ...)
+  bool relay = true;             // run relay feedback + Ziegler-Nichols
+  bool optimise = true;          // run the ISE optimisation
+  int max_evaluations = 30;      // of the optimisation
+  double window = 10.0;          // s of the trajectory simulated per evaluation (0 = all)
+};
+
 struct JobSpec {
   std::string name;  // unique within the project
-  std::string kind;  // "ik", "workspace", "trajectory", "render"
-  std::variant<IkJobSpec, WorkspaceJobSpec, TrajectoryJobSpec, RenderJobSpec> spec;
+  std::string kind;  // "ik", "workspace", "trajectory", "render", "simulate", "lift_study", "tune"
+  std::variant<IkJobSpec, WorkspaceJobSpec, TrajectoryJobSpec, RenderJobSpec, SimulateJobSpec, LiftStudyJobSpec,
+               TuneJobSpec>
+      spec;
 };
 
 }  // namespace stewart

@@ -8,6 +8,7 @@
 
 #include "engine/core/error.hpp"
 #include "engine/jobs/kinematic_jobs.hpp"
+#include "engine/jobs/simulation_jobs.hpp"
 
 namespace stewart {
 
@@ -38,6 +39,12 @@ JobOutcome runJob(const Project& project, const JobSpec& job, const std::filesys
       runWorkspaceJob(context, *ws, outcome);
     } else if (const auto* trajectory = std::get_if<TrajectoryJobSpec>(&job.spec)) {
       runTrajectoryJob(context, *trajectory, outcome);
+    } else if (const auto* simulate = std::get_if<SimulateJobSpec>(&job.spec)) {
+      runSimulateJob(context, *simulate, outcome);
+    } else if (const auto* study = std::get_if<LiftStudyJobSpec>(&job.spec)) {
+      runLiftStudyJob(context, *study, outcome);
+    } else if (const auto* tune = std::get_if<TuneJobSpec>(&job.spec)) {
+      runTuneJob(context, *tune, outcome);
     } else if (const auto runner = jobRunners().find(job.kind); runner != jobRunners().end()) {
       runner->second(project, job, out_dir, progress, outcome);
     } else {
@@ -93,7 +100,7 @@ bool ProjectRun::ok() const {
 }
 
 nlohmann::json outcomeToJson(const JobOutcome& o) {
-  return nlohmann::json{{"name", o.name},
+  nlohmann::json entry{{"name", o.name},
                         {"kind", o.kind},
                         {"status", o.status},
                         {"message", o.message},
@@ -101,6 +108,8 @@ nlohmann::json outcomeToJson(const JobOutcome& o) {
                         {"metrics", o.metrics},
                         {"units", o.units},
                         {"files", o.files}};
+  if (!o.tables.is_null()) entry["tables"] = o.tables;
+  return entry;
 }
 
 nlohmann::json resultsDocument(const ProjectRun& run) {

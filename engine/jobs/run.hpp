@@ -34,6 +34,9 @@ struct JobOutcome {
   // output folder by a program that has a renderer (stewart run does; the
   // names are added to `files` once written).
   std::vector<Figure> figures;
+  // Structured results that do not fit flat metrics (the lift study's tables
+  // laid out like paper 002's); written to results.json as "tables" when set.
+  nlohmann::json tables;
 
   bool ok() const { return status != "failed"; }  // a skipped job does not fail the run
 };

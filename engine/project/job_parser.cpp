@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engine/jobs/run.hpp"
+#include "engine/project/platform_parser.hpp"
 #include "engine/project/pose_table.hpp"
 #include "engine/scene/scene_builder.hpp"
 
@@ -192,6 +193,131 @@ JobVariant parseRenderJob(ObjectReader& job, const JobContext& context) {
   return spec;
 }
 
+// --- "simulate" and "lift_study" ---------------------------------------------------
+
+PidGains parseGains(ObjectReader g) {
+  PidGains gains;
+  gains.kp = g.number("kp", nonNegative("effort per unit error"));
+  gains.ki = g.number("ki", 0.0, nonNegative("effort per unit error-second"));
+  gains.kd = g.number("kd", 0.0, nonNegative("effort per unit error rate"));
+  gains.derivative_cutoff_hz = g.number("derivative_cutoff", 0.0, nonNegative("Hz"));
+  gains.back_calculation_gain = g.number("back_calculation", 1.0, nonNegative("1/s"));
+  g.finish();
+  return gains;
+}
+
+// "gains": one object for every actuator, or an array of one per actuator.
+std::vector<PidGains> parseGainList(const json& value, const Location& at, int actuators) {
+  if (value.is_object()) return {parseGains(ObjectReader(value, at))};
+  const json& list = requireArray(value, at, static_cast<std::size_t>(actuators), static_cast<std::size_t>(actuators),
+                                  "gain objects {\"kp\", \"ki\", \"kd\"}, one per actuator (" +
+                                      std::to_string(actuators) + "), or one object for all");
+  std::vector<PidGains> gains;
+  for (std::size_t i = 0; i < list.size(); ++i) gains.push_back(parseGains(ObjectReader(list[i], at.child(i))));
+  return gains;
+}
+
+// The simulation settings shared by "simulate" and "lift_study": step,
+// drift tolerance and the "control" object.
+SimulationOptions parseSimulationOptions(ObjectReader& job, const Model& model) {
+  SimulationOptions o;
+  o.physics.step_s = job.number("step", o.physics.step_s, closedRange(1e-5, 0.01, "s"));
+  o.physics.solver_iterations = job.integer("solver_iterations", o.physics.solver_iterations, 1, 1000);
+  o.loop_drift_tolerance_m = job.number("drift_tolerance", o.loop_drift_tolerance_m, positive("m"));
+  if (auto control = job.optionalObject("control")) {
+    if (const json* gains = control->optional("gains"))
+      o.control.gains = parseGainList(*gains, control->at("gains"), model.legCount());
+    o.control.feedforward = control->boolean("feedforward", o.control.feedforward);
+    if (auto axis = control->optionalObject("axis_gains")) {
+      if (model.serial_axes.empty())
+        fail(control->at("axis_gains"), "the platform has no serial axes", *control->optional("axis_gains"),
+             "no axis_gains");
+      o.control.axis_gains = parseGains(*axis);
+    }
+    control->finish();
+  }
+  return o;
+}
+
+JobVariant parseSimulateJob(ObjectReader& job, const JobContext& context) {
+  SimulateJobSpec spec;
+  spec.trajectory = trajectoryName(job, context);
+  spec.options = parseSimulationOptions(job, context.model);
+  if (auto payload = job.optionalObject("payload")) spec.payload = parseRigidBody(*payload);
+  spec.metrics_from = job.number("metrics_from", 0.0, nonNegative("s"));
+  spec.csv_rate_hz = job.number("csv_rate", spec.csv_rate_hz, nonNegative("Hz"));
+  if (const json* r2 = job.optional("reference_r2")) {
+    requireArray(*r2, job.at("reference_r2"), 3, 3, "R^2 of x, y and z (numbers <= 1)");
+    std::array<double, 3> values{};
+    for (int c = 0; c < 3; ++c) values[c] = readNumber((*r2)[c], job.at("reference_r2").child(c), closedRange(-1e9, 1.0));
+    spec.reference_r_squared = values;
+  }
+  return spec;
+}
+
+const LiftProfileSourceSpec* paper002Source(const TrajectorySpec& t) {
+  const auto* lift = std::get_if<LiftProfileSourceSpec>(&t.source);
+  return lift && lift->paper002_test > 0 ? lift : nullptr;
+}
+
+JobVariant parseLiftStudyJob(ObjectReader& job, const JobContext& context) {
+  if (context.model.family != Family::Rss3Lift)
+    failWithout(job.at("kind"), "paper 002's study runs on the 3-RSS lift only", "a platform of family \"rss3_lift\"");
+  LiftStudyJobSpec spec;
+  if (const json* names = job.optional("trajectories")) {
+    requireArray(*names, job.at("trajectories"), 1, 1000, "names of lift_test trajectories");
+    for (std::size_t i = 0; i < names->size(); ++i) {
+      const Location at = job.at("trajectories").child(i);
+      const std::string name = readString((*names)[i], at);
+      const TrajectorySpec* found = nullptr;
+      for (const TrajectorySpec& t : context.trajectories) found = t.name == name ? &t : found;
+      if (!found) fail(at, "no trajectory of that name", name, "a lift_test trajectory of this project");
+      if (!paper002Source(*found)) fail(at, "not a lift_test trajectory", name, "a trajectory of type lift_test");
+      spec.trajectories.push_back(name);
+    }
+  } else {
+    for (const TrajectorySpec& t : context.trajectories)
+      if (paper002Source(t)) spec.trajectories.push_back(t.name);
+    if (spec.trajectories.empty())
+      failWithout(job.at("trajectories"), "the project has no lift_test trajectories", "lift_test trajectories");
+  }
+  spec.test_payload = context.model.payload;
+  spec.test_payload.mass = 40.3;  // paper 002's test load
+  if (auto payload = job.optionalObject("test_payload")) spec.test_payload = parseRigidBody(*payload);
+  spec.options = parseSimulationOptions(job, context.model);
+  spec.csv_rate_hz = job.number("csv_rate", spec.csv_rate_hz, nonNegative("Hz"));
+  return spec;
+}
+
+JobVariant parseTuneJob(ObjectReader& job, const JobContext& context) {
+  TuneJobSpec spec;
+  spec.trajectory = trajectoryName(job, context);
+  spec.actuator = job.integer("actuator", 1, 1, context.model.legCount()) - 1;
+  spec.options = parseSimulationOptions(job, context.model);
+  if (spec.options.control.gains.size() > 1)
+    fail(job.at("control").child("gains"), "tuning starts from one gain set for every actuator",
+         *job.optionalObject("control")->optional("gains"), "one gain object");
+  if (const json* compare = job.optional("compare")) {
+    requireArray(*compare, job.at("compare"), 0, 20, "gain sets {\"name\", \"kp\", \"ki\", \"kd\"}");
+    for (std::size_t i = 0; i < compare->size(); ++i) {
+      json gains = (*compare)[i];
+      const Location at = job.at("compare").child(i);
+      ObjectReader named(gains, at);
+      TuneJobSpec::GainSet set;
+      set.name = named.string("name");
+      if (set.name.empty()) fail(named.at("name"), "empty", set.name, "a name for the gain set");
+      gains.erase("name");
+      set.gains = parseGains(ObjectReader(gains, at));
+      spec.compare.push_back(std::move(set));
+    }
+  }
+  spec.relay = job.boolean("relay", spec.relay);
+  spec.optimise = job.boolean("optimise", spec.optimise);
+  spec.max_evaluations = job.integer("max_evaluations", spec.max_evaluations, 1, 1000);
+  spec.window = job.number("window", spec.window, nonNegative("s"));
+  return spec;
+}
+
 // --- Registry --------------------------------------------------------------------
 
 using JobKindParser = JobVariant (*)(ObjectReader&, const JobContext&);
@@ -200,7 +326,10 @@ const std::map<std::string, JobKindParser>& jobKinds() {
   static const std::map<std::string, JobKindParser> kinds{{"ik", parseIkJob},
                                                           {"workspace", parseWorkspaceJob},
                                                           {"trajectory", parseTrajectoryJob},
-                                                          {"render", parseRenderJob}};
+                                                          {"render", parseRenderJob},
+                                                          {"simulate", parseSimulateJob},
+                                                          {"lift_study", parseLiftStudyJob},
+                                                          {"tune", parseTuneJob}};
   return kinds;
 }
 

@@ -217,6 +217,9 @@ TrajectorySource parseLiftTest(ObjectReader& r, const TrajectoryContext& context
     s.profile = run.profile;
     s.loaded = run.loaded;
   });
+  s.paper002_test = test;
+  s.paper002_speed_index = speed_index;
+  s.paper002_speed = speed;
   s.rate_hz = rate(r, 1000.0);
   return s;
 }

@@ -53,6 +53,10 @@ struct LiftProfileSourceSpec {
   LiftProfile profile;
   double rate_hz = 1000.0;
   bool loaded = false;  // paper 002 tests 3-6 carry the test payload (dynamics)
+  // Set for a "lift_test" source: which of paper 002's runs this is (0 = not one).
+  int paper002_test = 0;         // 1..6
+  int paper002_speed_index = 0;  // 1..3 for V1..V3
+  double paper002_speed = 0.0;   // m/s
 };
 
 // A test signal on one pose coordinate (around home) or on one actuator

@@ -61,10 +61,10 @@ TEST(CliTrajectory, PrintsASummaryAndWritesTheCsv) {
       {"trajectory", project("organ_breathing.json").string(), "--source", "breathing_model", "--out", csv.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("trajectory 'breathing_model' (breathing_model) on 'Organ-motion platform (6-RSS)'"));
-  EXPECT_THAT(r.out, HasSubstr("samples    6001 over 60 s from t = 0 s, 100 Hz"));
+  EXPECT_THAT(r.out, HasSubstr("samples    12001 over 120 s from t = 0 s, 100 Hz"));
   EXPECT_THAT(r.out, HasSubstr("limits     within every limit"));
   EXPECT_THAT(r.out, HasSubstr("wrote      " + csv.string()));
-  EXPECT_EQ(lineCount(csv), 6001u + 1);
+  EXPECT_EQ(lineCount(csv), 12001u + 1);
   std::ifstream in(csv);
   std::string header;
   std::getline(in, header);

@@ -35,8 +35,8 @@ TEST(TrajectoryJob, WritesACsvThatReadsBackAsThePosesAndReportsMetrics) {
   const JobOutcome o = runJob(p, jobNamed(p, "breathing_model"), dir.path());
   ASSERT_EQ(o.status, "ok") << o.message;
   ASSERT_EQ(o.files, std::vector<std::string>{"breathing_model_trajectory.csv"});
-  EXPECT_EQ(o.metrics["samples"], 6001);
-  EXPECT_DOUBLE_EQ(o.metrics["duration_s"].get<double>(), 60.0);
+  EXPECT_EQ(o.metrics["samples"], 12001);
+  EXPECT_DOUBLE_EQ(o.metrics["duration_s"].get<double>(), 120.0);
   EXPECT_NEAR(o.metrics["rate_hz"].get<double>(), 100.0, 1e-9);
   EXPECT_EQ(o.metrics["within_limits"], true);
   EXPECT_EQ(o.metrics["violation_intervals"], 0);
@@ -44,11 +44,11 @@ TEST(TrajectoryJob, WritesACsvThatReadsBackAsThePosesAndReportsMetrics) {
   EXPECT_GT(o.metrics["velocity_worst_margin_rad_per_s"].get<double>(), 0.0);
   EXPECT_EQ(o.units["velocity_worst_margin_rad_per_s"], "rad/s");
   EXPECT_EQ(o.units["z_max_m"], "m");
-  EXPECT_THAT(o.message, HasSubstr("6001 samples over 60 s at 100 Hz"));
+  EXPECT_THAT(o.message, HasSubstr("12001 samples over 120 s at 100 Hz"));
 
   // The CSV has the pose-table columns, so an ik job can read it back.
   const PoseTable table = readPoseTable(dir.path() / "breathing_model_trajectory.csv");
-  ASSERT_EQ(table.poses.size(), 6001u);
+  ASSERT_EQ(table.poses.size(), 12001u);
   const BuiltTrajectory built = buildTrajectory(p.model, findTrajectory(p, "breathing_model"));
   for (std::size_t k = 0; k < table.poses.size(); k += 37) {
     EXPECT_DOUBLE_EQ(table.times[k], built.trajectory.times[k]);

@@ -119,7 +119,7 @@ TEST(Project, HexapodExampleCompilesWithSerialAxes) {
   EXPECT_NEAR(f8.linear().col(2).dot(Vec3::UnitZ()), 0.0, 1e-12);
   EXPECT_NEAR(m.cabin.mass, 500.0, 0);
 
-  ASSERT_EQ(p.jobs.size(), 6u);  // ik, workspace, three trajectory jobs and a render job
+  ASSERT_EQ(p.jobs.size(), 7u);  // ik, workspace, three trajectory jobs, a render job and a simulation
   EXPECT_EQ(p.jobs[0].kind, "ik");
   EXPECT_EQ(p.jobs[2].kind, "trajectory");
   ASSERT_EQ(p.trajectories.size(), 3u);
@@ -305,8 +305,8 @@ TEST(Project, MalformedDocumentsNameTheField) {
       {"per-leg override of the wrong size", "dlr_8dof.json",
        [](json& d) { d["platform"]["actuators"]["per_leg"] = json::array({json::object()}); },
        "/platform/actuators/per_leg", "an array of 6"},
-      {"unknown job kind", "organ_breathing.json", [](json& d) { d["jobs"][0]["kind"] = "simulate"; }, "/jobs/0/kind",
-       "one of \"ik\", \"render\", \"trajectory\", \"workspace\""},
+      {"unknown job kind", "organ_breathing.json", [](json& d) { d["jobs"][0]["kind"] = "teleport"; }, "/jobs/0/kind",
+       "one of \"ik\", \"lift_study\", \"render\", \"simulate\", \"trajectory\", \"tune\", \"workspace\""},
       {"ik job without poses", "organ_breathing.json", [](json& d) { d["jobs"][0].erase("poses"); }, "/jobs/0/poses",
        "exactly one of"},
       {"pose without position", "dlr_8dof.json", [](json& d) { d["jobs"][0]["poses"][3].erase("position"); },
@@ -400,8 +400,8 @@ TEST(Project, ApplyOverrideRejectsBadPaths) {
   json doc = exampleDocument("organ_breathing.json");
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "platform.nothing.here=1"); }),
               HasSubstr("override \"platform.nothing.here=1\": the parent /platform/nothing does not exist"));
-  EXPECT_THAT(errorOf([&] { applyOverride(doc, "jobs.7=x"); }),
-              HasSubstr("\"7\" is not an index of the array /jobs (size 5)"));
+  EXPECT_THAT(errorOf([&] { applyOverride(doc, "jobs.9=x"); }),
+              HasSubstr("\"9\" is not an index of the array /jobs (size 8)"));
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "name.first=x"); }), HasSubstr("not an object or array"));
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "no_equals_sign"); }), HasSubstr("expected PATH=VALUE"));
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "platform..family=x"); }), HasSubstr("empty path component"));
@@ -466,7 +466,7 @@ TEST(Project, WorkspaceJobWithExplicitGrids) {
 
   doc["jobs"].back()["grid"]["upper_deg"][1] = -30;
   EXPECT_THAT(errorOf([&] { parseProject(doc, "x.json", projectsDir()); }),
-              HasSubstr("/jobs/5/grid/upper_deg/1: must not be below the lower bound"));
+              HasSubstr("/jobs/8/grid/upper_deg/1: must not be below the lower bound"));
 }
 
 }  // namespace

@@ -1,0 +1,784 @@
+#include "engine/control/tuning.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <numeric>
+
+#include "engine/control/actuator_model.hpp"
+#include "engine/core/error.hpp"
+#include "engine/dynamics/inverse_dynamics.hpp"
+#include "engine/kinematics/kinematics.hpp"
+#include "engine/simulation/bullet_platform.hpp"
+
+namespace stewart {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string formatted(const char* format, double a, double b = 0.0, double c = 0.0) {
+  char buffer[240];
+  std::snprintf(buffer, sizeof buffer, format, a, b, c);
+  return buffer;
+}
+
+// ---- The single-actuator experiment ---------------------------------------
+
+// The command of the excited actuator: offset from its home value and its rate.
+struct CommandSample {
+  double offset = 0.0;  // m or rad
+  double rate = 0.0;    // m/s or rad/s (the PID's error-rate reference)
+};
+using ActuatorCommand = std::function<CommandSample(double t)>;
+
+struct Experiment {
+  int actuator = 0;
+  ActuatorCommand command;
+  double duration_s = 1.0;
+  bool relay = false;            // the excited actuator under relay feedback instead of its PID
+  double relay_amplitude = 0.0;  // controller-side effort
+  double hysteresis = 0.0;       // m or rad
+};
+
+// What the run recorded, every step, for the excited actuator.
+struct ExperimentRecord {
+  SimulationStatus status = SimulationStatus::Completed;
+  std::string message;
+  std::vector<double> time, command, position, effort;  // position and command relative to home
+  long steps = 0;
+  long saturated_steps = 0;  // steps in which any actuator's limit cut its command
+};
+
+void checkActuator(const Model& model, int actuator, const char* what) {
+  if (actuator < 0 || actuator >= model.legCount())
+    throw InputError(std::string(what) + ": actuator " + std::to_string(actuator) + " out of range (the model has " +
+                     std::to_string(model.legCount()) + ", 0-based)");
+}
+
+std::vector<PidGains> resolvedGains(const Model& model, const std::vector<PidGains>& gains, const char* what) {
+  if (gains.empty()) return defaultGains(model);
+  if (gains.size() != 1 && static_cast<int>(gains.size()) != model.legCount())
+    throw InputError(std::string(what) + ": " + std::to_string(gains.size()) + " gain sets for " +
+                     std::to_string(model.legCount()) + " actuators (give one per actuator, or one for all)");
+  return gains;
+}
+
+const PidGains& gainsOf(const std::vector<PidGains>& gains, int i) {
+  return gains.size() == 1 ? gains[0] : gains[i];
+}
+
+double actuatorRange(const Model& model, int i) {
+  return model.actuator_limits[i].max - model.actuator_limits[i].min;
+}
+
+// The static load at home: inverse dynamics at rest, at the mechanism (arm
+// side) and for the serial axes.
+InverseDynamicsResult staticLoadAtHome(const Model& model, const SimulationOptions& base) {
+  InverseDynamicsOptions gravity;
+  gravity.gravity = base.physics.gravity;
+  PlatformMotion rest;
+  rest.pose = model.home;
+  InverseDynamicsResult id = inverseDynamics(model, rest, {}, gravity);
+  if (!id.valid) throw InputError("tuning: the static load at the home pose cannot be computed: " + id.failure);
+  return id;
+}
+
+// Actuator-space inertia at home, M_q = J^-T M J^-1 (legs and locked serial
+// axes included): the efforts, gravity off, at rest, that move actuator i
+// alone at unit acceleration form column i. NaN if the model cannot be
+// inverted at home. (The same construction as simulate.cpp's, which keeps
+// its copy private.)
+Eigen::MatrixXd actuatorInertiaAtHome(const Model& model) {
+  const int n = model.legCount();
+  Eigen::MatrixXd inertia = Eigen::MatrixXd::Constant(n, n, kNaN);
+  const JacobianReport jac = analyzeJacobian(model, model.home);
+  const std::vector<int> free = model.freeCoordinateIndices();
+  const Eigen::MatrixXd& Jd = jac.dof_jacobian;  // n x dof
+  if (Jd.rows() != n || Jd.cols() != static_cast<int>(free.size())) return inertia;
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(Jd);
+  if (!lu.isInvertible()) return inertia;
+  InverseDynamicsOptions no_gravity;
+  no_gravity.gravity = Vec3::Zero();
+  for (int i = 0; i < n; ++i) {
+    const Eigen::VectorXd free_acc = lu.solve(Eigen::VectorXd::Unit(n, i));
+    Vec6 pose_acc = Vec6::Zero();
+    for (std::size_t c = 0; c < free.size(); ++c) pose_acc[free[c]] = free_acc[c];
+    const InverseDynamicsResult id =
+        inverseDynamics(model, platformMotionFromPoseRates(model.home, Vec6::Zero(), pose_acc), {}, no_gravity);
+    if (id.valid) inertia.col(i) = id.actuator_efforts;
+  }
+  return inertia;
+}
+
+// Mechanism effort per unit controller command: k_p eta for the lift's motor torque, else 1.
+double controllerToMechanism(const Model& model) {
+  return commandsMotorTorque(model) ? model.lift_drive->gear_ratio * model.lift_drive->efficiency : 1.0;
+}
+
+// The closed loop of every actuator at home, one of them excited: a small
+// copy of simulate.cpp's loop with a constant static feed-forward, and the
+// excited actuator commanded in actuator space.
+class ActuatorLoop {
+ public:
+  ActuatorLoop(const Model& model, const std::vector<PidGains>& gains, const SimulationOptions& base)
+      : model_(model),
+        base_(base),
+        gains_(gains),
+        n_(model.legCount()),
+        axes_(static_cast<int>(model.serial_axes.size())),
+        platform_(model, model.home, base.physics),
+        pid_(n_),
+        drive_(n_),
+        axis_pid_(axes_) {
+    if (!actuatorCoordinates(model, model.home, q_home_))
+      throw InputError("tuning: the home pose cannot be assembled (a leg cannot close)");
+    const InverseDynamicsResult id = staticLoadAtHome(model, base);
+    ff_.resize(n_);
+    for (int i = 0; i < n_; ++i) ff_[i] = commandForEffort(model, i, id.actuator_efforts[i], 0.0, 0.0, drive_[i]);
+    axis_ff_.assign(axes_, 0.0);
+    for (int k = 0; k < axes_ && k < static_cast<int>(id.axes.size()); ++k) axis_ff_[k] = id.axes[k].joint_torque;
+    axis_gains_ = base.control.axis_gains;
+    if (axis_gains_.kp == 0.0 && axis_gains_.ki == 0.0 && axis_gains_.kd == 0.0) axis_gains_ = defaultAxisGains(model);
+    for (const SerialAxis& a : model.serial_axes)
+      axis_limit_.push_back(a.max_torque > 0.0 ? a.max_torque * a.gear_ratio : kInf);
+    inertia_ = actuatorInertiaAtHome(model);
+  }
+
+  // Controller-side static load of actuator i.
+  double staticCommand(int i) const { return ff_[i]; }
+
+  ExperimentRecord run(const Experiment& e, const std::atomic<bool>* cancel) {
+    const double dt = base_.physics.step_s;
+    const long steps = std::max(1L, std::lround(e.duration_s / dt));
+    ExperimentRecord r;
+    for (std::vector<double>* v : {&r.time, &r.command, &r.position, &r.effort}) v->reserve(steps + 1);
+    relay_sign_ = 1.0;  // starts pushing towards +q
+    setUpDiscretisation(e, dt);
+    for (long k = 0; k <= steps; ++k) {
+      const double t = k * dt;
+      const PlatformPhysicsState s = platform_.state();
+      if (stopped(r, s, t, cancel)) break;
+      const CommandSample c = e.command(t);
+      const bool saturated = control(e, c, s, t, dt);
+      r.time.push_back(t);
+      r.command.push_back(c.offset);
+      r.position.push_back(s.actuator_positions[e.actuator] - q_home_[e.actuator]);
+      r.effort.push_back(efforts_[e.actuator]);
+      if (k == steps) break;
+      if (saturated) ++r.saturated_steps;
+      platform_.step(efforts_, axis_torques_);
+      r.steps = k + 1;
+    }
+    if (r.status == SimulationStatus::Completed) r.message = formatted("completed %.3f s", r.steps * dt);
+    return r;
+  }
+
+ private:
+  bool stopped(ExperimentRecord& r, const PlatformPhysicsState& s, double t, const std::atomic<bool>* cancel) const {
+    const bool finite = s.finite && std::isfinite(s.loop_drift_m) && s.actuator_positions.allFinite() &&
+                        s.actuator_velocities.allFinite();
+    if (!finite) {
+      r.status = SimulationStatus::Diverged;
+      r.message = formatted("non-finite mechanism state at t = %.4f s", t);
+    } else if (s.loop_drift_m > base_.loop_drift_tolerance_m) {
+      r.status = SimulationStatus::Diverged;
+      r.message = formatted("loop drift %.4g mm above %.4g mm at t = %.4f s", 1e3 * s.loop_drift_m,
+                            1e3 * base_.loop_drift_tolerance_m, t);
+    } else if (cancel && cancel->load(std::memory_order_relaxed)) {
+      r.status = SimulationStatus::Cancelled;
+      r.message = formatted("cancelled at t = %.4f s", t);
+    } else {
+      return false;
+    }
+    return true;
+  }
+
+  // As simulate.cpp: the explicit PID is unstable once kd dt exceeds about
+  // twice an actuator's inertia (the organ's cranks under the paper gains), so
+  // where kd dt > M_ii / 2 (or as base.control.discretisation says) the
+  // feedback f is made implicit ("stable PD", Tan, Liu and Turk 2011):
+  // tau = f - dt Kd qdd with qdd = M^-1 tau gives tau = M (M + dt Kd)^-1 f,
+  // with Kp acting on the error predicted a step ahead. The relay's row has
+  // kd = 0, so its effort passes unchanged.
+  void setUpDiscretisation(const Experiment& e, double dt) {
+    implicit_ = false;
+    const FeedbackDiscretisation choice = base_.control.discretisation;
+    if (choice == FeedbackDiscretisation::Explicit || !inertia_.allFinite()) return;
+    Eigen::VectorXd kd(n_);
+    bool needed = false;
+    for (int i = 0; i < n_; ++i) {
+      kd[i] = e.relay && i == e.actuator ? 0.0 : gainsOf(gains_, i).kd * controllerToMechanism(model_);
+      needed = needed || kd[i] * dt > 0.5 * std::abs(inertia_(i, i));
+    }
+    if (choice == FeedbackDiscretisation::Auto && !needed) return;
+    Eigen::MatrixXd a = inertia_;
+    a.diagonal() += dt * kd;
+    scaling_ = inertia_ * a.inverse();
+    implicit_ = scaling_.allFinite();
+  }
+
+  // Fills efforts_ and axis_torques_ for the step at t; true if any limit cut a command.
+  bool control(const Experiment& e, const CommandSample& c, const PlatformPhysicsState& s, double t, double dt) {
+    VecN feedback(n_);
+    for (int i = 0; i < n_; ++i) {
+      const double rate = s.actuator_velocities[i];
+      const bool excited = i == e.actuator;
+      const double error = q_home_[i] + (excited ? c.offset : 0.0) - s.actuator_positions[i];
+      const double error_rate = (excited ? c.rate : 0.0) - rate;
+      if (excited && e.relay) {
+        if (error > e.hysteresis) relay_sign_ = 1.0;
+        if (error < -e.hysteresis) relay_sign_ = -1.0;
+        feedback[i] = e.relay_amplitude * relay_sign_;
+      } else if (implicit_) {
+        feedback[i] =
+            pidUpdateWithRate(gainsOf(gains_, i), pid_[i], error + dt * error_rate, error_rate, dt, 0.0, -kInf, kInf)
+                .unsaturated;
+      } else {
+        const CommandRange range = commandRange(model_, i, rate);
+        feedback[i] =
+            pidUpdateWithRate(gainsOf(gains_, i), pid_[i], error, error_rate, dt, ff_[i], range.min, range.max)
+                .unsaturated -
+            ff_[i];
+      }
+    }
+    if (implicit_) feedback = scaling_ * feedback;
+    efforts_.setZero(n_);
+    bool saturated = false;
+    for (int i = 0; i < n_; ++i) {
+      const DeliveredEffort d = deliverEffort(model_, i, ff_[i] + feedback[i], s.actuator_velocities[i], t, drive_[i]);
+      efforts_[i] = d.delivered;
+      saturated = saturated || d.saturated;
+    }
+    axis_torques_.assign(axes_, 0.0);
+    for (int k = 0; k < axes_; ++k) {
+      const double angle = k < static_cast<int>(s.axis_angles.size()) ? s.axis_angles[k] : 0.0;
+      const double rate = k < static_cast<int>(s.axis_velocities.size()) ? s.axis_velocities[k] : 0.0;
+      axis_torques_[k] =
+          pidUpdateWithRate(axis_gains_, axis_pid_[k], -angle, -rate, dt, axis_ff_[k], -axis_limit_[k], axis_limit_[k])
+              .output;
+    }
+    return saturated;
+  }
+
+  const Model& model_;
+  const SimulationOptions& base_;
+  std::vector<PidGains> gains_;
+  const int n_, axes_;
+  BulletPlatform platform_;
+  std::vector<PidState> pid_;
+  std::vector<ActuatorDriveState> drive_;
+  std::vector<PidState> axis_pid_;
+  PidGains axis_gains_;
+  std::vector<double> axis_ff_, axis_limit_;
+  VecN q_home_, ff_, efforts_;
+  std::vector<double> axis_torques_;
+  double relay_sign_ = 1.0;
+  Eigen::MatrixXd inertia_;  // M_q at home, mechanism units
+  bool implicit_ = false;
+  Eigen::MatrixXd scaling_;  // M (M + dt Kd)^-1, implicit feedback only
+};
+
+void checkStep(const SimulationOptions& base) {
+  if (!(base.physics.step_s > 0.0))
+    throw InputError("tuning: step_s must be > 0 (got " + std::to_string(base.physics.step_s) + ")");
+}
+
+ExperimentRecord runExperiment(const Model& model, const std::vector<PidGains>& gains, const Experiment& e,
+                               const SimulationOptions& base, const std::atomic<bool>* cancel = nullptr) {
+  checkStep(base);
+  ActuatorLoop loop(model, gains, base);
+  return loop.run(e, cancel);
+}
+
+// ---- Step response analysis -------------------------------------------------
+
+// First time the normalised response y/A reaches `level`, interpolated; NaN if never.
+double firstCrossing(const std::vector<double>& t, const std::vector<double>& y, double amplitude, double level) {
+  for (std::size_t k = 1; k < y.size(); ++k) {
+    const double a = y[k - 1] / amplitude, b = y[k] / amplitude;
+    if (a < level && b >= level) return t[k - 1] + (level - a) / (b - a) * (t[k] - t[k - 1]);
+  }
+  return kNaN;
+}
+
+void analyseStep(StepResponse& r, double settle_band) {
+  const std::vector<double>& t = r.time;
+  const std::vector<double>& y = r.response;
+  const double a = r.amplitude;
+  r.rise_time_s = firstCrossing(t, y, a, 0.9) - firstCrossing(t, y, a, 0.1);
+  double peak = 0.0;
+  for (double v : y) peak = std::max(peak, v / a);
+  r.overshoot = std::max(0.0, peak - 1.0);
+  std::size_t last_outside = y.size();
+  for (std::size_t k = 0; k < y.size(); ++k)
+    if (std::abs(y[k] - a) > settle_band * std::abs(a)) last_outside = k;
+  if (last_outside == y.size())
+    r.settling_time_s = 0.0;
+  else if (last_outside + 1 >= y.size())
+    r.settling_time_s = kNaN;
+  else
+    r.settling_time_s = t[last_outside + 1];
+  const std::size_t tail = std::max<std::size_t>(1, y.size() / 10);
+  double error = 0.0;
+  for (std::size_t k = y.size() - tail; k < y.size(); ++k) error += a - y[k];
+  r.steady_state_error = error / static_cast<double>(tail);
+  r.peak_effort = 0.0;
+  for (double f : r.effort) r.peak_effort = std::max(r.peak_effort, std::abs(f));
+}
+
+StepResponse stepResponseImpl(const Model& model, const std::vector<PidGains>& gains, const StepResponseOptions& o,
+                              const SimulationOptions& base, const std::atomic<bool>* cancel) {
+  checkActuator(model, o.actuator, "step response");
+  if (!(o.duration_s > 0.0))
+    throw InputError("step response: duration_s must be > 0 (got " + std::to_string(o.duration_s) + ")");
+  if (!(o.settle_band > 0.0))
+    throw InputError("step response: settle_band must be > 0 (got " + std::to_string(o.settle_band) + ")");
+  StepResponse r;
+  r.amplitude = o.amplitude != 0.0 ? o.amplitude : 0.02 * actuatorRange(model, o.actuator);
+  if (!(std::abs(r.amplitude) > 0.0))
+    throw InputError("step response: amplitude 0 and the actuator has no range to take 2 % of");
+  Experiment e;
+  e.actuator = o.actuator;
+  e.duration_s = o.duration_s;
+  const double amplitude = r.amplitude;
+  // Rate reference 0: the derivative acts on the measurement, so the step
+  // gives no derivative kick (as a servo drive would run it).
+  e.command = [amplitude](double) { return CommandSample{amplitude, 0.0}; };
+  ExperimentRecord rec = runExperiment(model, resolvedGains(model, gains, "step response"), e, base, cancel);
+  r.status = rec.status;
+  r.message = rec.message;
+  r.time = std::move(rec.time);
+  r.response = std::move(rec.position);
+  r.effort = std::move(rec.effort);
+  if (!r.time.empty()) analyseStep(r, o.settle_band);
+  return r;
+}
+
+// ---- Frequency response -----------------------------------------------------
+
+// Least-squares fit y = a sin(w t) + b cos(w t) + c over samples from `from`;
+// returns the complex amplitude a + i b (phase relative to sin(w t)).
+std::complex<double> firstHarmonic(const std::vector<double>& t, const std::vector<double>& y, double w,
+                                   std::size_t from) {
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  for (std::size_t k = from; k < y.size(); ++k) {
+    const Eigen::Vector3d basis(std::sin(w * t[k]), std::cos(w * t[k]), 1.0);
+    normal += basis * basis.transpose();
+    rhs += basis * y[k];
+  }
+  const Eigen::Vector3d x = normal.ldlt().solve(rhs);
+  return {x[0], x[1]};
+}
+
+std::vector<double> defaultFrequencies() {
+  std::vector<double> f(12);
+  for (int k = 0; k < 12; ++k) f[k] = 0.2 * std::pow(100.0, k / 11.0);
+  return f;
+}
+
+// The -3 dB point, interpolated in log-frequency between the last point above
+// and the first below; NaN if the gain never falls below or starts below.
+double bandwidth(const std::vector<FrequencyPoint>& points) {
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (points[k].gain_db >= -3.0) continue;
+    if (k == 0) return kNaN;
+    const FrequencyPoint &a = points[k - 1], &b = points[k];
+    const double s = (-3.0 - a.gain_db) / (b.gain_db - a.gain_db);
+    return std::exp(std::log(a.frequency_hz) + s * (std::log(b.frequency_hz) - std::log(a.frequency_hz)));
+  }
+  return kNaN;
+}
+
+// ---- Relay -------------------------------------------------------------------
+
+struct Oscillation {
+  double amplitude = 0.0, period = 0.0, spread = kInf;
+  int periods = 0;
+};
+
+// Amplitude (half peak-to-peak) and period (upward crossings of the mean, a
+// Schmitt trigger at a quarter amplitude below it so chatter near the mean
+// counts once) of y over samples from `from`.
+Oscillation measureOscillation(const std::vector<double>& t, const std::vector<double>& y, std::size_t from) {
+  Oscillation o;
+  if (from + 2 >= y.size()) return o;
+  const auto [lo, hi] = std::minmax_element(y.begin() + from, y.end());
+  o.amplitude = 0.5 * (*hi - *lo);
+  const double mean = std::accumulate(y.begin() + from, y.end(), 0.0) / static_cast<double>(y.size() - from);
+  std::vector<double> crossings;
+  bool armed = false;
+  for (std::size_t k = from + 1; k < y.size(); ++k) {
+    if (y[k] - mean < -0.25 * o.amplitude) armed = true;
+    if (armed && y[k - 1] < mean && y[k] >= mean) {
+      crossings.push_back(t[k - 1] + (mean - y[k - 1]) / (y[k] - y[k - 1]) * (t[k] - t[k - 1]));
+      armed = false;
+    }
+  }
+  o.periods = static_cast<int>(crossings.size()) - 1;
+  if (o.periods < 1) return o;
+  double shortest = kInf, longest = 0.0;
+  for (std::size_t k = 1; k < crossings.size(); ++k) {
+    shortest = std::min(shortest, crossings[k] - crossings[k - 1]);
+    longest = std::max(longest, crossings[k] - crossings[k - 1]);
+  }
+  o.period = (crossings.back() - crossings.front()) / o.periods;
+  o.spread = (longest - shortest) / o.period;
+  return o;
+}
+
+// Relay amplitude d: as given, else 10 % of the command limit at rest, else
+// 10 % of the static load.
+double relayAmplitude(const Model& model, const RelayOptions& o, double static_command) {
+  if (o.relay_amplitude != 0.0) return std::abs(o.relay_amplitude);
+  const CommandRange range = commandRange(model, o.actuator, 0.0);
+  if (std::isfinite(range.max)) return 0.1 * range.max;
+  if (static_command != 0.0) return 0.1 * std::abs(static_command);
+  throw InputError("relay tuning: actuator " + std::to_string(o.actuator) +
+                   " has no force limit and no static load to take 10 % of; give relay_amplitude");
+}
+
+// ---- Gain optimisation ----------------------------------------------------------
+
+// The first window_s seconds of the trajectory (every sample up to the first
+// at or past the window's end; at least two).
+PoseTrajectory windowed(const PoseTrajectory& trajectory, double window_s) {
+  if (window_s <= 0.0) return trajectory;
+  PoseTrajectory w;
+  w.origin = trajectory.origin;
+  for (int k = 0; k < trajectory.sampleCount(); ++k) {
+    w.times.push_back(trajectory.times[k]);
+    w.poses.push_back(trajectory.poses[k]);
+    if (k >= 1 && trajectory.times[k] - trajectory.times.front() >= window_s) break;
+  }
+  return w;
+}
+
+struct TrackingScore {
+  bool completed = false;
+  bool cancelled = false;
+  double ise = 0.0;                 // sum over actuators of the integral of the squared position error
+  double saturated_fraction = 0.0;  // of the recorded samples where any actuator saturated
+};
+
+TrackingScore trackingScore(const SimulationResult& run) {
+  TrackingScore s;
+  s.completed = run.completed();
+  s.cancelled = run.status == SimulationStatus::Cancelled;
+  if (!s.completed || run.samples() < 2) return s;
+  int saturated_rows = 0;
+  for (int k = 0; k < run.samples(); ++k) {
+    const double dt = k == 0 ? 0.0 : run.time[k] - run.time[k - 1];
+    s.ise += (run.commanded_position.row(k) - run.actual_position.row(k)).squaredNorm() * dt;
+    if (run.saturated.row(k).maxCoeff() > 0) ++saturated_rows;
+  }
+  s.saturated_fraction = static_cast<double>(saturated_rows) / run.samples();
+  return s;
+}
+
+// Cost of a diverged evaluation: worse than any finite cost a working set reaches.
+constexpr double kFailedCost = 1e6;
+
+class GainCost {
+ public:
+  GainCost(const Model& model, const PoseTrajectory& trajectory, const GainOptimisationOptions& options,
+           const SimulationOptions& base, const std::atomic<bool>* cancel)
+      : model_(model), trajectory_(trajectory), options_(options), base_(base), cancel_(cancel) {}
+
+  // The cost of `gains` on every actuator; NaN if cancelled. The first call
+  // sets the ISE normalisation.
+  double operator()(const PidGains& gains) {
+    SimulationOptions options = base_;
+    options.control.gains = {gains};
+    const TrackingScore score = trackingScore(simulateTrajectory(model_, trajectory_, options, {}, cancel_));
+    if (score.cancelled) return kNaN;
+    if (!score.completed) return kFailedCost;
+    StepResponseOptions step;
+    step.actuator = 0;
+    step.duration_s = options_.step_duration_s;
+    const StepResponse r = stepResponseImpl(model_, {gains}, step, base_, cancel_);
+    if (r.status == SimulationStatus::Cancelled) return kNaN;
+    if (r.status != SimulationStatus::Completed) return kFailedCost;
+    if (!(ise0_ > 0.0)) ise0_ = score.ise > 0.0 ? score.ise : 1.0;
+    return options_.weight_ise * score.ise / ise0_ + options_.weight_overshoot * r.overshoot +
+           options_.weight_saturation * score.saturated_fraction;
+  }
+
+ private:
+  const Model& model_;
+  const PoseTrajectory& trajectory_;
+  const GainOptimisationOptions& options_;
+  const SimulationOptions& base_;
+  const std::atomic<bool>* cancel_;
+  double ise0_ = 0.0;
+};
+
+// Which of kp, ki, kd are optimised (in log space): kp always, ki and kd
+// unless zero in the initial set.
+struct LogGainMap {
+  PidGains initial;
+  std::vector<int> active;  // 0 = kp, 1 = ki, 2 = kd
+
+  explicit LogGainMap(const PidGains& g) : initial(g) {
+    active.push_back(0);
+    if (g.ki > 0.0) active.push_back(1);
+    if (g.kd > 0.0) active.push_back(2);
+  }
+  Eigen::VectorXd start() const {
+    Eigen::VectorXd x(active.size());
+    for (std::size_t k = 0; k < active.size(); ++k) x[k] = std::log(component(initial, active[k]));
+    return x;
+  }
+  PidGains gains(const Eigen::VectorXd& x) const {
+    PidGains g = initial;
+    for (std::size_t k = 0; k < active.size(); ++k) component(g, active[k]) = std::exp(x[k]);
+    return g;
+  }
+  static double& component(PidGains& g, int c) { return c == 0 ? g.kp : c == 1 ? g.ki : g.kd; }
+  static double component(const PidGains& g, int c) { return c == 0 ? g.kp : c == 1 ? g.ki : g.kd; }
+};
+
+// Nelder-Mead (Lagarias et al. 1998 coefficients: reflect 1, expand 2,
+// contract 1/2, shrink 1/2) with an evaluation budget; `evaluate` returns NaN
+// to stop (cancelled).
+class NelderMead {
+ public:
+  using Function = std::function<double(const Eigen::VectorXd&)>;
+
+  NelderMead(Function f, int budget) : f_(std::move(f)), budget_(budget) {}
+
+  // Minimises from the simplex x0, x0 + step e_k; the best point and value.
+  void run(const Eigen::VectorXd& x0, double step) {
+    const int n = static_cast<int>(x0.size());
+    simplex_.push_back(x0);
+    values_.push_back(value0_);
+    for (int k = 0; k < n && !stop_; ++k) add(x0 + step * Eigen::VectorXd::Unit(n, k));
+    while (!stop_ && evaluations_ < budget_) iterate();
+  }
+
+  // The first evaluation, made by the caller (the initial gains).
+  void setStartValue(double v) { value0_ = v; }
+  bool stopped() const { return stop_; }
+
+ private:
+  bool evaluate(const Eigen::VectorXd& x, double& value) {
+    if (evaluations_ >= budget_ || stop_) return false;
+    value = f_(x);
+    ++evaluations_;
+    if (std::isnan(value)) stop_ = true;
+    return !stop_;
+  }
+  void add(const Eigen::VectorXd& x) {
+    double v;
+    if (!evaluate(x, v)) return;
+    simplex_.push_back(x);
+    values_.push_back(v);
+  }
+  void sort() {
+    std::vector<std::size_t> order(simplex_.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return values_[a] < values_[b]; });
+    std::vector<Eigen::VectorXd> s;
+    std::vector<double> v;
+    for (std::size_t k : order) {
+      s.push_back(simplex_[k]);
+      v.push_back(values_[k]);
+    }
+    simplex_.swap(s);
+    values_.swap(v);
+  }
+  void iterate() {
+    sort();
+    const std::size_t worst = simplex_.size() - 1;
+    Eigen::VectorXd centroid = Eigen::VectorXd::Zero(simplex_[0].size());
+    for (std::size_t k = 0; k < worst; ++k) centroid += simplex_[k];
+    centroid /= static_cast<double>(worst);
+    const Eigen::VectorXd reflected = centroid + (centroid - simplex_[worst]);
+    double fr;
+    if (!evaluate(reflected, fr)) return;
+    if (fr < values_[0]) {
+      double fe;
+      const Eigen::VectorXd expanded = centroid + 2.0 * (centroid - simplex_[worst]);
+      if (evaluate(expanded, fe) && fe < fr) return replaceWorst(expanded, fe);
+      return replaceWorst(reflected, fr);
+    }
+    if (fr < values_[worst - 1]) return replaceWorst(reflected, fr);
+    const bool outside = fr < values_[worst];
+    const Eigen::VectorXd contracted =
+        outside ? centroid + 0.5 * (reflected - centroid) : centroid + 0.5 * (simplex_[worst] - centroid);
+    double fc;
+    if (!evaluate(contracted, fc)) return;
+    if (fc < (outside ? fr : values_[worst])) return replaceWorst(contracted, fc);
+    for (std::size_t k = 1; k < simplex_.size(); ++k) {
+      simplex_[k] = simplex_[0] + 0.5 * (simplex_[k] - simplex_[0]);
+      if (!evaluate(simplex_[k], values_[k])) return;
+    }
+  }
+  void replaceWorst(const Eigen::VectorXd& x, double v) {
+    simplex_.back() = x;
+    values_.back() = v;
+  }
+
+  Function f_;
+  int budget_;
+  int evaluations_ = 1;  // the start value counts
+  double value0_ = kNaN;
+  bool stop_ = false;
+  std::vector<Eigen::VectorXd> simplex_;
+  std::vector<double> values_;
+};
+
+}  // namespace
+
+StepResponse stepResponse(const Model& model, const std::vector<PidGains>& gains, const StepResponseOptions& options,
+                          const SimulationOptions& base) {
+  return stepResponseImpl(model, gains, options, base, nullptr);
+}
+
+FrequencyResponse frequencyResponse(const Model& model, const std::vector<PidGains>& gains,
+                                    const FrequencyResponseOptions& options, const SimulationOptions& base) {
+  checkActuator(model, options.actuator, "frequency response");
+  if (options.cycles < 1)
+    throw InputError("frequency response: cycles must be >= 1 (got " + std::to_string(options.cycles) + ")");
+  std::vector<double> frequencies = options.frequencies_hz.empty() ? defaultFrequencies() : options.frequencies_hz;
+  for (double f : frequencies)
+    if (!(f > 0.0)) throw InputError("frequency response: frequencies must be > 0 Hz (got " + std::to_string(f) + ")");
+  std::sort(frequencies.begin(), frequencies.end());
+  const double amplitude =
+      options.amplitude != 0.0 ? options.amplitude : 0.005 * actuatorRange(model, options.actuator);
+  if (!(std::abs(amplitude) > 0.0)) throw InputError("frequency response: amplitude 0 and the actuator has no range");
+  const std::vector<PidGains> all = resolvedGains(model, gains, "frequency response");
+  constexpr int kSettleCycles = 2;
+  FrequencyResponse response;
+  double previous_phase = 0.0;
+  for (double f : frequencies) {
+    const double w = 2.0 * std::numbers::pi * f;
+    Experiment e;
+    e.actuator = options.actuator;
+    e.duration_s = (kSettleCycles + options.cycles) / f;
+    e.command = [amplitude, w](double t) { return CommandSample{amplitude * std::sin(w * t), 0.0}; };
+    const ExperimentRecord rec = runExperiment(model, all, e, base);
+    if (rec.status != SimulationStatus::Completed) {
+      response.status = rec.status;
+      response.message = formatted("at %.4g Hz: ", f) + rec.message;
+      break;
+    }
+    const std::size_t from = static_cast<std::size_t>(std::lround(kSettleCycles / f / base.physics.step_s));
+    const std::complex<double> ratio =
+        firstHarmonic(rec.time, rec.position, w, from) / firstHarmonic(rec.time, rec.command, w, from);
+    FrequencyPoint p;
+    p.frequency_hz = f;
+    p.gain = std::abs(ratio);
+    p.gain_db = 20.0 * std::log10(p.gain);
+    // Unwrapped across frequencies: the lag keeps growing past -180 deg.
+    double phase = std::arg(ratio) * 180.0 / std::numbers::pi;
+    while (phase - previous_phase > 180.0) phase -= 360.0;
+    while (phase - previous_phase < -180.0) phase += 360.0;
+    p.phase_deg = previous_phase = phase;
+    response.points.push_back(p);
+  }
+  response.bandwidth_hz = bandwidth(response.points);
+  if (response.status == SimulationStatus::Completed)
+    response.message = formatted("%.0f frequencies, bandwidth %.4g Hz", static_cast<double>(response.points.size()),
+                                 response.bandwidth_hz);
+  return response;
+}
+
+RelayTuning relayTune(const Model& model, const std::vector<PidGains>& hold_gains, const RelayOptions& options,
+                      const SimulationOptions& base) {
+  checkActuator(model, options.actuator, "relay tuning");
+  if (!(options.duration_s > 0.0))
+    throw InputError("relay tuning: duration_s must be > 0 (got " + std::to_string(options.duration_s) + ")");
+  if (options.hysteresis < 0.0)
+    throw InputError("relay tuning: hysteresis must be >= 0 (got " + std::to_string(options.hysteresis) + ")");
+  checkStep(base);
+  const std::vector<PidGains> gains = resolvedGains(model, hold_gains, "relay tuning");
+  ActuatorLoop loop(model, gains, base);
+  Experiment e;
+  e.actuator = options.actuator;
+  e.duration_s = options.duration_s;
+  e.relay = true;
+  e.relay_amplitude = relayAmplitude(model, options, loop.staticCommand(options.actuator));
+  e.hysteresis = options.hysteresis;
+  e.command = [](double) { return CommandSample{}; };
+  const ExperimentRecord rec = loop.run(e, nullptr);
+  RelayTuning r;
+  r.status = rec.status;
+  r.message = rec.message;
+  if (rec.status != SimulationStatus::Completed) return r;
+  const Oscillation o = measureOscillation(rec.time, rec.position, rec.time.size() / 2);
+  r.oscillation_amplitude = o.amplitude;
+  r.ultimate_period_s = o.period;
+  if (!(o.amplitude > 0.0) || o.periods < 1) {
+    r.message = "relay tuning: no oscillation in the measured half";
+    return r;
+  }
+  r.ultimate_gain = 4.0 * e.relay_amplitude / (std::numbers::pi * o.amplitude);
+  r.gains = gainsOf(gains, options.actuator);  // keeps its derivative filter and anti-windup
+  r.gains.kp = 0.6 * r.ultimate_gain;
+  r.gains.ki = r.gains.kp / (0.5 * o.period);
+  r.gains.kd = r.gains.kp * o.period / 8.0;
+  r.converged = o.periods >= 3 && o.spread < 0.1;
+  r.message = formatted("relay d = %.4g: amplitude %.4g, Tu %.4g s", e.relay_amplitude, o.amplitude, o.period) +
+              formatted(", %.0f periods, spread %.3g", o.periods, o.spread) +
+              (r.converged ? "" : " (not converged: needs 3 periods within 10 %)");
+  return r;
+}
+
+GainOptimisation optimiseGains(const Model& model, const PoseTrajectory& trajectory, const PidGains& initial,
+                               const GainOptimisationOptions& options, const SimulationOptions& base,
+                               const TuningProgress& progress, const std::atomic<bool>* cancel) {
+  if (!(initial.kp > 0.0) || initial.ki < 0.0 || initial.kd < 0.0)
+    throw InputError(formatted("gain optimisation: initial gains need kp > 0, ki >= 0, kd >= 0 (got %g, %g, %g)",
+                               initial.kp, initial.ki, initial.kd));
+  if (options.max_evaluations < 1)
+    throw InputError("gain optimisation: max_evaluations must be >= 1 (got " + std::to_string(options.max_evaluations) +
+                     ")");
+  GainOptimisation result;
+  result.initial = result.best = initial;
+  result.initial_cost = result.best_cost = kNaN;
+  if (cancel && cancel->load()) {
+    result.message = "cancelled before the first evaluation";
+    return result;
+  }
+  const PoseTrajectory window = windowed(trajectory, options.window_s);
+  GainCost cost(model, window, options, base, cancel);
+  const LogGainMap map(initial);
+  auto record = [&](const PidGains& g, double c) {
+    ++result.evaluations;
+    if (c < result.best_cost || std::isnan(result.best_cost)) {
+      result.best_cost = c;
+      result.best = g;
+    }
+    result.cost_history.push_back(result.best_cost);
+    if (progress) progress(static_cast<double>(result.evaluations) / options.max_evaluations);
+  };
+  const double c0 = cost(initial);
+  if (std::isnan(c0)) {
+    result.message = "cancelled during the first evaluation";
+    return result;
+  }
+  result.initial_cost = c0;
+  record(initial, c0);
+  NelderMead search(
+      [&](const Eigen::VectorXd& x) {
+        const PidGains g = map.gains(x);
+        const double c = cost(g);
+        if (!std::isnan(c)) record(g, c);
+        return c;
+      },
+      options.max_evaluations);
+  search.setStartValue(c0);
+  search.run(map.start(), std::log(2.0));  // first simplex: each gain doubled
+  result.message =
+      formatted("%.0f evaluations, cost %.4g -> %.4g", result.evaluations, result.initial_cost, result.best_cost) +
+      (search.stopped() ? " (cancelled)" : "");
+  return result;
+}
+
+}  // namespace stewart

@@ -1,0 +1,439 @@
+// Rigid-body inverse dynamics by the principle of virtual work (Tsai 2000)
+// for the legs and the platform, recursive Newton-Euler (serial_chain.hpp)
+// for the hexapod's serial axes.
+//
+// Every moving body's inertial-minus-gravity wrench (F = m (a_com - g),
+// M = I alpha + w x I w about its centre of mass) is mapped to the platform
+// twist through the body's velocity Jacobian. The legs' parts are functions
+// of the platform joint velocity Pdot (and, on rotary legs, the crank tip
+// velocity Cdot = r t qdot), so each leg reduces to a force f_P acting
+// through Pdot, i.e. the wrench [f_P; R p x f_P] on the platform, plus a
+// torque acting through its own crank rate (crank inertia and the rod's
+// share at the crank tip), which goes straight into that actuator's effort.
+
+#include "engine/dynamics/inverse_dynamics.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "engine/dynamics/serial_chain.hpp"
+
+namespace stewart {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int kMaxLegs = 6;  // checkModelConsistency: 3 or 6 legs
+
+// Up to 6 x 6 without heap allocation (the simulator calls this every step).
+using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+
+// Motion of one rigid part of a leg. Its inertia is a scalar: legs and rods
+// turn without spin about their own axis (so w and alpha are perpendicular
+// to it and the tensor acts as the transverse inertia); cranks and arms turn
+// about their fixed pivot axis (only the inertia about that axis counts, the
+// pivot takes the rest).
+struct PartMotion {
+  double mass = 0.0;
+  double inertia = 0.0;  // kg m^2 about the com
+  Vec3 com = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+  Vec3 acceleration = Vec3::Zero();
+  Vec3 angular_velocity = Vec3::Zero();
+  Vec3 angular_acceleration = Vec3::Zero();
+
+  Vec3 force(const Vec3& g) const { return mass * (acceleration - g); }
+  Vec3 moment() const { return inertia * angular_acceleration; }  // about the com
+  double kinetic() const {
+    return 0.5 * mass * velocity.squaredNorm() + 0.5 * inertia * angular_velocity.squaredNorm();
+  }
+  double potential(const Vec3& g) const { return -mass * g.dot(com); }
+};
+
+struct LegMotion {
+  Vec3 rp = Vec3::Zero();                                     // R p_i
+  Vec3 lower = Vec3::Zero();                                  // base joint (prismatic) or crank tip C (rotary)
+  Vec3 u = Vec3::UnitZ();                                     // unit direction lower -> P
+  double length = 0.0;                                        // |P - lower|
+  double lower_com_distance = 0.0, upper_com_distance = 0.0;  // m, LegInertia's
+  Vec3 crank_e = Vec3::Zero(), crank_t = Vec3::Zero(), crank_n = Vec3::Zero();  // rotary
+  PartMotion lower_part, upper_part;
+};
+
+Vec3 perpendicular(const Vec3& x, const Vec3& u) {
+  return x - x.dot(u) * u;
+}
+
+// Exact positions, velocities and accelerations of both parts of leg i.
+LegMotion legMotion(const Model& model, int i, const LegInertia& li, const PlatformMotion& motion, double q, double qd,
+                    double qdd) {
+  const Leg& leg = model.legs[i];
+  const Mat3 R = rotationOf(motion.pose);
+  const Vec3 v = motion.twist.head<3>(), w = motion.twist.tail<3>();
+  const Vec3 a = motion.twist_dot.head<3>(), alpha = motion.twist_dot.tail<3>();
+  LegMotion m;
+  m.lower_com_distance = li.lower_com_distance;
+  m.upper_com_distance = li.upper_com_distance;
+  m.rp = R * leg.platform;
+  const Vec3 P = motion.pose.head<3>() + m.rp;
+  const Vec3 Pd = v + w.cross(m.rp);
+  const Vec3 Pdd = a + alpha.cross(m.rp) + w.cross(w.cross(m.rp));
+
+  Vec3 lower_d = Vec3::Zero(), lower_dd = Vec3::Zero();
+  if (model.isRotary()) {
+    const double r = leg.crank_length;
+    m.crank_e = std::cos(q) * leg.crank_u + std::sin(q) * leg.crank_v;
+    m.crank_t = -std::sin(q) * leg.crank_u + std::cos(q) * leg.crank_v;
+    m.crank_n = leg.crank_u.cross(leg.crank_v);
+    m.lower = leg.base + r * m.crank_e;
+    lower_d = r * qd * m.crank_t;
+    lower_dd = r * (qdd * m.crank_t - qd * qd * m.crank_e);
+    PartMotion& crank = m.lower_part;
+    crank.mass = li.lower_mass;
+    crank.inertia = li.lower_inertia;
+    crank.com = leg.base + li.lower_com_distance * m.crank_e;
+    crank.velocity = li.lower_com_distance * qd * m.crank_t;
+    crank.acceleration = li.lower_com_distance * (qdd * m.crank_t - qd * qd * m.crank_e);
+    crank.angular_velocity = qd * m.crank_n;
+    crank.angular_acceleration = qdd * m.crank_n;
+  } else {
+    m.lower = leg.base;
+  }
+
+  // The leg (prismatic) or rod (rotary) from `lower` to P, without spin:
+  // w_L = u x sdot / L, with s = P - lower = L u.
+  const Vec3 s = P - m.lower;
+  const Vec3 sd = Pd - lower_d, sdd = Pdd - lower_dd;
+  m.length = s.norm();
+  const double L = m.length;
+  m.u = s / L;
+  const Vec3& u = m.u;
+  const double Ld = u.dot(sd);  // leg extension rate; 0 on a rod
+  const Vec3 wL = u.cross(sd) / L;
+  const Vec3 ud = wL.cross(u);
+  const Vec3 alphaL = (ud.cross(sd) + u.cross(sdd) - Ld * wL) / L;
+  const Vec3 udd = alphaL.cross(u) + wL.cross(ud);
+
+  PartMotion& upper = m.upper_part;
+  upper.mass = li.upper_mass;
+  upper.inertia = li.upper_inertia;
+  upper.com = P - li.upper_com_distance * u;
+  upper.velocity = Pd - li.upper_com_distance * ud;
+  upper.acceleration = Pdd - li.upper_com_distance * udd;
+  upper.angular_velocity = wL;
+  upper.angular_acceleration = alphaL;
+  if (!model.isRotary()) {
+    PartMotion& cylinder = m.lower_part;
+    cylinder.mass = li.lower_mass;
+    cylinder.inertia = li.lower_inertia;
+    cylinder.com = leg.base + li.lower_com_distance * u;
+    cylinder.velocity = li.lower_com_distance * ud;
+    cylinder.acceleration = li.lower_com_distance * udd;
+    cylinder.angular_velocity = wL;
+    cylinder.angular_acceleration = alphaL;
+  }
+  return m;
+}
+
+// What one leg needs, split by the velocity it works through.
+struct LegLoad {
+  Vec3 at_platform_joint = Vec3::Zero();  // N, conjugate to Pdot
+  double at_actuator = 0.0;               // N m, conjugate to the crank rate (rotary)
+  double crank_torque = 0.0;              // N m, the crank/arm alone about its pivot (rotary)
+};
+
+LegLoad legLoad(const Model& model, const Leg& leg, const LegMotion& m, const Vec3& g) {
+  LegLoad load;
+  const Vec3& u = m.u;
+  const double L = m.length;
+  const Vec3 F1 = m.lower_part.force(g), F2 = m.upper_part.force(g);
+  const Vec3 M2 = m.upper_part.moment();
+  if (!model.isRotary()) {
+    // Cylinder com velocity d1/L Pdot_perp, piston's Pdot - d2/L Pdot_perp,
+    // common angular velocity u x Pdot / L.
+    const double d1 = m.lower_com_distance, d2 = m.upper_com_distance;
+    const Vec3 M = m.lower_part.moment() + M2;
+    load.at_platform_joint = M.cross(u) / L + (d1 / L) * perpendicular(F1, u) + F2 - (d2 / L) * perpendicular(F2, u);
+    return load;
+  }
+  // Rod: com velocity Pdot - d2/d sdot, angular velocity u x sdot / d, with
+  // sdot = Pdot - Cdot perpendicular to u.
+  const double d2 = m.upper_com_distance;
+  const Vec3 through_s = -(d2 / L) * perpendicular(F2, u) + M2.cross(u) / L;  // conjugate to sdot
+  load.at_platform_joint = F2 + through_s;
+  // Crank: torque about its pivot axis n through the base pivot.
+  load.crank_torque = m.crank_n.dot((m.lower_part.com - leg.base).cross(F1)) +
+                      m.lower_part.inertia * m.crank_n.dot(m.lower_part.angular_acceleration);
+  load.at_actuator = load.crank_torque - leg.crank_length * m.crank_t.dot(through_s);
+  return load;
+}
+
+// Force the platform exerts on leg i at its platform joint, from the leg's
+// own balance given the actuator effort f (prismatic: universal joint at the
+// base, ball at the platform; rotary: balls at both ends of the rod): the
+// transverse part from the moment balance about the lower joint, the axial
+// part from the piston (prismatic) or the crank (rotary).
+Vec3 platformJointForceOnLeg(const Model& model, const Leg& leg, const LegMotion& m, const LegLoad& load, double f,
+                             const Vec3& g) {
+  const Vec3& u = m.u;
+  const double L = m.length;
+  const Vec3 F2 = m.upper_part.force(g);
+  if (!model.isRotary()) {
+    // Whole leg about the base joint (the U joint takes moments along u only).
+    const Vec3 Mb = (m.lower_part.com - leg.base).cross(m.lower_part.force(g)) + m.lower_part.moment() +
+                    (m.upper_part.com - leg.base).cross(F2) + m.upper_part.moment();
+    return Mb.cross(u) / L + (F2.dot(u) - f) * u;
+  }
+  // Rod about the crank tip (ball joints at both ends).
+  const Vec3 Mc = (m.upper_part.com - m.lower).cross(F2) + m.upper_part.moment();
+  const Vec3 transverse = Mc.cross(u) / L;
+  const Vec3 rt = leg.crank_length * m.crank_t;
+  // Crank about its pivot, pushed by the rod with F_platform_on_rod - F2:
+  // f + rt . (F_platform_on_rod - F2) = crank torque.
+  const double axial = (load.crank_torque - f + rt.dot(F2) - rt.dot(transverse)) / rt.dot(u);
+  return transverse + axial * u;
+}
+
+// Inertial-minus-gravity wrench of a rigid body fixed to the platform, about
+// the platform origin: [F; M].
+Vec6 platformBodyWrench(const RigidBodyInertia& body, const PlatformMotion& motion, const Vec3& g) {
+  const Mat3 R = rotationOf(motion.pose);
+  const Vec3 w = motion.twist.tail<3>();
+  const Vec3 a = motion.twist_dot.head<3>(), alpha = motion.twist_dot.tail<3>();
+  const Vec3 rc = R * body.com;
+  const Mat3 I = R * body.inertia * R.transpose();
+  const Vec3 ac = a + alpha.cross(rc) + w.cross(w.cross(rc));
+  const Vec3 F = body.mass * (ac - g);
+  Vec6 out;
+  out.head<3>() = F;
+  out.tail<3>() = I * alpha + w.cross(I * w) + rc.cross(F);
+  return out;
+}
+
+void addBodyEnergy(const RigidBodyInertia& body, const PlatformMotion& motion, const Vec3& g, MechanicalEnergy& e) {
+  const Mat3 R = rotationOf(motion.pose);
+  const Vec3 v = motion.twist.head<3>(), w = motion.twist.tail<3>();
+  const Vec3 rc = R * body.com;
+  const Mat3 I = R * body.inertia * R.transpose();
+  const Vec3 vc = v + w.cross(rc);
+  e.kinetic += 0.5 * body.mass * vc.squaredNorm() + 0.5 * w.dot(I * w);
+  e.potential += -body.mass * g.dot(motion.pose.head<3>() + rc);
+}
+
+// Axis values padded with zeros to the model's axis count (empty = all zero).
+std::vector<double> axisValues(const std::vector<double>& values, std::size_t n) {
+  std::vector<double> out(n, 0.0);
+  for (std::size_t k = 0; k < std::min(n, values.size()); ++k) out[k] = values[k];
+  return out;
+}
+
+SerialChainResult<double> chainOf(const Model& model, const PlatformMotion& motion, const SerialAxesMotion& axes,
+                                  const Vec3& g) {
+  const std::size_t n = model.serial_axes.size();
+  return serialChainDynamics<double>(
+      model.serial_axes, model.cabin, chainPlatformMotion(motion.pose, motion.twist, motion.twist_dot),
+      axisValues(axes.angle, n), axisValues(axes.velocity, n), axisValues(axes.acceleration, n), g);
+}
+
+const LegInertia& legInertiaOf(const Model& model, int i, const InverseDynamicsOptions& options) {
+  static const LegInertia kMassless{};
+  if (!options.include_legs || i >= static_cast<int>(model.leg_inertia.size())) return kMassless;
+  return model.leg_inertia[i];
+}
+
+// Twist per unit rate of each free pose coordinate (6 x dof).
+Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> freeBasis(const Model& model, const Pose& pose) {
+  Mat6 T = Mat6::Zero();
+  T.topLeftCorner<3, 3>().setIdentity();
+  T.bottomRightCorner<3, 3>() = angularVelocityMap(pose[kRoll], pose[kPitch], pose[kYaw]);
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> B(6, model.dof());
+  int col = 0;
+  for (int c = 0; c < 6; ++c)
+    if (model.free_coordinates[c]) B.col(col++) = T.col(c);
+  return B;
+}
+
+std::string closureFailure(const Model& model, const VecN& q) {
+  for (int i = 0; i < model.legCount(); ++i)
+    if (i >= q.size() || !std::isfinite(q[i])) return "leg " + std::to_string(i + 1) + " cannot close";
+  return "a leg is at a serial singularity (crank/arm tip velocity perpendicular to its rod)";
+}
+
+}  // namespace
+
+InverseDynamicsResult inverseDynamics(const Model& model, const PlatformMotion& motion, const SerialAxesMotion& axes,
+                                      const InverseDynamicsOptions& options) {
+  InverseDynamicsResult result;
+  const int n = model.legCount();
+  if (n < 1 || n > kMaxLegs) {
+    result.failure = "the model has " + std::to_string(n) + " legs (3 or 6 expected)";
+    return result;
+  }
+  const std::size_t n_axes = model.serial_axes.size();
+  const Vec3& g = options.gravity;
+  result.actuator_efforts = VecN::Constant(n, kNaN);
+
+  for (const std::vector<double>* values : {&axes.angle, &axes.velocity, &axes.acceleration}) {
+    if (!values->empty() && values->size() != n_axes) {
+      result.failure = "serial axes motion has " + std::to_string(values->size()) + " values for " +
+                       std::to_string(n_axes) + " axes";
+      return result;
+    }
+  }
+
+  // Serial axes first: their loads do not depend on the legs.
+  const SerialChainResult<double> chain = chainOf(model, motion, axes, g);
+  result.axes.resize(n_axes);
+  for (std::size_t k = 0; k < n_axes; ++k) {
+    SerialAxisLoad& load = result.axes[k];
+    load.joint_torque = chain.axes[k].joint_torque;
+    load.motor_torque = load.joint_torque / model.serial_axes[k].gear_ratio;
+    load.interface.force = chain.axes[k].interface.force;
+    load.interface.moment = chain.axes[k].interface.moment;
+    load.joint_origin = chain.axes[k].joint_origin;
+    load.joint_axis = chain.axes[k].joint_axis;
+  }
+
+  VecN q, qd, qdd;
+  if (!actuatorMotion(model, motion.pose, motion.twist, motion.twist_dot, q, qd, qdd)) {
+    result.actuator_positions = q;
+    result.failure = closureFailure(model, q);
+    return result;
+  }
+  result.actuator_positions = q;
+  result.actuator_velocities = qd;
+  result.actuator_accelerations = qdd;
+
+  // What the legs must deliver to the platform: platform, payload and the
+  // reaction of the serial chain.
+  Vec6 platform_need = platformBodyWrench(model.platform, motion, g) + platformBodyWrench(model.payload, motion, g);
+  platform_need.head<3>() -= chain.on_platform.force;
+  platform_need.tail<3>() -= chain.on_platform.moment;
+
+  // Generalised force in twist space: the platform's need plus every leg's share.
+  Vec6 F = platform_need;
+  VecN direct = VecN::Zero(n);
+  std::array<LegMotion, kMaxLegs> legs;
+  std::array<LegLoad, kMaxLegs> loads;
+  for (int i = 0; i < n; ++i) {
+    legs[i] = legMotion(model, i, legInertiaOf(model, i, options), motion, q[i], qd[i], qdd[i]);
+    loads[i] = legLoad(model, model.legs[i], legs[i], g);
+    F.head<3>() += loads[i].at_platform_joint;
+    F.tail<3>() += legs[i].rp.cross(loads[i].at_platform_joint);
+    direct[i] = loads[i].at_actuator;
+  }
+
+  // J^T f = F (6 legs) or, on the free coordinates only, (J B)^T f = B^T F.
+  const MatN6 J = actuatorJacobian(model, motion.pose, q);
+  SmallMatrix A;
+  SmallVector rhs;
+  if (model.dof() == 6) {
+    A = J.transpose();
+    rhs = F;
+  } else {
+    const auto B = freeBasis(model, motion.pose);
+    A = (J * B).transpose();
+    rhs = B.transpose() * F;
+  }
+  if (A.rows() != n || A.cols() != n || !A.allFinite()) {
+    result.failure = "the actuator Jacobian is not square or not finite";
+    return result;
+  }
+  const Eigen::PartialPivLU<SmallMatrix> lu(A);
+  if (!(lu.rcond() > 1e-12)) {
+    result.failure = "the actuator Jacobian is singular (parallel singularity)";
+    return result;
+  }
+  const SmallVector f_platform = lu.solve(rhs);
+  result.actuator_efforts = f_platform + direct;
+
+  // What the legs exert on the platform, from each leg's own balance.
+  for (int i = 0; i < n; ++i) {
+    const Vec3 on_leg = platformJointForceOnLeg(model, model.legs[i], legs[i], loads[i], result.actuator_efforts[i], g);
+    result.platform_support.force -= on_leg;
+    result.platform_support.moment -= legs[i].rp.cross(on_leg);
+  }
+  result.valid = true;
+  return result;
+}
+
+MechanicalEnergy mechanicalEnergy(const Model& model, const PlatformMotion& motion, const SerialAxesMotion& axes,
+                                  const InverseDynamicsOptions& options) {
+  const Vec3& g = options.gravity;
+  MechanicalEnergy e;
+  addBodyEnergy(model.platform, motion, g, e);
+  addBodyEnergy(model.payload, motion, g, e);
+  const SerialChainResult<double> chain = chainOf(model, motion, axes, g);
+  e.kinetic += chain.kinetic_energy;
+  e.potential += chain.potential_energy;
+  if (!options.include_legs) return e;
+  VecN q, qd, qdd;
+  if (!actuatorMotion(model, motion.pose, motion.twist, motion.twist_dot, q, qd, qdd)) {
+    e.kinetic = e.potential = kNaN;
+    return e;
+  }
+  for (int i = 0; i < model.legCount(); ++i) {
+    const LegMotion m = legMotion(model, i, legInertiaOf(model, i, options), motion, q[i], qd[i], qdd[i]);
+    e.kinetic += m.lower_part.kinetic() + m.upper_part.kinetic();
+    e.potential += m.lower_part.potential(g) + m.upper_part.potential(g);
+  }
+  return e;
+}
+
+PlatformMotion platformMotionFromPoseRates(const Pose& pose, const Vec6& pose_rates, const Vec6& pose_accelerations) {
+  PlatformMotion m;
+  m.pose = pose;
+  m.twist = twistFromPoseRates(pose, pose_rates);
+  m.twist_dot = twistDotFromPoseRates(pose, pose_rates, pose_accelerations);
+  return m;
+}
+
+InverseDynamicsSeries inverseDynamicsSeries(const Model& model, const std::vector<double>& times,
+                                            const std::vector<Pose>& poses, const InverseDynamicsOptions& options) {
+  if (times.size() != poses.size() || times.size() < 3)
+    throw std::invalid_argument("inverseDynamicsSeries: need as many poses as times, at least 3");
+  const int m = static_cast<int>(times.size());
+  const int n = model.legCount();
+  const int n_axes = static_cast<int>(model.serial_axes.size());
+  InverseDynamicsSeries out;
+  out.time = times;
+  out.actuator_efforts = Eigen::MatrixXd::Constant(m, n, kNaN);
+  out.axis_torques = Eigen::MatrixXd::Constant(m, n_axes, kNaN);
+  for (int k = 0; k < m; ++k) {
+    // Three-point Lagrange derivatives on the (possibly non-uniform) grid, as
+    // actuatorTrajectory; angles unwrapped around the centre sample.
+    const int c = std::clamp(k, 1, m - 2);
+    const double t0 = times[c - 1], t1 = times[c], t2 = times[c + 1], t = times[k];
+    const double d0 = ((t - t1) + (t - t2)) / ((t0 - t1) * (t0 - t2));
+    const double d1 = ((t - t0) + (t - t2)) / ((t1 - t0) * (t1 - t2));
+    const double d2 = ((t - t0) + (t - t1)) / ((t2 - t0) * (t2 - t1));
+    const double e0 = 2.0 / ((t0 - t1) * (t0 - t2));
+    const double e1 = 2.0 / ((t1 - t0) * (t1 - t2));
+    const double e2 = 2.0 / ((t2 - t0) * (t2 - t1));
+    Pose p0 = poses[c - 1], p1 = poses[c], p2 = poses[c + 1];
+    for (int j = kRoll; j <= kYaw; ++j) {
+      p0[j] = p1[j] + wrapAngle(p0[j] - p1[j]);
+      p2[j] = p1[j] + wrapAngle(p2[j] - p1[j]);
+    }
+    const Vec6 rates = d0 * p0 + d1 * p1 + d2 * p2;
+    const Vec6 accelerations = e0 * p0 + e1 * p1 + e2 * p2;
+    const InverseDynamicsResult r =
+        inverseDynamics(model, platformMotionFromPoseRates(poses[k], rates, accelerations), {}, options);
+    for (int a = 0; a < n_axes && a < static_cast<int>(r.axes.size()); ++a)
+      out.axis_torques(k, a) = r.axes[a].joint_torque;
+    if (!r.valid) {
+      out.invalid_samples.push_back(k);
+      continue;
+    }
+    out.actuator_efforts.row(k) = r.actuator_efforts.transpose();
+  }
+  return out;
+}
+
+}  // namespace stewart

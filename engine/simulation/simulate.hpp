@@ -1,0 +1,109 @@
+#pragma once
+// Trajectory-following simulation: the Bullet mechanism
+// (bullet_platform.hpp) driven by one PID per actuator (engine/control/pid.hpp)
+// with optional inverse-dynamics feed-forward, through the actuator models
+// (engine/control/actuator_model.hpp), at a fixed step. The serial axes of
+// the hexapod are held at their commanded angle (0 unless given) by PIDs of
+// their own with feed-forward from the serial-axis inverse dynamics.
+//
+// The command: the pose trajectory is interpolated to the step (cubic Hermite
+// through the samples, rates by second-order differences), actuator positions
+// by IK of the interpolated pose, actuator rates and accelerations exactly
+// from the pose rates (actuatorMotion).
+//
+// A run stops early with a status, never an exception, when the mechanism
+// diverges (a non-finite state, or a loop drift above the tolerance) or the
+// caller cancels.
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/control/pid.hpp"
+#include "engine/core/pose.hpp"
+#include "engine/kinematics/kinematics.hpp"
+#include "engine/model/model.hpp"
+#include "engine/simulation/bullet_platform.hpp"
+#include "engine/trajectory/pose_trajectory.hpp"
+
+namespace stewart {
+
+// How the actuators' feedback is discretised. Explicit: the PID output as
+// is, which is unstable once kd * step exceeds about twice the actuator's
+// effective inertia (the paper 001 gains on the organ platform's 0.4 g m^2
+// cranks: kd dt / m ~ 140). Implicit ("stable PD", Tan, Liu and Turk 2011):
+// the feedback acts on the error predicted one step ahead, with the
+// acceleration it causes solved through the actuator-space inertia M_q at
+// home, u = (M_q + dt Kd)^-1 M_q (Kp (e + dt e') + Kd e' + Ki int e); the
+// same continuous-time controller, stable for any gains, but without the
+// PID's anti-windup (its limits are applied after the scaling). Auto:
+// implicit where some actuator's kd * step exceeds half its inertia.
+enum class FeedbackDiscretisation { Auto, Explicit, Implicit };
+
+struct ControllerSettings {
+  std::vector<PidGains> gains;  // one per actuator, or one for all; empty = defaultGains(model)
+  bool feedforward = true;      // add the inverse dynamics effort (through the drive model) to the PID output
+  PidGains axis_gains;          // serial axes (hexapod); zero = defaultAxisGains(model)
+  FeedbackDiscretisation discretisation = FeedbackDiscretisation::Auto;
+};
+
+struct SimulationOptions {
+  BulletSettings physics;  // step_s is the control and physics step
+  ControllerSettings control;
+  double loop_drift_tolerance_m = 1e-3;  // larger drift = divergence
+  int record_every = 1;                  // record every k-th step (and the last)
+  bool actuated = true;                  // false: zero efforts, controllers off (passive runs, energy checks)
+};
+
+enum class SimulationStatus { Completed, Diverged, Cancelled };
+const char* simulationStatusName(SimulationStatus s);  // "completed", "diverged", "cancelled"
+
+// Recorded time series, one row per recorded step, one column per actuator
+// (or serial axis, or pose coordinate).
+struct SimulationResult {
+  SimulationStatus status = SimulationStatus::Completed;
+  double stop_time_s = 0.0;  // time of the last step (where it diverged, if it did)
+  std::string message;       // what happened, e.g. "loop drift 1.3 mm above 1 mm at t = 2.431 s"
+
+  std::vector<double> time;                             // s
+  Eigen::MatrixXd commanded_position, actual_position;  // m or rad
+  Eigen::MatrixXd commanded_velocity, actual_velocity;  // m/s or rad/s
+  Eigen::MatrixXd feedforward;   // controller-side feed-forward (N, N m, or motor N m for the lift)
+  Eigen::MatrixXd command;       // controller output before the actuator's limits
+  Eigen::MatrixXd effort;        // delivered at the mechanism: N or N m
+  Eigen::MatrixXd motor_speed;   // rad/s at the motor (lift) or the actuator rate
+  Eigen::MatrixXd motor_torque;  // N m at the motor (lift), else the limited command
+  Eigen::MatrixXd power;         // W
+  Eigen::MatrixXi saturated;     // 1 where a limit cut the command
+  std::vector<Pose> commanded_pose, actual_pose;
+  Eigen::MatrixXd axis_commanded, axis_actual, axis_torque;  // serial axes: rad, rad, N m at the axis
+  Eigen::VectorXd loop_drift_m;
+  Eigen::VectorXd energy_j;  // kinetic + potential of the mechanism
+
+  double max_loop_drift_m = 0.0;
+  long steps = 0;
+  double wall_time_s = 0.0;
+  double real_time_factor = 0.0;   // simulated seconds per wall second
+  bool implicit_feedback = false;  // which discretisation ran (ControllerSettings::discretisation)
+
+  bool completed() const { return status == SimulationStatus::Completed; }
+  int samples() const { return static_cast<int>(time.size()); }
+};
+
+// Gains that track the model's trajectories well out of the box: the paper
+// 001 gains (Kp 500, Ki 0.1, Kd 50) scaled to the family's effort and inertia
+// (see the .cpp for how).
+std::vector<PidGains> defaultGains(const Model& model);
+PidGains defaultAxisGains(const Model& model);
+
+using SimulationProgress = std::function<void(double fraction)>;
+
+// Simulates following `commanded` (at least 2 samples, times increasing) from
+// its first pose at rest, for its whole duration. Throws InputError if the
+// first pose cannot be assembled; everything later is a status.
+SimulationResult simulateTrajectory(const Model& model, const PoseTrajectory& commanded,
+                                    const SimulationOptions& options = {}, const SimulationProgress& progress = {},
+                                    const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace stewart

@@ -1,0 +1,60 @@
+// Trajectory-following simulation (Bullet mechanism, PID + inverse-dynamics
+// feed-forward, actuator models) of each family's example project at the
+// default 1 kHz step. Counter real_time_factor: simulated seconds per wall
+// second of the last iteration (the run's own figure).
+
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <string>
+
+#include "engine/project/project.hpp"
+#include "engine/simulation/simulate.hpp"
+#include "engine/trajectory/trajectory_build.hpp"
+#include "tests/bench/bench_support.hpp"
+
+namespace {
+
+using namespace stewart;
+
+void simulateProjectTrajectory(benchmark::State& state, const std::string& project_name, const std::string& trajectory,
+                               double seconds) {
+  bench::guarded(state, [&] {
+    const Project project =
+        loadProject(std::filesystem::path(STEWART_SOURCE_DIR) / "projects" / (project_name + ".json"));
+    PoseTrajectory commanded = buildTrajectory(project.model, findTrajectory(project, trajectory)).trajectory;
+    int keep = 0;
+    while (keep < commanded.sampleCount() && commanded.times[keep] - commanded.times.front() <= seconds + 1e-9) ++keep;
+    commanded.times.resize(keep);
+    commanded.poses.resize(keep);
+    SimulationResult run;
+    for (auto _ : state) {
+      run = simulateTrajectory(project.model, commanded);
+      benchmark::DoNotOptimize(run.effort.data());
+    }
+    if (!run.completed()) {
+      state.SkipWithError(run.message.c_str());
+      return;
+    }
+    state.counters["real_time_factor"] = run.real_time_factor;
+    state.counters["simulated_s"] = commanded.duration();
+    state.counters["steps"] = static_cast<double>(run.steps);
+  });
+}
+
+void BM_SimulateHexapodHeave(benchmark::State& state) {
+  simulateProjectTrajectory(state, "dlr_8dof", "heave_sine", 2.0);
+}
+BENCHMARK(BM_SimulateHexapodHeave)->Unit(benchmark::kMillisecond);
+
+void BM_SimulateOrganBreathing(benchmark::State& state) {
+  simulateProjectTrajectory(state, "organ_breathing", "breathing_model", 10.0);
+}
+BENCHMARK(BM_SimulateOrganBreathing)->Unit(benchmark::kMillisecond);
+
+void BM_SimulateLiftTest(benchmark::State& state) {
+  simulateProjectTrajectory(state, "stewart_lift", "test1_unloaded_up_V3", 1e9);
+}
+BENCHMARK(BM_SimulateLiftTest)->Unit(benchmark::kMillisecond);
+
+}  // namespace

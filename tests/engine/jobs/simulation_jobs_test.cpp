@@ -1,0 +1,178 @@
+// The "simulate", "lift_study" and "tune" job kinds through runJob: files,
+// metrics, paper 001's R^2 comparison on generated and recorded breathing,
+// paper 002's table layout, divergence as a failed job, and the tuning table.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "engine/jobs/run.hpp"
+#include "engine/project/project.hpp"
+#include "tests/test_data.hpp"
+#include "tests/test_support.hpp"
+
+namespace stewart {
+namespace {
+
+using ::testing::HasSubstr;
+
+nlohmann::json exampleDocument(const std::string& name) {
+  return readJsonFile(test::sourceDir() / "projects" / name);
+}
+
+const JobSpec& jobNamed(const Project& p, const std::string& name) {
+  for (const JobSpec& job : p.jobs)
+    if (job.name == name) return job;
+  throw std::runtime_error("no job " + name);
+}
+
+std::vector<std::string> csvLines(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// The organ project with its breathing shortened to `seconds`.
+Project organWithBreathing(double seconds) {
+  nlohmann::json doc = exampleDocument("organ_breathing.json");
+  doc["trajectories"][0]["duration"] = seconds;
+  return parseProject(doc, test::sourceDir() / "projects" / "organ_breathing.json",
+                      test::sourceDir() / "projects");
+}
+
+TEST(SimulateJob, BreathingStudyBeatsThePaperReferenceAndWritesItsFiles) {
+  test::TempDir dir;
+  const Project p = organWithBreathing(20.0);
+  const JobOutcome o = runJob(p, jobNamed(p, "breathing_study"), dir.path());
+  ASSERT_EQ(o.status, "ok") << o.message;
+  ASSERT_GE(o.files.size(), 1u);
+  EXPECT_EQ(o.files[0], "breathing_study_simulation.csv");
+  EXPECT_EQ(o.figures.size(), 5u);  // tracking error, efforts, power, pose position and orientation
+  const nlohmann::json& m = o.metrics;
+  EXPECT_EQ(m["simulation_status"], "completed");
+  EXPECT_NEAR(m["stop_time_s"].get<double>(), 20.0, 1e-9);
+  // The generated breathing moves in y and z (not x): R^2 is null in x and,
+  // with the inverse-dynamics feed-forward, near 1 in y and z, far above
+  // Patel et al.'s 0.49 and 0.14.
+  EXPECT_TRUE(m["r2_x"].is_null());
+  EXPECT_GT(m["r2_y"].get<double>(), 0.99);
+  EXPECT_GT(m["r2_z"].get<double>(), 0.99);
+  EXPECT_EQ(m["reference_r2_z"], 0.14);
+  EXPECT_EQ(m["r2_above_reference_z"], true);
+  EXPECT_LT(m["rms_error_z_m"].get<double>(), 1e-4);
+  EXPECT_LT(m["max_loop_drift_m"].get<double>(), 1e-4);
+  EXPECT_GT(m["peak_effort_N_m"].get<double>(), 0.0);
+  EXPECT_LE(m["peak_effort_N_m"].get<double>(), 1.275 + 1e-9);  // MG-995 stall torque
+  EXPECT_EQ(o.units["peak_effort_crank1_N_m"], "N m");
+  EXPECT_THAT(o.message, HasSubstr("(reference x 0.69 y 0.49 z 0.14)"));
+
+  const std::vector<std::string> lines = csvLines(dir.path() / "breathing_study_simulation.csv");
+  ASSERT_EQ(lines.size(), 2001u + 1u);  // 100 rows per second over 20 s, plus the header
+  EXPECT_EQ(lines[0].rfind("t_s,x_cmd_m,y_cmd_m,z_cmd_m,roll_cmd_rad,pitch_cmd_rad,yaw_cmd_rad,x_m,", 0), 0u);
+  EXPECT_THAT(lines[0], HasSubstr(",q1_cmd_rad,q1_rad,q1_rate_cmd_rad_per_s,q1_rate_rad_per_s,feedforward1_N_m,"
+                                  "effort1_N_m,motor_speed1_rad_per_s,motor_torque1_N_m,power1_W,saturated1,"));
+  EXPECT_EQ(lines[0].substr(lines[0].size() - 13), ",loop_drift_m");
+  EXPECT_EQ(lines[1].rfind("0,", 0), 0u);
+  EXPECT_EQ(lines.back().rfind("20,", 0), 0u);
+}
+
+TEST(SimulateJob, ChestRecordingIsTrackedAsWellAsTheGeneratedMotion) {
+  STEWART_REQUIRE_SHARED_DATA();
+  test::TempDir dir;
+  const Project p = loadProject(test::sourceDir() / "projects" / "organ_breathing.json");
+  const JobOutcome o = runJob(p, jobNamed(p, "chest_recording_study"), dir.path());
+  ASSERT_EQ(o.status, "ok") << o.message;
+  // The recording moves in every axis; each R^2 beats the reference.
+  for (const char* axis : {"x", "y", "z"}) {
+    SCOPED_TRACE(axis);
+    EXPECT_GT(o.metrics[std::string("r2_") + axis].get<double>(), 0.99);
+    EXPECT_EQ(o.metrics[std::string("r2_above_reference_") + axis], true);
+  }
+  EXPECT_LT(o.metrics["rms_error_z_m"].get<double>(), 1e-4);
+}
+
+TEST(SimulateJob, DivergenceFailsTheJobWithTheTime) {
+  test::TempDir dir;
+  nlohmann::json doc = exampleDocument("dlr_8dof.json");
+  doc["jobs"] = nlohmann::json::parse(
+      R"([{"name": "tight", "kind": "simulate", "trajectory": "heave_sine", "drift_tolerance": 1e-15}])");
+  const Project p = parseProject(doc, "p.json", test::sourceDir() / "projects");
+  const JobOutcome o = runJob(p, p.jobs[0], dir.path());
+  EXPECT_EQ(o.status, "failed");
+  EXPECT_EQ(o.metrics["simulation_status"], "diverged");
+  EXPECT_THAT(o.message, HasSubstr("diverged"));
+  EXPECT_THAT(o.message, HasSubstr("t = "));
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "tight_simulation.csv"));  // what ran is kept
+}
+
+TEST(LiftStudyJob, LaysOutTheIndicesLikeThePaperTables) {
+  test::TempDir dir;
+  nlohmann::json doc = exampleDocument("stewart_lift.json");
+  doc["jobs"] = nlohmann::json::parse(R"([{"name": "study", "kind": "lift_study",
+      "trajectories": ["test1_unloaded_up_V1", "test1_unloaded_up_V3", "test3_loaded_up_V1", "test4_loaded_down_V1"]}])");
+  const Project p = parseProject(doc, "p.json", test::sourceDir() / "projects");
+  const JobOutcome o = runJob(p, p.jobs[0], dir.path());
+  ASSERT_EQ(o.status, "ok") << o.message;
+  ASSERT_TRUE(o.tables.is_array());
+  ASSERT_EQ(o.tables.size(), 3u);  // tests 1, 3 and 4 -> Tables 2, 4 and 5
+  const nlohmann::json& t2 = o.tables[0];
+  EXPECT_EQ(t2["table"], 2);
+  EXPECT_EQ(t2["loaded"], false);
+  EXPECT_EQ(t2["columns"], nlohmann::json({"V1", "V2", "V3"}));
+  EXPECT_EQ(t2["rows"][0]["index"], "ISE");
+  EXPECT_EQ(t2["rows"][1]["unit"], "N^2 m^2 s");
+  EXPECT_TRUE(t2["rows"][1]["values"][1].is_null());  // V2 was not run
+  const double moe_unloaded = t2["rows"][1]["values"][0].get<double>();
+  const double moe_unloaded_fast = t2["rows"][1]["values"][2].get<double>();
+  const double moe_loaded = o.tables[1]["rows"][1]["values"][0].get<double>();
+  const double moe_loaded_down = o.tables[2]["rows"][1]["values"][0].get<double>();
+  EXPECT_EQ(o.tables[1]["loaded"], true);
+  // Paper 002's trends: the load raises the torque index; lowering needs less
+  // than lifting; the faster run is shorter, so its torque index is smaller.
+  EXPECT_GT(moe_loaded, 1.5 * moe_unloaded);
+  EXPECT_LT(moe_loaded_down, moe_loaded);
+  EXPECT_LT(moe_unloaded_fast, moe_unloaded);
+  EXPECT_GT(t2["rows"][2]["values"][2].get<double>(), t2["rows"][2]["values"][0].get<double>());  // power rises with speed
+  EXPECT_EQ(o.metrics["runs"], 4);
+  EXPECT_DOUBLE_EQ(o.metrics["table2_V1_moe_torque_N2_m2_s"].get<double>(), moe_unloaded);
+
+  const std::vector<std::string> lines = csvLines(dir.path() / "study_tables.csv");
+  ASSERT_EQ(lines.size(), 1u + 3u * 3u);
+  EXPECT_EQ(lines[0], "table,test,index,quantity,unit,V1,V2,V3");
+  EXPECT_EQ(lines[2].rfind("2,1,MOE,motor torque,N^2 m^2 s,", 0), 0u);
+  EXPECT_EQ(std::count(lines[2].begin(), lines[2].end(), ','), 7);
+  EXPECT_THAT(lines[2], HasSubstr(",,"));  // the empty V2 cell
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "study_test3_loaded_up_V1.csv"));
+  EXPECT_EQ(o.figures.size(), 9u);  // speed, torque and power for each of the three tests
+}
+
+TEST(TuneJob, ComparesTheStartingGainsWithTunedOnes) {
+  test::TempDir dir;
+  nlohmann::json doc = exampleDocument("organ_breathing.json");
+  doc["jobs"] = nlohmann::json::parse(R"([{"name": "tune", "kind": "tune", "trajectory": "breathing_model",
+      "control": {"gains": {"kp": 500, "ki": 0.1, "kd": 50}}, "window": 1.0, "max_evaluations": 4,
+      "compare": [{"name": "soft", "kp": 100, "ki": 0, "kd": 20}]}])");
+  const Project p = parseProject(doc, "p.json", test::sourceDir() / "projects");
+  const JobOutcome o = runJob(p, p.jobs[0], dir.path());
+  ASSERT_EQ(o.status, "ok") << o.message;
+  ASSERT_TRUE(o.tables.is_array());
+  std::vector<std::string> names;
+  for (const nlohmann::json& row : o.tables) names.push_back(row["name"].get<std::string>());
+  EXPECT_EQ(names.front(), "initial");
+  EXPECT_EQ(names[1], "soft");
+  EXPECT_EQ(names.back(), "optimised");
+  EXPECT_EQ(o.tables[0]["kp"], 500.0);
+  EXPECT_EQ(o.metrics["optimisation_evaluations"], 4);
+  EXPECT_LE(o.metrics["optimisation_best_cost"].get<double>(), o.metrics["optimisation_initial_cost"].get<double>());
+  EXPECT_LE(o.tables.back()["trajectory_ise"].get<double>(), o.tables[0]["trajectory_ise"].get<double>() * 1.001);
+  const std::vector<std::string> lines = csvLines(dir.path() / "tune_gains.csv");
+  ASSERT_EQ(lines.size(), 1u + o.tables.size());
+  EXPECT_EQ(lines[0].rfind("name,kp,ki,kd,step_rise_time_s,", 0), 0u);
+  EXPECT_EQ(lines[1].rfind("initial,500,0.1,50,", 0), 0u);
+  EXPECT_GE(o.figures.size(), 3u);  // step response, frequency response, optimisation history
+}
+
+}  // namespace
+}  // namespace stewart

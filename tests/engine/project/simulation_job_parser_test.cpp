@@ -1,0 +1,121 @@
+// The "simulate" and "lift_study" job kinds: defaults, gains, payloads and
+// every mistake named by its JSON pointer.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "engine/project/project.hpp"
+#include "tests/test_data.hpp"
+#include "tests/test_support.hpp"
+
+namespace stewart {
+namespace {
+
+using nlohmann::json;
+using ::testing::HasSubstr;
+
+Project withJobs(const std::string& example, const char* jobs) {
+  json doc = readJsonFile(test::sourceDir() / "projects" / example);
+  doc["jobs"] = json::parse(jobs);
+  return parseProject(doc, "p.json", "/base");
+}
+
+std::string errorFor(const std::string& example, const char* jobs) {
+  return test::errorOf([&] { withJobs(example, jobs); });
+}
+
+TEST(SimulateJobParser, DefaultsAndExplicitSettings) {
+  const Project p = withJobs("organ_breathing.json", R"([
+    {"name": "a", "kind": "simulate", "trajectory": "breathing_model"},
+    {"name": "b", "kind": "simulate", "trajectory": "breathing_model", "step": 0.0005, "drift_tolerance": 0.0002,
+     "control": {"gains": {"kp": 500, "ki": 0.1, "kd": 50, "derivative_cutoff": 100}, "feedforward": false},
+     "payload": {"mass": 0.2, "com": [0, 0, 0.01]}, "metrics_from": 1.5, "csv_rate": 0,
+     "reference_r2": [0.69, 0.49, 0.14]}])");
+  const auto& a = std::get<SimulateJobSpec>(p.jobs[0].spec);
+  EXPECT_EQ(a.trajectory, "breathing_model");
+  EXPECT_DOUBLE_EQ(a.options.physics.step_s, 1e-3);
+  EXPECT_TRUE(a.options.control.gains.empty());  // defaultGains at run time
+  EXPECT_TRUE(a.options.control.feedforward);
+  EXPECT_FALSE(a.payload.has_value());
+  EXPECT_FALSE(a.reference_r_squared.has_value());
+  const auto& b = std::get<SimulateJobSpec>(p.jobs[1].spec);
+  EXPECT_DOUBLE_EQ(b.options.physics.step_s, 5e-4);
+  EXPECT_DOUBLE_EQ(b.options.loop_drift_tolerance_m, 2e-4);
+  ASSERT_EQ(b.options.control.gains.size(), 1u);
+  EXPECT_DOUBLE_EQ(b.options.control.gains[0].kp, 500.0);
+  EXPECT_DOUBLE_EQ(b.options.control.gains[0].ki, 0.1);
+  EXPECT_DOUBLE_EQ(b.options.control.gains[0].kd, 50.0);
+  EXPECT_DOUBLE_EQ(b.options.control.gains[0].derivative_cutoff_hz, 100.0);
+  EXPECT_FALSE(b.options.control.feedforward);
+  ASSERT_TRUE(b.payload.has_value());
+  EXPECT_DOUBLE_EQ(b.payload->mass, 0.2);
+  EXPECT_DOUBLE_EQ(b.payload->com.z(), 0.01);
+  EXPECT_DOUBLE_EQ(b.metrics_from, 1.5);
+  EXPECT_DOUBLE_EQ(b.csv_rate_hz, 0.0);
+  ASSERT_TRUE(b.reference_r_squared.has_value());
+  EXPECT_DOUBLE_EQ((*b.reference_r_squared)[2], 0.14);
+}
+
+TEST(SimulateJobParser, PerActuatorGainsNeedOnePerActuator) {
+  const Project p = withJobs("stewart_lift.json", R"([{"name": "a", "kind": "simulate", "trajectory": "test1_unloaded_up_V1",
+    "control": {"gains": [{"kp": 1}, {"kp": 2}, {"kp": 3}]}}])");
+  const auto& a = std::get<SimulateJobSpec>(p.jobs[0].spec);
+  ASSERT_EQ(a.options.control.gains.size(), 3u);
+  EXPECT_DOUBLE_EQ(a.options.control.gains[2].kp, 3.0);
+  EXPECT_THAT(errorFor("stewart_lift.json", R"([{"name": "a", "kind": "simulate", "trajectory": "test1_unloaded_up_V1",
+    "control": {"gains": [{"kp": 1}, {"kp": 2}]}}])"),
+              HasSubstr("p.json: /jobs/0/control/gains: "));
+  EXPECT_THAT(errorFor("stewart_lift.json", R"([{"name": "a", "kind": "simulate", "trajectory": "test1_unloaded_up_V1",
+    "control": {"gains": [{"kp": 1}, {"kp": 2}, {"kp": -3}]}}])"),
+              HasSubstr("/jobs/0/control/gains/2/kp: "));
+}
+
+TEST(SimulateJobParser, MistakesNameTheirField) {
+  EXPECT_THAT(errorFor("organ_breathing.json", R"([{"name": "a", "kind": "simulate", "trajectory": "nope"}])"),
+              HasSubstr("/jobs/0/trajectory: no trajectory of that name"));
+  EXPECT_THAT(
+      errorFor("organ_breathing.json", R"([{"name": "a", "kind": "simulate", "trajectory": "breathing_model", "step": 0.1}])"),
+      HasSubstr("/jobs/0/step: "));
+  EXPECT_THAT(errorFor("organ_breathing.json",
+                       R"([{"name": "a", "kind": "simulate", "trajectory": "breathing_model", "control": {"gain": {}}}])"),
+              HasSubstr("/jobs/0/control/gain: unknown key"));
+  EXPECT_THAT(errorFor("organ_breathing.json", R"([{"name": "a", "kind": "simulate", "trajectory": "breathing_model",
+    "control": {"axis_gains": {"kp": 1}}}])"),
+              HasSubstr("/jobs/0/control/axis_gains: the platform has no serial axes"));
+  EXPECT_THAT(errorFor("organ_breathing.json", R"([{"name": "a", "kind": "simulate", "trajectory": "breathing_model",
+    "reference_r2": [0.69, 0.49]}])"),
+              HasSubstr("/jobs/0/reference_r2: "));
+  EXPECT_THAT(errorFor("organ_breathing.json", R"([{"name": "a", "kind": "simulate", "trajectory": "breathing_model",
+    "reference_r2": [0.69, 0.49, 1.5]}])"),
+              HasSubstr("/jobs/0/reference_r2/2: "));
+  EXPECT_THAT(errorFor("organ_breathing.json", R"([{"name": "a", "kind": "simulate", "trajectory": "breathing_model",
+    "payload": {"mass": -1}}])"),
+              HasSubstr("/jobs/0/payload/mass: "));
+}
+
+TEST(LiftStudyJobParser, TakesEveryLiftTestByDefaultAndChecksNames) {
+  const Project p = withJobs("stewart_lift.json", R"([{"name": "study", "kind": "lift_study"}])");
+  const auto& study = std::get<LiftStudyJobSpec>(p.jobs[0].spec);
+  EXPECT_EQ(study.trajectories.size(), 18u);  // 6 tests x 3 speeds, not the heave_and_tilt profile
+  EXPECT_DOUBLE_EQ(study.test_payload.mass, 40.3);
+  EXPECT_TRUE(study.test_payload.com.isApprox(p.model.payload.com));
+  const auto& source = std::get<LiftProfileSourceSpec>(findTrajectory(p, "test5_tilted_up_V2").source);
+  EXPECT_EQ(source.paper002_test, 5);
+  EXPECT_EQ(source.paper002_speed_index, 2);
+  EXPECT_DOUBLE_EQ(source.paper002_speed, 0.10);
+
+  const Project two = withJobs("stewart_lift.json", R"([{"name": "s", "kind": "lift_study",
+    "trajectories": ["test1_unloaded_up_V1", "test3_loaded_up_V1"], "test_payload": {"mass": 20}}])");
+  EXPECT_EQ(std::get<LiftStudyJobSpec>(two.jobs[0].spec).trajectories.size(), 2u);
+  EXPECT_DOUBLE_EQ(std::get<LiftStudyJobSpec>(two.jobs[0].spec).test_payload.mass, 20.0);
+
+  EXPECT_THAT(errorFor("stewart_lift.json", R"([{"name": "s", "kind": "lift_study", "trajectories": ["heave_and_tilt"]}])"),
+              HasSubstr("/jobs/0/trajectories/0: not a lift_test trajectory"));
+  EXPECT_THAT(errorFor("stewart_lift.json", R"([{"name": "s", "kind": "lift_study", "trajectories": ["x"]}])"),
+              HasSubstr("/jobs/0/trajectories/0: no trajectory of that name"));
+  EXPECT_THAT(errorFor("organ_breathing.json", R"([{"name": "s", "kind": "lift_study"}])"),
+              HasSubstr("/jobs/0/kind: paper 002's study runs on the 3-RSS lift only"));
+}
+
+}  // namespace
+}  // namespace stewart
