@@ -27,6 +27,7 @@ struct SimulateOptions {
   std::string out;
   std::string gains;  // "kp,ki,kd"
   double step = 1e-3;
+  double drift_tolerance = 1e-3;
   double payload_mass = -1.0;  // < 0: the project's
   double metrics_from = 0.0;
   double csv_rate = 100.0;
@@ -44,6 +45,7 @@ const TrajectorySpec& chooseSource(const Project& project, const std::string& na
 SimulationOptions simulationOptions(const SimulateOptions& o) {
   SimulationOptions s;
   s.physics.step_s = o.step;
+  s.loop_drift_tolerance_m = o.drift_tolerance;
   s.control.feedforward = !o.no_feedforward;
   if (!o.gains.empty()) {
     const std::vector<double> g = parseNumbers(o.gains, "--gains", 3, "kp, ki, kd (effort per unit error, ...)");
@@ -144,6 +146,10 @@ Command addSimulateCommand(CLI::App& root) {
   app->add_option("--step", options->step, "Physics and control step [s]")
       ->check(CLI::Range(1e-5, 1e-2))
       ->type_name("S");
+  app->add_option("--drift-tolerance", options->drift_tolerance,
+                  "Largest gap [m] at a closing joint before the run counts as diverged")
+      ->check(CLI::PositiveNumber)
+      ->type_name("M");
   app->add_option("--gains", options->gains,
                   "PID gains for every actuator: kp,ki,kd (N/m... or N m/rad...; default: the project family's)")
       ->type_name("KP,KI,KD");

@@ -88,37 +88,6 @@ InverseDynamicsResult staticLoadAtHome(const Model& model, const SimulationOptio
   return id;
 }
 
-// Actuator-space inertia at home, M_q = J^-T M J^-1 (legs and locked serial
-// axes included): the efforts, gravity off, at rest, that move actuator i
-// alone at unit acceleration form column i. NaN if the model cannot be
-// inverted at home. (The same construction as simulate.cpp's, which keeps
-// its copy private.)
-Eigen::MatrixXd actuatorInertiaAtHome(const Model& model) {
-  const int n = model.legCount();
-  Eigen::MatrixXd inertia = Eigen::MatrixXd::Constant(n, n, kNaN);
-  const JacobianReport jac = analyzeJacobian(model, model.home);
-  const std::vector<int> free = model.freeCoordinateIndices();
-  const Eigen::MatrixXd& Jd = jac.dof_jacobian;  // n x dof
-  if (Jd.rows() != n || Jd.cols() != static_cast<int>(free.size())) return inertia;
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(Jd);
-  if (!lu.isInvertible()) return inertia;
-  InverseDynamicsOptions no_gravity;
-  no_gravity.gravity = Vec3::Zero();
-  for (int i = 0; i < n; ++i) {
-    const Eigen::VectorXd free_acc = lu.solve(Eigen::VectorXd::Unit(n, i));
-    Vec6 pose_acc = Vec6::Zero();
-    for (std::size_t c = 0; c < free.size(); ++c) pose_acc[free[c]] = free_acc[c];
-    const InverseDynamicsResult id =
-        inverseDynamics(model, platformMotionFromPoseRates(model.home, Vec6::Zero(), pose_acc), {}, no_gravity);
-    if (id.valid) inertia.col(i) = id.actuator_efforts;
-  }
-  return inertia;
-}
-
-// Mechanism effort per unit controller command: k_p eta for the lift's motor torque, else 1.
-double controllerToMechanism(const Model& model) {
-  return commandsMotorTorque(model) ? model.lift_drive->gear_ratio * model.lift_drive->efficiency : 1.0;
-}
 
 // The closed loop of every actuator at home, one of them excited: a small
 // copy of simulate.cpp's loop with a constant static feed-forward, and the
@@ -206,20 +175,11 @@ class ActuatorLoop {
   // with Kp acting on the error predicted a step ahead. The relay's row has
   // kd = 0, so its effort passes unchanged.
   void setUpDiscretisation(const Experiment& e, double dt) {
-    implicit_ = false;
-    const FeedbackDiscretisation choice = base_.control.discretisation;
-    if (choice == FeedbackDiscretisation::Explicit || !inertia_.allFinite()) return;
     Eigen::VectorXd kd(n_);
-    bool needed = false;
-    for (int i = 0; i < n_; ++i) {
+    for (int i = 0; i < n_; ++i)
       kd[i] = e.relay && i == e.actuator ? 0.0 : gainsOf(gains_, i).kd * controllerToMechanism(model_);
-      needed = needed || kd[i] * dt > 0.5 * std::abs(inertia_(i, i));
-    }
-    if (choice == FeedbackDiscretisation::Auto && !needed) return;
-    Eigen::MatrixXd a = inertia_;
-    a.diagonal() += dt * kd;
-    scaling_ = inertia_ * a.inverse();
-    implicit_ = scaling_.allFinite();
+    scaling_ = implicitFeedbackScaling(inertia_, kd, dt, base_.control.discretisation);
+    implicit_ = scaling_.size() > 0;
   }
 
   // Fills efforts_ and axis_torques_ for the step at t; true if any limit cut a command.

@@ -247,18 +247,6 @@ const LegInertia& legInertiaOf(const Model& model, int i, const InverseDynamicsO
   return model.leg_inertia[i];
 }
 
-// Twist per unit rate of each free pose coordinate (6 x dof).
-Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> freeBasis(const Model& model, const Pose& pose) {
-  Mat6 T = Mat6::Zero();
-  T.topLeftCorner<3, 3>().setIdentity();
-  T.bottomRightCorner<3, 3>() = angularVelocityMap(pose[kRoll], pose[kPitch], pose[kYaw]);
-  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> B(6, model.dof());
-  int col = 0;
-  for (int c = 0; c < 6; ++c)
-    if (model.free_coordinates[c]) B.col(col++) = T.col(c);
-  return B;
-}
-
 std::string closureFailure(const Model& model, const VecN& q) {
   for (int i = 0; i < model.legCount(); ++i)
     if (i >= q.size() || !std::isfinite(q[i])) return "leg " + std::to_string(i + 1) + " cannot close";
@@ -337,7 +325,7 @@ InverseDynamicsResult inverseDynamics(const Model& model, const PlatformMotion& 
     A = J.transpose();
     rhs = F;
   } else {
-    const auto B = freeBasis(model, motion.pose);
+    const Mat6N B = freeCoordinateBasis(model, motion.pose);
     A = (J * B).transpose();
     rhs = B.transpose() * F;
   }
@@ -408,21 +396,15 @@ InverseDynamicsSeries inverseDynamicsSeries(const Model& model, const std::vecto
   for (int k = 0; k < m; ++k) {
     // Three-point Lagrange derivatives on the (possibly non-uniform) grid, as
     // actuatorTrajectory; angles unwrapped around the centre sample.
-    const int c = std::clamp(k, 1, m - 2);
-    const double t0 = times[c - 1], t1 = times[c], t2 = times[c + 1], t = times[k];
-    const double d0 = ((t - t1) + (t - t2)) / ((t0 - t1) * (t0 - t2));
-    const double d1 = ((t - t0) + (t - t2)) / ((t1 - t0) * (t1 - t2));
-    const double d2 = ((t - t0) + (t - t1)) / ((t2 - t0) * (t2 - t1));
-    const double e0 = 2.0 / ((t0 - t1) * (t0 - t2));
-    const double e1 = 2.0 / ((t1 - t0) * (t1 - t2));
-    const double e2 = 2.0 / ((t2 - t0) * (t2 - t1));
+    const ThreePointWeights w = threePointWeights(times, k);
+    const int c = w.centre;
     Pose p0 = poses[c - 1], p1 = poses[c], p2 = poses[c + 1];
     for (int j = kRoll; j <= kYaw; ++j) {
       p0[j] = p1[j] + wrapAngle(p0[j] - p1[j]);
       p2[j] = p1[j] + wrapAngle(p2[j] - p1[j]);
     }
-    const Vec6 rates = d0 * p0 + d1 * p1 + d2 * p2;
-    const Vec6 accelerations = e0 * p0 + e1 * p1 + e2 * p2;
+    const Vec6 rates = w.first[0] * p0 + w.first[1] * p1 + w.first[2] * p2;
+    const Vec6 accelerations = w.second[0] * p0 + w.second[1] * p1 + w.second[2] * p2;
     const InverseDynamicsResult r =
         inverseDynamics(model, platformMotionFromPoseRates(poses[k], rates, accelerations), {}, options);
     for (int a = 0; a < n_axes && a < static_cast<int>(r.axes.size()); ++a)

@@ -16,7 +16,10 @@
 // Simplifications (stated so that the Bullet cross-check can match them): a
 // leg's or rod's spin about its own axis is taken as zero and its inertia
 // about that axis is ignored (LegInertia holds the transverse inertia only);
-// joints are frictionless; the lift's guidance (x, y, yaw held) does no work.
+// joints are frictionless; the lift's guidance (x, y, yaw held) does no work;
+// a serial axis's motor and gear rotors count through their reflected inertia
+// on the relative motion only (their reaction on the parent body is
+// neglected, serial_chain.hpp).
 
 #include <string>
 #include <vector>
@@ -104,8 +107,8 @@ MechanicalEnergy mechanicalEnergy(const Model& model, const PlatformMotion& moti
 PlatformMotion platformMotionFromPoseRates(const Pose& pose, const Vec6& pose_rates, const Vec6& pose_accelerations);
 
 // Inverse dynamics over a sampled trajectory: pose rates and accelerations
-// from second-order finite differences on the time grid (at least 3 samples),
-// or exact ones when given (same length as poses).
+// from three-point differences on the time grid (at least 3 samples; angles
+// unwrapped), serial axes at rest.
 struct InverseDynamicsSeries {
   std::vector<double> time;         // s
   Eigen::MatrixXd actuator_efforts;  // samples x legs, N or N m

@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "engine/core/error.hpp"
+#include "engine/trajectory/trajectory_build.hpp"
 #include "engine/jobs/report.hpp"
 #include "engine/kinematics/kinematics.hpp"
 #include "engine/kinematics/workspace.hpp"
@@ -229,6 +230,16 @@ std::filesystem::path JobContext::outputFile(const std::string& file_name) const
     throw InputError("job '" + job.name + "': output file '" + path.string() +
                      "' is one of the project's inputs; choose another output folder");
   return path;
+}
+
+const TrajectorySpec* JobContext::trajectoryToRun(const std::string& name, JobOutcome& outcome) const {
+  const TrajectorySpec& trajectory = findTrajectory(project, name);
+  if (const auto missing = missingOptionalSource(trajectory)) {
+    outcome.status = "skipped";
+    outcome.message = "trajectory '" + trajectory.name + "': " + *missing;
+    return nullptr;
+  }
+  return &trajectory;
 }
 
 void runIkJob(const JobContext& context, const IkJobSpec& spec, JobOutcome& outcome) {

@@ -19,6 +19,9 @@ struct JobContext {
   // Path of an output file in out_dir; throws InputError if it is one of the
   // project's inputs, so a run can never overwrite what it reads.
   std::filesystem::path outputFile(const std::string& file_name) const;
+  // The project's trajectory `name`, or nullptr after marking the outcome
+  // "skipped" when its optional source file is absent ("if_missing": "skip").
+  const TrajectorySpec* trajectoryToRun(const std::string& name, JobOutcome& outcome) const;
 };
 
 // IK over the job's poses: <job>_ik.csv and pose/limit/velocity metrics.

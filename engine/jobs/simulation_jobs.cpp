@@ -40,12 +40,9 @@ void compareWithReference(const TrackingMetrics& m, const std::array<double, 3>&
 }  // namespace
 
 void runSimulateJob(const JobContext& context, const SimulateJobSpec& spec, JobOutcome& outcome) {
-  const TrajectorySpec& trajectory = findTrajectory(context.project, spec.trajectory);
-  if (const auto missing = missingOptionalSource(trajectory)) {
-    outcome.status = "skipped";
-    outcome.message = "trajectory '" + trajectory.name + "': " + *missing;
-    return;
-  }
+  const TrajectorySpec* to_run = context.trajectoryToRun(spec.trajectory, outcome);
+  if (!to_run) return;
+  const TrajectorySpec& trajectory = *to_run;
   const std::string stem = fileStemForJob(context.job.name);
   const std::filesystem::path csv = context.outputFile(stem + "_simulation.csv");
   Model model = context.project.model;

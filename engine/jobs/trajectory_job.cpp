@@ -31,12 +31,9 @@ std::string summaryLine(const BuiltTrajectory& built, const TrajectoryAnalysis& 
 
 void runTrajectoryJob(const JobContext& context, const TrajectoryJobSpec& spec, JobOutcome& outcome) {
   const Model& model = context.project.model;
-  const TrajectorySpec& trajectory = findTrajectory(context.project, spec.trajectory);
-  if (const auto missing = missingOptionalSource(trajectory)) {
-    outcome.status = "skipped";
-    outcome.message = "trajectory '" + trajectory.name + "': " + *missing;
-    return;
-  }
+  const TrajectorySpec* to_run = context.trajectoryToRun(spec.trajectory, outcome);
+  if (!to_run) return;
+  const TrajectorySpec& trajectory = *to_run;
   const std::string file_name = fileStemForJob(context.job.name) + "_trajectory.csv";
   const std::filesystem::path csv = context.outputFile(file_name);
   context.report(0.0);

@@ -165,12 +165,9 @@ std::vector<Figure> tuningFigures(const Model& model, const std::vector<Evaluate
 
 void runTuneJob(const JobContext& context, const TuneJobSpec& spec, JobOutcome& outcome) {
   const Model& model = context.project.model;
-  const TrajectorySpec& trajectory_spec = findTrajectory(context.project, spec.trajectory);
-  if (const auto missing = missingOptionalSource(trajectory_spec)) {
-    outcome.status = "skipped";
-    outcome.message = "trajectory '" + trajectory_spec.name + "': " + *missing;
-    return;
-  }
+  const TrajectorySpec* to_run = context.trajectoryToRun(spec.trajectory, outcome);
+  if (!to_run) return;
+  const TrajectorySpec& trajectory_spec = *to_run;
   const std::string stem = fileStemForJob(context.job.name);
   const std::filesystem::path csv = context.outputFile(stem + "_gains.csv");
   context.report(0.0);

@@ -53,7 +53,7 @@ JacobianReport analyzeJacobian(const Model& model, const Pose& pose) {
     return report;
   }
   report.jacobian = actuatorJacobian(model, pose, q);
-  const auto B = detail::freeCoordinateBasis(model, pose);
+  const auto B = freeCoordinateBasis(model, pose);
   report.dof_jacobian = report.jacobian * B;
 
   // Homogenise: angular motion as the velocity of a point at the characteristic
@@ -86,6 +86,17 @@ JacobianReport analyzeJacobian(const Model& model, const Pose& pose) {
     }
   }
   return report;
+}
+
+Mat6N freeCoordinateBasis(const Model& model, const Pose& pose) {
+  Mat6 T = Mat6::Zero();
+  T.topLeftCorner<3, 3>().setIdentity();
+  T.bottomRightCorner<3, 3>() = angularVelocityMap(pose[kRoll], pose[kPitch], pose[kYaw]);
+  Mat6N B(6, model.dof());
+  int col = 0;
+  for (int c = 0; c < 6; ++c)
+    if (model.free_coordinates[c]) B.col(col++) = T.col(c);
+  return B;
 }
 
 }  // namespace stewart

@@ -134,6 +134,11 @@ struct JacobianReport {
 };
 JacobianReport analyzeJacobian(const Model& model, const Pose& pose);
 
+// Columns of d(twist)/d(pose coordinates) for the model's free coordinates
+// (6 x dof): the twist per unit rate of each free coordinate.
+using Mat6N = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
+Mat6N freeCoordinateBasis(const Model& model, const Pose& pose);
+
 // --- Actuator motion ------------------------------------------------------
 
 // Exact actuator velocities and accelerations from the platform's twist and
@@ -153,5 +158,16 @@ struct ActuatorTrajectory {
 // (times strictly increasing, at least 3 samples) by IK at each sample and
 // second-order finite differences on the (possibly non-uniform) time grid.
 ActuatorTrajectory actuatorTrajectory(const Model& model, std::span<const double> times, std::span<const Pose> poses);
+
+// Three-point Lagrange weights for the first and second derivative at sample
+// k of a (possibly non-uniform) time grid of at least 3 samples: the value at
+// k is sum_j w[j] x[centre - 1 + j]; at the ends the nearest interior stencil
+// is used (second order for the first derivative, first order for the second).
+struct ThreePointWeights {
+  int centre = 1;
+  double first[3] = {0.0, 0.0, 0.0};
+  double second[3] = {0.0, 0.0, 0.0};
+};
+ThreePointWeights threePointWeights(std::span<const double> times, int k);
 
 }  // namespace stewart

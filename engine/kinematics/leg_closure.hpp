@@ -78,16 +78,4 @@ inline void closureResiduals(const Model& model, const Pose& pose, const VecN& q
   }
 }
 
-// Columns of d(twist)/d(pose coordinates) for the model's free coordinates.
-inline Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> freeCoordinateBasis(const Model& model, const Pose& pose) {
-  Mat6 T = Mat6::Zero();
-  T.topLeftCorner<3, 3>().setIdentity();
-  T.bottomRightCorner<3, 3>() = angularVelocityMap(pose[kRoll], pose[kPitch], pose[kYaw]);
-  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> B(6, model.dof());
-  int col = 0;
-  for (int c = 0; c < 6; ++c)
-    if (model.free_coordinates[c]) B.col(col++) = T.col(c);
-  return B;
-}
-
 }  // namespace stewart::detail

@@ -62,19 +62,31 @@ ActuatorTrajectory actuatorTrajectory(const Model& model, std::span<const double
   // stencil of the nearest interior point is used (second order for velocity,
   // first order for acceleration there).
   for (int k = 0; k < m; ++k) {
-    const int c = std::clamp(k, 1, m - 2);
-    const double t0 = times[c - 1], t1 = times[c], t2 = times[c + 1], t = times[k];
-    // Lagrange basis derivatives at t.
-    const double d0 = ((t - t1) + (t - t2)) / ((t0 - t1) * (t0 - t2));
-    const double d1 = ((t - t0) + (t - t2)) / ((t1 - t0) * (t1 - t2));
-    const double d2 = ((t - t0) + (t - t1)) / ((t2 - t0) * (t2 - t1));
-    const double e0 = 2.0 / ((t0 - t1) * (t0 - t2));
-    const double e1 = 2.0 / ((t1 - t0) * (t1 - t2));
-    const double e2 = 2.0 / ((t2 - t0) * (t2 - t1));
-    out.velocity.row(k) = d0 * out.position.row(c - 1) + d1 * out.position.row(c) + d2 * out.position.row(c + 1);
-    out.acceleration.row(k) = e0 * out.position.row(c - 1) + e1 * out.position.row(c) + e2 * out.position.row(c + 1);
+    const ThreePointWeights w = threePointWeights(times, k);
+    const int c = w.centre;
+    out.velocity.row(k) = w.first[0] * out.position.row(c - 1) + w.first[1] * out.position.row(c) +
+                          w.first[2] * out.position.row(c + 1);
+    out.acceleration.row(k) = w.second[0] * out.position.row(c - 1) + w.second[1] * out.position.row(c) +
+                              w.second[2] * out.position.row(c + 1);
   }
   return out;
+}
+
+ThreePointWeights threePointWeights(std::span<const double> times, int k) {
+  const int m = static_cast<int>(times.size());
+  assert(m >= 3 && k >= 0 && k < m);
+  ThreePointWeights w;
+  w.centre = std::clamp(k, 1, m - 2);
+  const int c = w.centre;
+  const double t0 = times[c - 1], t1 = times[c], t2 = times[c + 1], t = times[k];
+  // Derivatives of the Lagrange basis polynomials at t.
+  w.first[0] = ((t - t1) + (t - t2)) / ((t0 - t1) * (t0 - t2));
+  w.first[1] = ((t - t0) + (t - t2)) / ((t1 - t0) * (t1 - t2));
+  w.first[2] = ((t - t0) + (t - t1)) / ((t2 - t0) * (t2 - t1));
+  w.second[0] = 2.0 / ((t0 - t1) * (t0 - t2));
+  w.second[1] = 2.0 / ((t1 - t0) * (t1 - t2));
+  w.second[2] = 2.0 / ((t2 - t0) * (t2 - t1));
+  return w;
 }
 
 }  // namespace stewart

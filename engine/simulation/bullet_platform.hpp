@@ -16,9 +16,14 @@
 // Mass properties and joint positions come from the Model exactly as the
 // inverse dynamics uses them (engine/dynamics/inverse_dynamics.hpp); a leg's
 // axial inertia, which the model does not hold, is set to 1 % of its
-// transverse inertia. No friction anywhere: drive friction is the actuator
-// model's business (engine/control/actuator_model.hpp). Links have no
-// colliders.
+// transverse inertia; a part of zero mass gets 0.1 % of the platform's.
+// A serial axis's reflected drive inertia is added to its body's inertia
+// about the joint axis (equal to the inverse dynamics' relative-motion term
+// while the parent does not turn about that axis). The universal joints are
+// Cardan joints with the twist locked, so a leg away from home spins a little
+// with the platform; the inverse dynamics takes that spin as zero. No
+// friction anywhere: drive friction is the actuator model's business
+// (engine/control/actuator_model.hpp). Links have no colliders.
 
 #include <memory>
 #include <string>
@@ -32,7 +37,11 @@ namespace stewart {
 
 struct BulletSettings {
   double step_s = 1e-3;                  // fixed step [s]
-  int solver_iterations = 50;            // sequential-impulse iterations per step
+  // Most sequential-impulse iterations per step: a step stops early once no
+  // joint's velocity error exceeds 1e-4 characteristic lengths per second
+  // (a moving hexapod needs about 7); joint forces are warm-started from the
+  // previous step.
+  int solver_iterations = 50;
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);  // m/s^2, base frame
   // Stroke (prismatic) or angle (rotary) limits of the model as hard end stops.
   bool end_stops = true;

@@ -35,18 +35,15 @@ class CommandInterpolator {
       return;
     }
     for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t i = std::clamp<std::size_t>(k, 1, n - 2);  // centre of the three-point stencil
-      const double h0 = times_[i] - times_[i - 1], h1 = times_[i + 1] - times_[i];
-      const Vec6 d0 = (poses_[i] - poses_[i - 1]) / h0, d1 = (poses_[i + 1] - poses_[i]) / h1;
-      if (k == i) {
-        rates_[k] = (h1 * d0 + h0 * d1) / (h0 + h1);
-      } else if (k == 0) {
-        rates_[k] = d0 - h0 * (d1 - d0) / (h0 + h1);
-      } else {
-        rates_[k] = d1 + h1 * (d1 - d0) / (h0 + h1);
-      }
+      const ThreePointWeights w = threePointWeights(times_, static_cast<int>(k));
+      const std::size_t c = w.centre;
+      rates_[k] = w.first[0] * poses_[c - 1] + w.first[1] * poses_[c] + w.first[2] * poses_[c + 1];
     }
   }
+
+  // The platform's twist at the first sample: the run starts on the
+  // trajectory, moving as commanded (at rest if the command starts at rest).
+  Twist startTwist() const { return twistFromPoseRates(poses_.front(), rates_.front()); }
 
   // Pose, rates and accelerations at t (clamped to the samples' span).
   void evaluate(double t, Pose& pose, Vec6& rates, Vec6& accelerations) {
@@ -116,38 +113,6 @@ PidGains gainsForInertia(double inertia, double natural_hz, double zeta) {
 // Closed-loop targets per family (see simulate.hpp / defaultGains).
 constexpr double kHexapodNaturalHz = 15.0, kLiftNaturalHz = 10.0, kAxisNaturalHz = 10.0, kZeta = 0.9;
 
-// Actuator-space inertia at home, M_q = J^-T M J^-1, from the inverse
-// dynamics itself (gravity off, at rest): a platform acceleration a = J^-1 e_i
-// moves actuator i alone at unit acceleration, and the efforts it needs are
-// column i of M_q (legs and locked serial axes included). NaN if the model
-// cannot be inverted at home.
-Eigen::MatrixXd actuatorInertiaMatrix(const Model& model) {
-  const int n = model.legCount();
-  Eigen::MatrixXd inertia = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
-  const JacobianReport jac = analyzeJacobian(model, model.home);
-  const std::vector<int> free = model.freeCoordinateIndices();
-  const Eigen::MatrixXd& Jd = jac.dof_jacobian;  // n x dof
-  if (Jd.rows() != n || Jd.cols() != static_cast<int>(free.size())) return inertia;
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(Jd);
-  if (!lu.isInvertible()) return inertia;
-  InverseDynamicsOptions no_gravity;
-  no_gravity.gravity = Vec3::Zero();
-  for (int i = 0; i < n; ++i) {
-    const Eigen::VectorXd free_acc = lu.solve(Eigen::VectorXd::Unit(n, i));
-    Vec6 pose_acc = Vec6::Zero();
-    for (std::size_t c = 0; c < free.size(); ++c) pose_acc[free[c]] = free_acc[c];
-    const PlatformMotion motion = platformMotionFromPoseRates(model.home, Vec6::Zero(), pose_acc);
-    const InverseDynamicsResult id = inverseDynamics(model, motion, {}, no_gravity);
-    if (id.valid) inertia.col(i) = id.actuator_efforts;
-  }
-  return inertia;
-}
-
-// Mechanism effort per unit controller command: k_p eta for the lift's motor
-// torque, else 1.
-double controllerToMechanism(const Model& model) {
-  return commandsMotorTorque(model) ? model.lift_drive->gear_ratio * model.lift_drive->efficiency : 1.0;
-}
 
 PidGains paperGains() {
   PidGains g;
@@ -201,7 +166,7 @@ class Simulation {
         command_(commanded),
         n_(model.legCount()),
         axes_(static_cast<int>(model.serial_axes.size())),
-        platform_(model, commanded.poses.front(), options.physics),
+        platform_(model, commanded.poses.front(), options.physics, {}, command_.startTwist()),
         pid_(n_),
         drive_(n_),
         axis_pid_(axes_) {
@@ -219,20 +184,13 @@ class Simulation {
   }
 
   // Chooses the feedback discretisation and, for the implicit one, the
-  // scaling (M_q + dt Kd)^-1 M_q in mechanism units.
+  // scaling M_q (M_q + dt Kd)^-1 in mechanism units.
   void setUpDiscretisation(FeedbackDiscretisation choice, double dt) {
     if (choice == FeedbackDiscretisation::Explicit) return;
-    const Eigen::MatrixXd M = actuatorInertiaMatrix(model_);
-    if (!M.allFinite()) return;  // cannot predict: stay explicit
     Eigen::VectorXd kd(n_);
     for (int i = 0; i < n_; ++i) kd[i] = gainsOf(i).kd * controllerToMechanism(model_);
-    bool needed = false;
-    for (int i = 0; i < n_; ++i) needed = needed || kd[i] * dt > 0.5 * std::abs(M(i, i));
-    if (choice == FeedbackDiscretisation::Auto && !needed) return;
-    Eigen::MatrixXd A = M;
-    A.diagonal() += dt * kd;
-    implicit_scaling_ = A.fullPivLu().solve(M);
-    implicit_ = implicit_scaling_.allFinite();
+    implicit_scaling_ = implicitFeedbackScaling(actuatorInertiaAtHome(model_), kd, dt, choice);
+    implicit_ = implicit_scaling_.size() > 0;
   }
 
   const PidGains& gainsOf(int i) const { return gains_.size() == 1 ? gains_[0] : gains_[i]; }
@@ -412,7 +370,7 @@ class Simulation {
   std::vector<PidState> axis_pid_;
   std::vector<double> axis_limit_;
   bool implicit_ = false;
-  Eigen::MatrixXd implicit_scaling_;  // (M_q + dt Kd)^-1 M_q, implicit feedback only
+  Eigen::MatrixXd implicit_scaling_;  // M_q (M_q + dt Kd)^-1, implicit feedback only
 
   Pose commanded_pose_ = Pose::Zero();
   VecN q_cmd_, qd_cmd_, qdd_cmd_, ff_arm_, ff_, command_out_, efforts_;
@@ -422,6 +380,47 @@ class Simulation {
 };
 
 }  // namespace
+
+// From the inverse dynamics itself: a platform acceleration a = J^-1 e_i
+// moves actuator i alone at unit acceleration.
+Eigen::MatrixXd actuatorInertiaAtHome(const Model& model) {
+  const int n = model.legCount();
+  Eigen::MatrixXd inertia = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
+  const JacobianReport jac = analyzeJacobian(model, model.home);
+  const std::vector<int> free = model.freeCoordinateIndices();
+  const Eigen::MatrixXd& Jd = jac.dof_jacobian;  // n x dof
+  if (Jd.rows() != n || Jd.cols() != static_cast<int>(free.size())) return inertia;
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(Jd);
+  if (!lu.isInvertible()) return inertia;
+  InverseDynamicsOptions no_gravity;
+  no_gravity.gravity = Vec3::Zero();
+  for (int i = 0; i < n; ++i) {
+    const Eigen::VectorXd free_acc = lu.solve(Eigen::VectorXd::Unit(n, i));
+    Vec6 pose_acc = Vec6::Zero();
+    for (std::size_t c = 0; c < free.size(); ++c) pose_acc[free[c]] = free_acc[c];
+    const PlatformMotion motion = platformMotionFromPoseRates(model.home, Vec6::Zero(), pose_acc);
+    const InverseDynamicsResult id = inverseDynamics(model, motion, {}, no_gravity);
+    if (id.valid) inertia.col(i) = id.actuator_efforts;
+  }
+  return inertia;
+}
+
+double controllerToMechanism(const Model& model) {
+  return commandsMotorTorque(model) ? model.lift_drive->gear_ratio * model.lift_drive->efficiency : 1.0;
+}
+
+// tau = f - dt Kd qdd with qdd = M^-1 tau gives tau = M (M + dt Kd)^-1 f.
+Eigen::MatrixXd implicitFeedbackScaling(const Eigen::MatrixXd& inertia, const Eigen::VectorXd& kd, double dt,
+                                        FeedbackDiscretisation choice) {
+  if (choice == FeedbackDiscretisation::Explicit || !inertia.allFinite()) return {};
+  bool needed = false;
+  for (Eigen::Index i = 0; i < kd.size(); ++i) needed = needed || kd[i] * dt > 0.5 * std::abs(inertia(i, i));
+  if (choice == FeedbackDiscretisation::Auto && !needed) return {};
+  Eigen::MatrixXd damped = inertia;
+  damped.diagonal() += dt * kd;
+  const Eigen::MatrixXd scaling = inertia * damped.inverse();
+  return scaling.allFinite() ? scaling : Eigen::MatrixXd();
+}
 
 const char* simulationStatusName(SimulationStatus s) {
   switch (s) {
@@ -444,7 +443,7 @@ std::vector<PidGains> defaultGains(const Model& model) {
   const int n = model.legCount();
   if (model.family == Family::Rss6) return std::vector<PidGains>(n, paperGains());
   const double hz = model.family == Family::Hexapod ? kHexapodNaturalHz : kLiftNaturalHz;
-  const Eigen::VectorXd inertia = actuatorInertiaMatrix(model).diagonal();
+  const Eigen::VectorXd inertia = actuatorInertiaAtHome(model).diagonal();
   const double to_controller = 1.0 / controllerToMechanism(model);
   std::vector<PidGains> gains(n);
   for (int i = 0; i < n; ++i) {

@@ -35,7 +35,7 @@ namespace stewart {
 // cranks: kd dt / m ~ 140). Implicit ("stable PD", Tan, Liu and Turk 2011):
 // the feedback acts on the error predicted one step ahead, with the
 // acceleration it causes solved through the actuator-space inertia M_q at
-// home, u = (M_q + dt Kd)^-1 M_q (Kp (e + dt e') + Kd e' + Ki int e); the
+// home, u = M_q (M_q + dt Kd)^-1 (Kp (e + dt e') + Kd e' + Ki int e); the
 // same continuous-time controller, stable for any gains, but without the
 // PID's anti-windup (its limits are applied after the scaling). Auto:
 // implicit where some actuator's kd * step exceeds half its inertia.
@@ -97,10 +97,29 @@ struct SimulationResult {
 std::vector<PidGains> defaultGains(const Model& model);
 PidGains defaultAxisGains(const Model& model);
 
+// Actuator-space inertia at home, M_q = J^-T M J^-1 (legs and locked serial
+// axes included): column i holds the efforts (gravity off, at rest) that move
+// actuator i alone at unit acceleration. NaN if the model cannot be inverted
+// at home.
+Eigen::MatrixXd actuatorInertiaAtHome(const Model& model);
+
+// The implicit-feedback scaling M_q (M_q + dt Kd)^-1 for derivative gains kd
+// (mechanism units, one per actuator), or an empty matrix where `choice` and
+// the gains call for explicit feedback (Auto: implicit once some kd dt exceeds
+// half of M_ii) or M_q is not finite. `inertia` is actuatorInertiaAtHome.
+Eigen::MatrixXd implicitFeedbackScaling(const Eigen::MatrixXd& inertia, const Eigen::VectorXd& kd, double dt,
+                                        FeedbackDiscretisation choice);
+
+// Mechanism effort per unit controller command: k_p eta where the controller
+// commands the lift's motor torque, else 1.
+double controllerToMechanism(const Model& model);
+
 using SimulationProgress = std::function<void(double fraction)>;
 
-// Simulates following `commanded` (at least 2 samples, times increasing) from
-// its first pose at rest, for its whole duration. Throws InputError if the
+// Simulates following `commanded` (at least 2 samples, times increasing) for
+// its whole duration, starting on it: at its first pose, moving with its
+// first rates (at rest if it starts at rest), so that a recording cut
+// mid-motion or a sine does not begin with a velocity jump. Throws InputError if the
 // first pose cannot be assembled; everything later is a status.
 SimulationResult simulateTrajectory(const Model& model, const PoseTrajectory& commanded,
                                     const SimulationOptions& options = {}, const SimulationProgress& progress = {},
