@@ -66,20 +66,20 @@ std::string number(const nlohmann::json& v, double scale, const char* format = "
 
 std::string textSummary(const Model& model, const nlohmann::json& s) {
   const nlohmann::json& m = s["metrics"];
-  std::string text = fmt::format("simulation of '{}' on '{}'\n", s["trajectory"].get<std::string>(),
-                                 s["project"].get<std::string>());
+  std::string text =
+      fmt::format("simulation of '{}' on '{}'\n", s["trajectory"].get<std::string>(), s["project"].get<std::string>());
   text += fmt::format("  status     {}\n", s["message"].get<std::string>());
   text += fmt::format("  drift      max loop drift {:.3g} mm\n", m["max_loop_drift_m"].get<double>() * 1000.0);
-  text += "  pose       axis    RMS error   max error        R^2\n";
+  text += "  pose       axis    RMS error   max error  unit        R^2\n";
   static const char* const kNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
   for (int c = 0; c < 6; ++c) {
     if (!model.free_coordinates[c]) continue;
     const bool angle = c >= kRoll;
     const std::string key = std::string(kNames[c]) + (angle ? "_rad" : "_m");
     const double scale = angle ? kRadToDeg : 1000.0;
-    text += fmt::format("             {:<5} {} {} {} {}\n", kNames[c], number(m["rms_error_" + key], scale),
-                        number(m["max_error_" + key], scale), number(m["r2_" + std::string(kNames[c])], 1.0),
-                        angle ? "deg" : "mm");
+    text += fmt::format("             {:<5} {} {}  {:<4} {}\n", kNames[c], number(m["rms_error_" + key], scale),
+                        number(m["max_error_" + key], scale), angle ? "deg" : "mm",
+                        number(m["r2_" + std::string(kNames[c])], 1.0));
   }
   const bool rotary = model.isRotary();
   const std::string unit = rotary ? "deg" : "mm", effort = rotary ? "N m" : "N";
@@ -110,8 +110,7 @@ int runSimulate(const SimulateOptions& o) {
   const SimulationOptions options = simulationOptions(o);
   ProgressLine line("simulate '" + spec.name + "'");
   const BuiltTrajectory built = buildTrajectory(model, spec);
-  const SimulationResult run =
-      simulateTrajectory(model, built.trajectory, options, [&](double f) { line.update(f); });
+  const SimulationResult run = simulateTrajectory(model, built.trajectory, options, [&](double f) { line.update(f); });
   line.finish();
   const TrackingMetrics metrics = trackingMetrics(model, run, o.metrics_from);
   nlohmann::json summary = {{"project", project.name},

@@ -88,7 +88,6 @@ InverseDynamicsResult staticLoadAtHome(const Model& model, const SimulationOptio
   return id;
 }
 
-
 // The closed loop of every actuator at home, one of them excited: a small
 // copy of simulate.cpp's loop with a constant static feed-forward, and the
 // excited actuator commanded in actuator space.

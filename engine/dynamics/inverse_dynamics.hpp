@@ -54,7 +54,7 @@ struct SerialAxesMotion {
 
 struct InverseDynamicsOptions {
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);  // m/s^2, base frame
-  bool include_legs = true;               // false: massless legs (platform, payload and serial axes only)
+  bool include_legs = true;              // false: massless legs (platform, payload and serial axes only)
 };
 
 // Loads on one serial axis.
@@ -73,12 +73,12 @@ struct SerialAxisLoad {
 };
 
 struct InverseDynamicsResult {
-  bool valid = false;   // false: a leg cannot close or the Jacobian is singular
-  std::string failure;  // why not valid, e.g. "leg 2 cannot close"
-  VecN actuator_efforts;   // N (prismatic legs) or N m about the crank/arm pivot (rotary), the drive's output
-  VecN actuator_positions; // m or rad, from IK
-  VecN actuator_velocities;     // m/s or rad/s
-  VecN actuator_accelerations;  // m/s^2 or rad/s^2
+  bool valid = false;                // false: a leg cannot close or the Jacobian is singular
+  std::string failure;               // why not valid, e.g. "leg 2 cannot close"
+  VecN actuator_efforts;             // N (prismatic legs) or N m about the crank/arm pivot (rotary), the drive's output
+  VecN actuator_positions;           // m or rad, from IK
+  VecN actuator_velocities;          // m/s or rad/s
+  VecN actuator_accelerations;       // m/s^2 or rad/s^2
   std::vector<SerialAxisLoad> axes;  // one per serial axis
   // Wrench the legs together exert on the platform, about the platform
   // origin, base frame (what a force plate between legs and platform reads).
@@ -110,13 +110,12 @@ PlatformMotion platformMotionFromPoseRates(const Pose& pose, const Vec6& pose_ra
 // from three-point differences on the time grid (at least 3 samples; angles
 // unwrapped), serial axes at rest.
 struct InverseDynamicsSeries {
-  std::vector<double> time;         // s
+  std::vector<double> time;          // s
   Eigen::MatrixXd actuator_efforts;  // samples x legs, N or N m
   Eigen::MatrixXd axis_torques;      // samples x serial axes, N m at the axis side
   std::vector<int> invalid_samples;  // where a leg could not close
 };
 InverseDynamicsSeries inverseDynamicsSeries(const Model& model, const std::vector<double>& times,
-                                            const std::vector<Pose>& poses,
-                                            const InverseDynamicsOptions& options = {});
+                                            const std::vector<Pose>& poses, const InverseDynamicsOptions& options = {});
 
 }  // namespace stewart

@@ -53,11 +53,11 @@ struct RenderJobSpec {
 // Simulates following one of the project's trajectories (Bullet, PID,
 // actuator models) and reports tracking and effort metrics.
 struct SimulateJobSpec {
-  std::string trajectory;                  // name in the project's "trajectories"
-  SimulationOptions options;               // step, gains, feed-forward, drift tolerance
+  std::string trajectory;                   // name in the project's "trajectories"
+  SimulationOptions options;                // step, gains, feed-forward, drift tolerance
   std::optional<RigidBodyInertia> payload;  // replaces the model's payload for this run
-  double metrics_from = 0.0;               // s: metrics skip the start-up before this time
-  double csv_rate_hz = 100.0;              // rows per second in the time-series CSV (0 = every step)
+  double metrics_from = 0.0;                // s: metrics skip the start-up before this time
+  double csv_rate_hz = 100.0;               // rows per second in the time-series CSV (0 = every step)
   // R^2 of x, y, z that the run is compared with (paper 001: Patel et al.'s 0.69, 0.49, 0.14).
   std::optional<std::array<double, 3>> reference_r_squared;
 };

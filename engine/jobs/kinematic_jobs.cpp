@@ -9,10 +9,10 @@
 #include <system_error>
 
 #include "engine/core/error.hpp"
-#include "engine/trajectory/trajectory_build.hpp"
 #include "engine/jobs/report.hpp"
 #include "engine/kinematics/kinematics.hpp"
 #include "engine/kinematics/workspace.hpp"
+#include "engine/trajectory/trajectory_build.hpp"
 
 namespace stewart {
 namespace {

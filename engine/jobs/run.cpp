@@ -101,13 +101,13 @@ bool ProjectRun::ok() const {
 
 nlohmann::json outcomeToJson(const JobOutcome& o) {
   nlohmann::json entry{{"name", o.name},
-                        {"kind", o.kind},
-                        {"status", o.status},
-                        {"message", o.message},
-                        {"wall_time_s", o.wall_time_s},
-                        {"metrics", o.metrics},
-                        {"units", o.units},
-                        {"files", o.files}};
+                       {"kind", o.kind},
+                       {"status", o.status},
+                       {"message", o.message},
+                       {"wall_time_s", o.wall_time_s},
+                       {"metrics", o.metrics},
+                       {"units", o.units},
+                       {"files", o.files}};
   if (!o.tables.is_null()) entry["tables"] = o.tables;
   return entry;
 }

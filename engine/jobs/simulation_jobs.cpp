@@ -49,8 +49,8 @@ void runSimulateJob(const JobContext& context, const SimulateJobSpec& spec, JobO
   if (spec.payload) model.payload = *spec.payload;
   context.report(0.0);
   const BuiltTrajectory built = buildTrajectory(model, trajectory);
-  const SimulationResult run = simulateTrajectory(model, built.trajectory, spec.options,
-                                                  [&](double f) { context.report(0.02 + 0.9 * f); });
+  const SimulationResult run =
+      simulateTrajectory(model, built.trajectory, spec.options, [&](double f) { context.report(0.02 + 0.9 * f); });
   const TrackingMetrics metrics = trackingMetrics(model, run, spec.metrics_from);
   writeSimulationCsv(model, run, spec.csv_rate_hz, csv);
   outcome.files.push_back(csv.filename().string());
@@ -97,9 +97,18 @@ nlohmann::json studyTables(const std::vector<StudyEntry>& entries) {
            {"columns", {"V1", "V2", "V3"}},
            {"speed_m_per_s", {nullptr, nullptr, nullptr}},
            {"rows",
-            {{{"index", "ISE"}, {"quantity", "motor speed error"}, {"unit", "rpm^2 s"}, {"values", {nullptr, nullptr, nullptr}}},
-             {{"index", "MOE"}, {"quantity", "motor torque"}, {"unit", "N^2 m^2 s"}, {"values", {nullptr, nullptr, nullptr}}},
-             {{"index", "MOE"}, {"quantity", "motor power"}, {"unit", "kW^2 s"}, {"values", {nullptr, nullptr, nullptr}}}}}};
+            {{{"index", "ISE"},
+              {"quantity", "motor speed error"},
+              {"unit", "rpm^2 s"},
+              {"values", {nullptr, nullptr, nullptr}}},
+             {{"index", "MOE"},
+              {"quantity", "motor torque"},
+              {"unit", "N^2 m^2 s"},
+              {"values", {nullptr, nullptr, nullptr}}},
+             {{"index", "MOE"},
+              {"quantity", "motor power"},
+              {"unit", "kW^2 s"},
+              {"values", {nullptr, nullptr, nullptr}}}}}};
     }
     const int c = e.speed_index - 1;
     t["speed_m_per_s"][c] = e.speed;
@@ -139,12 +148,16 @@ void runLiftStudyJob(const JobContext& context, const LiftStudyJobSpec& spec, Jo
     Model model = context.project.model;
     if (source.loaded) model.payload = spec.test_payload;
     const BuiltTrajectory built = buildTrajectory(model, trajectory);
-    StudyEntry e{source.paper002_test, source.paper002_speed_index, source.paper002_speed, source.loaded,
-                 trajectory.name, {}, {}};
+    StudyEntry e{source.paper002_test,
+                 source.paper002_speed_index,
+                 source.paper002_speed,
+                 source.loaded,
+                 trajectory.name,
+                 {},
+                 {}};
     const double base = static_cast<double>(r) / spec.trajectories.size();
-    e.result = simulateTrajectory(model, built.trajectory, spec.options, [&](double f) {
-      context.report(base + f / spec.trajectories.size());
-    });
+    e.result = simulateTrajectory(model, built.trajectory, spec.options,
+                                  [&](double f) { context.report(base + f / spec.trajectories.size()); });
     e.metrics = trackingMetrics(model, e.result);
     computeIndices(model, e);
     const std::string run_csv = stem + "_" + fileStemForJob(trajectory.name) + ".csv";

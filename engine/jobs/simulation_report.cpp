@@ -52,9 +52,9 @@ void row(std::ostringstream& out, const Model& model, const SimulationResult& r,
   for (const Pose* pose : {&r.commanded_pose[k], &r.actual_pose[k]})
     for (int c = 0; c < 6; ++c) out << ',' << formatShortest((*pose)[c]);
   for (int i = 0; i < model.legCount(); ++i) {
-    for (const Eigen::MatrixXd* m : {&r.commanded_position, &r.actual_position, &r.commanded_velocity,
-                                     &r.actual_velocity, &r.feedforward, &r.effort, &r.motor_speed, &r.motor_torque,
-                                     &r.power})
+    for (const Eigen::MatrixXd* m :
+         {&r.commanded_position, &r.actual_position, &r.commanded_velocity, &r.actual_velocity, &r.feedforward,
+          &r.effort, &r.motor_speed, &r.motor_torque, &r.power})
       out << ',' << formatShortest((*m)(k, i));
     out << ',' << r.saturated(k, i);
   }
@@ -81,8 +81,8 @@ void writeSimulationCsv(const Model& model, const SimulationResult& run, double 
   writeTextFileAtomically(out.str(), path);
 }
 
-void simulationMetrics(const Model& model, const SimulationResult& run, const TrackingMetrics& m,
-                       nlohmann::json& out, nlohmann::json& units) {
+void simulationMetrics(const Model& model, const SimulationResult& run, const TrackingMetrics& m, nlohmann::json& out,
+                       nlohmann::json& units) {
   out["simulation_status"] = simulationStatusName(run.status);
   put(out, units, "stop_time_s", run.stop_time_s, "s");
   put(out, units, "metrics_from_s", m.from_s, "s");
@@ -141,7 +141,13 @@ std::string simulationSummary(const Model& model, const SimulationResult& run, c
         << (isAngle(c) ? " mdeg" : " um");
   s << "; R^2";
   for (int c = 0; c < 3; ++c)
-    if (model.free_coordinates[c]) s << ' ' << kPoseNames[c] << ' ' << m.pose_r_squared[c];
+    if (model.free_coordinates[c]) {
+      s << ' ' << kPoseNames[c] << ' ';
+      if (std::isfinite(m.pose_r_squared[c]))
+        s << m.pose_r_squared[c];
+      else
+        s << "-";  // the command does not move this axis
+    }
   return s.str();
 }
 

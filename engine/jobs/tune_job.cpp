@@ -190,16 +190,18 @@ void runTuneJob(const JobContext& context, const TuneJobSpec& spec, JobOutcome& 
     outcome.metrics["relay_ultimate_gain"] = nullable(r.ultimate_gain);
     outcome.metrics["relay_ultimate_period_s"] = nullable(r.ultimate_period_s);
     outcome.units["relay_ultimate_period_s"] = "s";
-    if (r.converged) sets.push_back({"ziegler_nichols", r.gains});
-    else outcome.message += "relay: " + r.message + "; ";
+    if (r.converged)
+      sets.push_back({"ziegler_nichols", r.gains});
+    else
+      outcome.message += "relay: " + r.message + "; ";
   }
   context.report(0.2);
   GainOptimisation optimised;
   if (spec.optimise) {
     GainOptimisationOptions o;
     o.max_evaluations = spec.max_evaluations;
-    optimised = optimiseGains(model, trajectory, initial, o, spec.options,
-                              [&](double f) { context.report(0.2 + 0.6 * f); });
+    optimised =
+        optimiseGains(model, trajectory, initial, o, spec.options, [&](double f) { context.report(0.2 + 0.6 * f); });
     sets.push_back({"optimised", optimised.best});
     outcome.metrics["optimisation_evaluations"] = optimised.evaluations;
     outcome.metrics["optimisation_initial_cost"] = optimised.initial_cost;

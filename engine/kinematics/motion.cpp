@@ -64,8 +64,8 @@ ActuatorTrajectory actuatorTrajectory(const Model& model, std::span<const double
   for (int k = 0; k < m; ++k) {
     const ThreePointWeights w = threePointWeights(times, k);
     const int c = w.centre;
-    out.velocity.row(k) = w.first[0] * out.position.row(c - 1) + w.first[1] * out.position.row(c) +
-                          w.first[2] * out.position.row(c + 1);
+    out.velocity.row(k) =
+        w.first[0] * out.position.row(c - 1) + w.first[1] * out.position.row(c) + w.first[2] * out.position.row(c + 1);
     out.acceleration.row(k) = w.second[0] * out.position.row(c - 1) + w.second[1] * out.position.row(c) +
                               w.second[2] * out.position.row(c + 1);
   }

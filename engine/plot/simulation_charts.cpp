@@ -39,8 +39,7 @@ Chart perActuator(const Model& model, const SimulationResult& run, const Eigen::
   chart.y_unit = unit;
   for (int i = 0; i < model.legCount(); ++i)
     chart.series.push_back(series(
-        actuatorNoun(model) + " " + std::to_string(i + 1), run, [&](int k) { return m(k, i) * scale; }, i,
-        max_points));
+        actuatorNoun(model) + " " + std::to_string(i + 1), run, [&](int k) { return m(k, i) * scale; }, i, max_points));
   return chart;
 }
 
@@ -85,8 +84,8 @@ Chart motorTorqueChart(const Model& model, const SimulationResult& run, int max_
 // Commanded (dashed) and actual (solid) pose coordinates that move.
 Chart poseTrackingChart(const Model& model, const SimulationResult& run, bool angles, int max_points) {
   Chart chart;
-  chart.title = angles ? "Platform orientation, commanded (dashed) and actual" :
-                         "Platform position relative to home, commanded (dashed) and actual";
+  chart.title = angles ? "Platform orientation, commanded (dashed) and actual"
+                       : "Platform position relative to home, commanded (dashed) and actual";
   chart.y_label = angles ? "angle" : "displacement";
   chart.y_unit = angles ? "deg" : "mm";
   const int first = angles ? kRoll : kX;
@@ -153,8 +152,7 @@ std::vector<Figure> liftStudyFigures(const std::vector<LiftStudyRun>& runs, cons
         std::string name = "V";  // built in place: "V" + to_string trips g++ 12's -Wrestrict
         name += std::to_string(run->speed_index);
         chart.series.push_back(series(
-            name, r, [&](int k) { return m(k, 0) * q.scale; },
-            run->speed_index - 1, max_points_per_series));
+            name, r, [&](int k) { return m(k, 0) * q.scale; }, run->speed_index - 1, max_points_per_series));
       }
       figures.push_back({file_stem + "_test" + std::to_string(test) + "_" + q.file + ".png", std::move(chart)});
     }

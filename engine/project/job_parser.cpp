@@ -249,7 +249,8 @@ JobVariant parseSimulateJob(ObjectReader& job, const JobContext& context) {
   if (const json* r2 = job.optional("reference_r2")) {
     requireArray(*r2, job.at("reference_r2"), 3, 3, "R^2 of x, y and z (numbers <= 1)");
     std::array<double, 3> values{};
-    for (int c = 0; c < 3; ++c) values[c] = readNumber((*r2)[c], job.at("reference_r2").child(c), closedRange(-1e9, 1.0));
+    for (int c = 0; c < 3; ++c)
+      values[c] = readNumber((*r2)[c], job.at("reference_r2").child(c), closedRange(-1e9, 1.0));
     spec.reference_r_squared = values;
   }
   return spec;
@@ -323,13 +324,10 @@ JobVariant parseTuneJob(ObjectReader& job, const JobContext& context) {
 using JobKindParser = JobVariant (*)(ObjectReader&, const JobContext&);
 
 const std::map<std::string, JobKindParser>& jobKinds() {
-  static const std::map<std::string, JobKindParser> kinds{{"ik", parseIkJob},
-                                                          {"workspace", parseWorkspaceJob},
-                                                          {"trajectory", parseTrajectoryJob},
-                                                          {"render", parseRenderJob},
-                                                          {"simulate", parseSimulateJob},
-                                                          {"lift_study", parseLiftStudyJob},
-                                                          {"tune", parseTuneJob}};
+  static const std::map<std::string, JobKindParser> kinds{
+      {"ik", parseIkJob},         {"workspace", parseWorkspaceJob}, {"trajectory", parseTrajectoryJob},
+      {"render", parseRenderJob}, {"simulate", parseSimulateJob},   {"lift_study", parseLiftStudyJob},
+      {"tune", parseTuneJob}};
   return kinds;
 }
 

@@ -36,7 +36,7 @@
 namespace stewart {
 
 struct BulletSettings {
-  double step_s = 1e-3;                  // fixed step [s]
+  double step_s = 1e-3;  // fixed step [s]
   // Most sequential-impulse iterations per step: a step stops early once no
   // joint's velocity error exceeds 1e-4 characteristic lengths per second
   // (a moving hexapod needs about 7); joint forces are warm-started from the
@@ -52,8 +52,8 @@ struct PlatformPhysicsState {
   double time_s = 0.0;
   Pose pose = Pose::Zero();  // platform frame (rpy by rpyFromRotation)
   Twist twist = Twist::Zero();
-  VecN actuator_positions;   // leg length between joint centres [m] or crank angle [rad] (the model's q)
-  VecN actuator_velocities;  // m/s or rad/s
+  VecN actuator_positions;              // leg length between joint centres [m] or crank angle [rad] (the model's q)
+  VecN actuator_velocities;             // m/s or rad/s
   std::vector<double> axis_angles;      // serial axes, relative to parent [rad], unwrapped
   std::vector<double> axis_velocities;  // rad/s
   // Largest gap [m] at any closing joint (ball joints, slider, hinge pivots):

@@ -113,7 +113,6 @@ PidGains gainsForInertia(double inertia, double natural_hz, double zeta) {
 // Closed-loop targets per family (see simulate.hpp / defaultGains).
 constexpr double kHexapodNaturalHz = 15.0, kLiftNaturalHz = 10.0, kAxisNaturalHz = 10.0, kZeta = 0.9;
 
-
 PidGains paperGains() {
   PidGains g;
   g.kp = 500.0;

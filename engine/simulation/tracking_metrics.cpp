@@ -79,24 +79,25 @@ TrackingMetrics trackingMetrics(const Model& model, const SimulationResult& run,
   m.to_s = run.time.back();
 
   for (int i = 0; i < n; ++i) {
-    m.position_error[i] = errorStats(
-        run, first, [&](int k) { return run.commanded_position(k, i) - run.actual_position(k, i); });
-    m.velocity_error[i] = errorStats(
-        run, first, [&](int k) { return run.commanded_velocity(k, i) - run.actual_velocity(k, i); });
+    m.position_error[i] =
+        errorStats(run, first, [&](int k) { return run.commanded_position(k, i) - run.actual_position(k, i); });
+    m.velocity_error[i] =
+        errorStats(run, first, [&](int k) { return run.commanded_velocity(k, i) - run.actual_velocity(k, i); });
     const double ratio = model.lift_drive ? model.lift_drive->gear_ratio : 1.0;
-    m.motor_speed_error[i] = errorStats(
-        run, first, [&](int k) { return ratio * run.commanded_velocity(k, i) - run.motor_speed(k, i); });
-    accumulate(run, first, [&](int k) { return run.effort(k, i); }, m.moe_effort[i], m.peak_effort[i]);
-    accumulate(run, first, [&](int k) { return run.motor_torque(k, i); }, m.moe_motor_torque[i],
-               m.peak_motor_torque[i]);
-    accumulate(run, first, [&](int k) { return run.power(k, i); }, m.moe_power[i], m.peak_power[i]);
+    m.motor_speed_error[i] =
+        errorStats(run, first, [&](int k) { return ratio * run.commanded_velocity(k, i) - run.motor_speed(k, i); });
+    accumulate(
+        run, first, [&](int k) { return run.effort(k, i); }, m.moe_effort[i], m.peak_effort[i]);
+    accumulate(
+        run, first, [&](int k) { return run.motor_torque(k, i); }, m.moe_motor_torque[i], m.peak_motor_torque[i]);
+    accumulate(
+        run, first, [&](int k) { return run.power(k, i); }, m.moe_power[i], m.peak_power[i]);
     int saturated = 0;
     for (int k = first; k < run.samples(); ++k) saturated += run.saturated(k, i) != 0;
     m.saturated_fraction[i] = static_cast<double>(saturated) / (run.samples() - first);
   }
   for (int c = 0; c < 6; ++c) {
-    m.pose_error[c] =
-        errorStats(run, first, [&](int k) { return run.commanded_pose[k][c] - run.actual_pose[k][c]; });
+    m.pose_error[c] = errorStats(run, first, [&](int k) { return run.commanded_pose[k][c] - run.actual_pose[k][c]; });
     std::vector<double> actual, reference;
     for (int k = first; k < run.samples(); ++k) {
       actual.push_back(run.actual_pose[k][c]);

@@ -31,12 +31,12 @@ struct TrackingMetrics {
   // R^2 = 1 - sum (actual - commanded)^2 / sum (commanded - mean)^2 per pose
   // coordinate; NaN where the command does not move (no variance to explain).
   std::array<double, 6> pose_r_squared{};
-  std::vector<double> peak_effort;        // max |effort| per actuator (N or N m)
-  std::vector<double> peak_motor_torque;  // N m
-  std::vector<double> peak_power;         // max |power| per actuator, W
-  std::vector<double> moe_effort;         // integral effort^2 dt, (N or N m)^2 s
-  std::vector<double> moe_motor_torque;   // integral motor torque^2 dt, N^2 m^2 s
-  std::vector<double> moe_power;          // integral power^2 dt, W^2 s
+  std::vector<double> peak_effort;         // max |effort| per actuator (N or N m)
+  std::vector<double> peak_motor_torque;   // N m
+  std::vector<double> peak_power;          // max |power| per actuator, W
+  std::vector<double> moe_effort;          // integral effort^2 dt, (N or N m)^2 s
+  std::vector<double> moe_motor_torque;    // integral motor torque^2 dt, N^2 m^2 s
+  std::vector<double> moe_power;           // integral power^2 dt, W^2 s
   std::vector<double> saturated_fraction;  // share of the time a limit cut the command
 };
 

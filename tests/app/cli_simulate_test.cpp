@@ -19,7 +19,7 @@ TEST(CliSimulate, PrintsTrackingFiguresAndWritesTheTimeSeries) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("simulation of 'heave_sine' on 'DLR 8-DOF motion simulator'"));
   EXPECT_THAT(r.out, HasSubstr("  status     2 s in steps of 1 ms"));
-  EXPECT_THAT(r.out, HasSubstr("  pose       axis    RMS error   max error        R^2"));
+  EXPECT_THAT(r.out, HasSubstr("  pose       axis    RMS error   max error  unit        R^2"));
   EXPECT_THAT(r.out, HasSubstr("  actuators  #   RMS err [mm] max err [mm] peak effort [N]"));
   EXPECT_THAT(r.out, HasSubstr("  wrote      " + csv.string()));
   const std::string table = readFile(csv);
@@ -41,8 +41,8 @@ TEST(CliSimulate, JsonCarriesTheJobMetricsAndUnits) {
 }
 
 TEST(CliSimulate, DivergenceExitsOneAndBadInputTwo) {
-  const CliResult diverged = runCli({"simulate", project("dlr_8dof.json").string(), "--source", "heave_sine",
-                                     "--drift-tolerance", "1e-15"});
+  const CliResult diverged =
+      runCli({"simulate", project("dlr_8dof.json").string(), "--source", "heave_sine", "--drift-tolerance", "1e-15"});
   EXPECT_EQ(diverged.exit_code, 1) << diverged.err;
   EXPECT_THAT(diverged.out, HasSubstr("diverged"));
   const CliResult unknown = runCli({"simulate", project("dlr_8dof.json").string(), "--source", "nope"});

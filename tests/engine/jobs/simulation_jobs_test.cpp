@@ -38,8 +38,7 @@ std::vector<std::string> csvLines(const std::filesystem::path& path) {
 Project organWithBreathing(double seconds) {
   nlohmann::json doc = exampleDocument("organ_breathing.json");
   doc["trajectories"][0]["duration"] = seconds;
-  return parseProject(doc, test::sourceDir() / "projects" / "organ_breathing.json",
-                      test::sourceDir() / "projects");
+  return parseProject(doc, test::sourceDir() / "projects" / "organ_breathing.json", test::sourceDir() / "projects");
 }
 
 TEST(SimulateJob, BreathingStudyBeatsThePaperReferenceAndWritesItsFiles) {
@@ -134,7 +133,8 @@ TEST(LiftStudyJob, LaysOutTheIndicesLikeThePaperTables) {
   EXPECT_GT(moe_loaded, 1.5 * moe_unloaded);
   EXPECT_LT(moe_loaded_down, moe_loaded);
   EXPECT_LT(moe_unloaded_fast, moe_unloaded);
-  EXPECT_GT(t2["rows"][2]["values"][2].get<double>(), t2["rows"][2]["values"][0].get<double>());  // power rises with speed
+  EXPECT_GT(t2["rows"][2]["values"][2].get<double>(),
+            t2["rows"][2]["values"][0].get<double>());  // power rises with speed
   EXPECT_EQ(o.metrics["runs"], 4);
   EXPECT_DOUBLE_EQ(o.metrics["table2_V1_moe_torque_N2_m2_s"].get<double>(), moe_unloaded);
 

@@ -57,7 +57,8 @@ TEST(SimulateJobParser, DefaultsAndExplicitSettings) {
 }
 
 TEST(SimulateJobParser, PerActuatorGainsNeedOnePerActuator) {
-  const Project p = withJobs("stewart_lift.json", R"([{"name": "a", "kind": "simulate", "trajectory": "test1_unloaded_up_V1",
+  const Project p =
+      withJobs("stewart_lift.json", R"([{"name": "a", "kind": "simulate", "trajectory": "test1_unloaded_up_V1",
     "control": {"gains": [{"kp": 1}, {"kp": 2}, {"kp": 3}]}}])");
   const auto& a = std::get<SimulateJobSpec>(p.jobs[0].spec);
   ASSERT_EQ(a.options.control.gains.size(), 3u);
@@ -73,12 +74,13 @@ TEST(SimulateJobParser, PerActuatorGainsNeedOnePerActuator) {
 TEST(SimulateJobParser, MistakesNameTheirField) {
   EXPECT_THAT(errorFor("organ_breathing.json", R"([{"name": "a", "kind": "simulate", "trajectory": "nope"}])"),
               HasSubstr("/jobs/0/trajectory: no trajectory of that name"));
-  EXPECT_THAT(
-      errorFor("organ_breathing.json", R"([{"name": "a", "kind": "simulate", "trajectory": "breathing_model", "step": 0.1}])"),
-      HasSubstr("/jobs/0/step: "));
   EXPECT_THAT(errorFor("organ_breathing.json",
-                       R"([{"name": "a", "kind": "simulate", "trajectory": "breathing_model", "control": {"gain": {}}}])"),
-              HasSubstr("/jobs/0/control/gain: unknown key"));
+                       R"([{"name": "a", "kind": "simulate", "trajectory": "breathing_model", "step": 0.1}])"),
+              HasSubstr("/jobs/0/step: "));
+  EXPECT_THAT(
+      errorFor("organ_breathing.json",
+               R"([{"name": "a", "kind": "simulate", "trajectory": "breathing_model", "control": {"gain": {}}}])"),
+      HasSubstr("/jobs/0/control/gain: unknown key"));
   EXPECT_THAT(errorFor("organ_breathing.json", R"([{"name": "a", "kind": "simulate", "trajectory": "breathing_model",
     "control": {"axis_gains": {"kp": 1}}}])"),
               HasSubstr("/jobs/0/control/axis_gains: the platform has no serial axes"));
@@ -109,8 +111,9 @@ TEST(LiftStudyJobParser, TakesEveryLiftTestByDefaultAndChecksNames) {
   EXPECT_EQ(std::get<LiftStudyJobSpec>(two.jobs[0].spec).trajectories.size(), 2u);
   EXPECT_DOUBLE_EQ(std::get<LiftStudyJobSpec>(two.jobs[0].spec).test_payload.mass, 20.0);
 
-  EXPECT_THAT(errorFor("stewart_lift.json", R"([{"name": "s", "kind": "lift_study", "trajectories": ["heave_and_tilt"]}])"),
-              HasSubstr("/jobs/0/trajectories/0: not a lift_test trajectory"));
+  EXPECT_THAT(
+      errorFor("stewart_lift.json", R"([{"name": "s", "kind": "lift_study", "trajectories": ["heave_and_tilt"]}])"),
+      HasSubstr("/jobs/0/trajectories/0: not a lift_test trajectory"));
   EXPECT_THAT(errorFor("stewart_lift.json", R"([{"name": "s", "kind": "lift_study", "trajectories": ["x"]}])"),
               HasSubstr("/jobs/0/trajectories/0: no trajectory of that name"));
   EXPECT_THAT(errorFor("organ_breathing.json", R"([{"name": "s", "kind": "lift_study"}])"),

@@ -84,7 +84,7 @@ TEST(TrackingMetrics, RSquaredOfAPerfectAndAnOppositeFit) {
   const std::vector<double> same = ref;
   const std::vector<double> mean{1.5, 1.5, 1.5, 1.5};
   EXPECT_DOUBLE_EQ(rSquared(same, ref), 1.0);
-  EXPECT_DOUBLE_EQ(rSquared(mean, ref), 0.0);  // predicting the mean explains nothing
+  EXPECT_DOUBLE_EQ(rSquared(mean, ref), 0.0);    // predicting the mean explains nothing
   EXPECT_TRUE(std::isnan(rSquared(ref, mean)));  // flat reference
   EXPECT_TRUE(std::isnan(rSquared(std::vector<double>{1.0}, std::vector<double>{1.0})));
 }
