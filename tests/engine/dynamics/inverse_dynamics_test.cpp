@@ -87,31 +87,7 @@ struct AxisSines {
 // of mass, full inertia tensors and an off-axis cabin (a harder case than
 // the DLR project's).
 Model hexapodWithAxes() {
-  Model m = test::irregularHexapod();
-  m.name = "irregular hexapod with serial axes";
-  SerialAxis a7;
-  a7.name = "axis 7";
-  a7.frame_on_parent.translation() = Vec3(0.05, -0.03, 0.15);
-  a7.frame_on_parent.linear() = rotationFromRpy(0.02, -0.03, 0.4);
-  a7.moving = test::boxInertia(400.0, Vec3(1.2, 1.0, 0.8), Vec3(0.04, 0.02, 0.5));
-  a7.moving.inertia(0, 1) = a7.moving.inertia(1, 0) = 6.0;
-  a7.motor_inertia = 0.01;
-  a7.gear_inertia = 0.002;
-  a7.gear_ratio = 50.0;
-  SerialAxis a8;
-  a8.name = "axis 8";
-  a8.frame_on_parent.translation() = Vec3(0.0, 0.1, 1.0);
-  a8.frame_on_parent.linear() = rotationFromRpy(0.1, std::numbers::pi / 2, 0.2);
-  a8.moving = test::boxInertia(120.0, Vec3(0.5, 0.6, 0.4), Vec3(0.03, -0.05, 0.08));
-  a8.moving.inertia(0, 2) = a8.moving.inertia(2, 0) = -1.5;
-  a8.motor_inertia = 0.008;
-  a8.gear_inertia = 0.0015;
-  a8.gear_ratio = 80.0;
-  m.serial_axes = {a7, a8};
-  m.cabin = test::boxInertia(300.0, Vec3(1.0, 1.2, 1.4), Vec3(0.12, 0.05, -0.04));
-  m.cabin.inertia(1, 2) = m.cabin.inertia(2, 1) = 4.0;
-  checkModelConsistency(m);
-  return m;
+  return test::withTiltedSerialAxes(test::irregularHexapod());
 }
 
 Project project(const std::string& name, const std::vector<std::string>& overrides = {}) {
