@@ -113,14 +113,6 @@ PidGains gainsForInertia(double inertia, double natural_hz, double zeta) {
 // Closed-loop targets per family (see simulate.hpp / defaultGains).
 constexpr double kHexapodNaturalHz = 15.0, kLiftNaturalHz = 10.0, kAxisNaturalHz = 10.0, kZeta = 0.9;
 
-PidGains paperGains() {
-  PidGains g;
-  g.kp = 500.0;
-  g.ki = 0.1;
-  g.kd = 50.0;
-  return g;
-}
-
 // ---- The loop ---------------------------------------------------------------
 
 struct Recorder {
@@ -380,6 +372,14 @@ class Simulation {
 
 }  // namespace
 
+PidGains paper001Gains() {
+  PidGains g;
+  g.kp = 500.0;
+  g.ki = 0.1;
+  g.kd = 50.0;
+  return g;
+}
+
 // From the inverse dynamics itself: a platform acceleration a = J^-1 e_i
 // moves actuator i alone at unit acceleration.
 Eigen::MatrixXd actuatorInertiaAtHome(const Model& model) {
@@ -440,7 +440,7 @@ const char* simulationStatusName(SimulationStatus s) {
 // gains are divided by k_p eta (arm torque = k_p eta T_s).
 std::vector<PidGains> defaultGains(const Model& model) {
   const int n = model.legCount();
-  if (model.family == Family::Rss6) return std::vector<PidGains>(n, paperGains());
+  if (model.family == Family::Rss6) return std::vector<PidGains>(n, paper001Gains());
   const double hz = model.family == Family::Hexapod ? kHexapodNaturalHz : kLiftNaturalHz;
   const Eigen::VectorXd inertia = actuatorInertiaAtHome(model).diagonal();
   const double to_controller = 1.0 / controllerToMechanism(model);
@@ -449,7 +449,7 @@ std::vector<PidGains> defaultGains(const Model& model) {
     // Fall back to the mean of the others (or the paper's gains) if the
     // model cannot be inverted at home; a consistent model never does this.
     double m = inertia[i];
-    if (!(std::isfinite(m) && m > 0.0)) return std::vector<PidGains>(n, paperGains());
+    if (!(std::isfinite(m) && m > 0.0)) return std::vector<PidGains>(n, paper001Gains());
     PidGains g = gainsForInertia(m, hz, kZeta);
     g.kp *= to_controller;
     g.ki *= to_controller;
@@ -480,7 +480,7 @@ PidGains defaultAxisGains(const Model& model) {
     if (id.valid && k < static_cast<int>(id.axes.size()))
       largest = std::max(largest, std::abs(id.axes[k].joint_torque));
   }
-  if (!(largest > 0.0)) return paperGains();
+  if (!(largest > 0.0)) return paper001Gains();
   return gainsForInertia(largest, kAxisNaturalHz, kZeta);
 }
 

@@ -91,6 +91,10 @@ struct SimulationResult {
   int samples() const { return static_cast<int>(time.size()); }
 };
 
+// Paper 001's PID gains for the organ platform's servos: Kp 500 N m/rad,
+// Ki 0.1 N m/(rad s), Kd 50 N m s/rad.
+PidGains paper001Gains();
+
 // Gains that track the model's trajectories well out of the box: the paper
 // 001 gains (Kp 500, Ki 0.1, Kd 50) scaled to the family's effort and inertia
 // (see the .cpp for how).

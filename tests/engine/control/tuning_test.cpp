@@ -22,14 +22,6 @@ Project exampleProject(const std::string& name) {
   return loadProject(std::filesystem::path(STEWART_SOURCE_DIR) / "projects" / (name + ".json"));
 }
 
-PidGains paperGains() {
-  PidGains g;
-  g.kp = 500.0;
-  g.ki = 0.1;
-  g.kd = 50.0;
-  return g;
-}
-
 // The organ crank under the paper gains is a PD loop on a crank of effective
 // inertia m ~ 1e-4 kg m^2: m s^2 + Kd s + Kp with Kd^2 >> 4 m Kp, so one pole
 // at Kp / Kd = 10 rad/s dominates (the other near Kd / m ~ 5e5 rad/s). With
@@ -41,7 +33,7 @@ TEST(TuningStep, OrganCrankReachesTheStepAndAHigherKpRisesFaster) {
   const Project project = exampleProject("organ_breathing");
   StepResponseOptions options;
   options.duration_s = 0.5;  // 5 time constants of the dominant pole
-  const StepResponse paper = stepResponse(project.model, {paperGains()}, options);
+  const StepResponse paper = stepResponse(project.model, {paper001Gains()}, options);
   ASSERT_EQ(paper.status, SimulationStatus::Completed) << paper.message;
   EXPECT_NEAR(paper.amplitude, 0.02 * std::numbers::pi, 1e-12);  // 2 % of the 180 deg range
   EXPECT_LT(std::abs(paper.steady_state_error), 0.05 * paper.amplitude);
@@ -55,7 +47,7 @@ TEST(TuningStep, OrganCrankReachesTheStepAndAHigherKpRisesFaster) {
 
   double previous_rise = paper.rise_time_s;
   for (double kp : {1000.0, 2000.0}) {
-    PidGains stiffer = paperGains();
+    PidGains stiffer = paper001Gains();
     stiffer.kp = kp;
     const StepResponse r = stepResponse(project.model, {stiffer}, options);
     ASSERT_EQ(r.status, SimulationStatus::Completed) << r.message;
@@ -73,7 +65,7 @@ TEST(TuningFrequency, OrganCrankFollowsSlowSinesAndRollsOffAboveItsPole) {
   FrequencyResponseOptions options;
   options.frequencies_hz = {0.2, 0.7, 1.5, 3.0, 6.0, 12.0};
   options.cycles = 1;  // a sine dwell is clean here: one cycle after two settling ones
-  const FrequencyResponse f = frequencyResponse(project.model, {paperGains()}, options);
+  const FrequencyResponse f = frequencyResponse(project.model, {paper001Gains()}, options);
   ASSERT_EQ(f.status, SimulationStatus::Completed) << f.message;
   ASSERT_EQ(f.points.size(), 6u);
   EXPECT_NEAR(f.points[0].gain_db, 0.0, 1.0);  // first order: -0.07 dB at 0.2 Hz
@@ -214,7 +206,7 @@ TEST(TuningOptimise, ImprovesOnThePaperGainsOverAShortWindow) {
   int progress_calls = 0;
   double last_fraction = 0.0;
   const GainOptimisation o =
-      optimiseGains(project.model, organBreathing(project), paperGains(), options, {}, [&](double fraction) {
+      optimiseGains(project.model, organBreathing(project), paper001Gains(), options, {}, [&](double fraction) {
         ++progress_calls;
         last_fraction = fraction;
       });
@@ -240,7 +232,7 @@ TEST(TuningOptimise, ACancelSetBeforeTheStartReturnsAtOnce) {
   options.max_evaluations = 15;
   const std::atomic<bool> cancel{true};
   const GainOptimisation o =
-      optimiseGains(project.model, organBreathing(project), paperGains(), options, {}, {}, &cancel);
+      optimiseGains(project.model, organBreathing(project), paper001Gains(), options, {}, {}, &cancel);
   EXPECT_LE(o.evaluations, 1);
   EXPECT_EQ(o.best.kp, 500.0);
   EXPECT_NE(o.message.find("cancelled"), std::string::npos) << o.message;
@@ -252,7 +244,7 @@ TEST(TuningOptimise, AZeroIntegralGainStaysZero) {
   options.window_s = 0.5;
   options.max_evaluations = 4;
   options.step_duration_s = 0.2;
-  PidGains pd = paperGains();
+  PidGains pd = paper001Gains();
   pd.ki = 0.0;
   const GainOptimisation o = optimiseGains(project.model, organBreathing(project), pd, options);
   EXPECT_EQ(o.evaluations, 4);
@@ -263,9 +255,9 @@ TEST(TuningErrors, BadInputIsReported) {
   const Project project = exampleProject("organ_breathing");
   StepResponseOptions step;
   step.actuator = 6;  // the organ platform has 0..5
-  EXPECT_THROW(stepResponse(project.model, {paperGains()}, step), InputError);
-  EXPECT_THROW(stepResponse(project.model, std::vector<PidGains>(2, paperGains()), {}), InputError);
-  PidGains no_kp = paperGains();
+  EXPECT_THROW(stepResponse(project.model, {paper001Gains()}, step), InputError);
+  EXPECT_THROW(stepResponse(project.model, std::vector<PidGains>(2, paper001Gains()), {}), InputError);
+  PidGains no_kp = paper001Gains();
   no_kp.kp = 0.0;
   EXPECT_THROW(optimiseGains(project.model, organBreathing(project), no_kp, {}), InputError);
 }
