@@ -1,5 +1,5 @@
 # The engine: model, kinematics, dynamics, simulation, project files and
-# jobs. It links Eigen, nlohmann-json, Bullet (double precision; later Ipopt)
+# jobs. It links Eigen, nlohmann-json, Bullet (double precision) and Ipopt
 # only. It never sees the include
 # paths of GL, GLFW, OSMesa or ImGui: those packages are found in app/ alone,
 # and the check below fails the configure step if one leaks in.
@@ -17,6 +17,9 @@ target_link_libraries(stewart_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohman
 # passes the libraries on.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 target_link_libraries(stewart_engine PRIVATE PkgConfig::BULLET)
+# Ipopt 3.11 with MUMPS (coinor-libipopt-dev); only engine/optimization/ipopt_solve.cpp includes it.
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+target_link_libraries(stewart_engine PRIVATE PkgConfig::IPOPT)
 target_compile_definitions(stewart_engine PUBLIC
   STEWART_VERSION="${PROJECT_VERSION}")
 

@@ -69,6 +69,13 @@ struct ChainAxisLoad {
   WrenchT<Scalar> interface;        // parent on the axis's moving body, about joint_origin
   Vec3T<Scalar> joint_origin = Vec3T<Scalar>::Zero();
   Vec3T<Scalar> joint_axis = Vec3T<Scalar>::UnitZ();
+  // Motion of the axis's joint frame (after the axis rotation), base frame:
+  // orientation, angular velocity and acceleration, and the acceleration of
+  // its origin (load cases report accelerations of points on these bodies).
+  Mat3T<Scalar> joint_rotation = Mat3T<Scalar>::Identity();
+  Vec3T<Scalar> angular_velocity = Vec3T<Scalar>::Zero();
+  Vec3T<Scalar> angular_acceleration = Vec3T<Scalar>::Zero();
+  Vec3T<Scalar> origin_acceleration = Vec3T<Scalar>::Zero();
 };
 
 template <typename Scalar>
@@ -241,6 +248,10 @@ SerialChainResult<Scalar> serialChainDynamics(const std::vector<SerialAxis>& axe
     body_moment[k] = N;
     out.axes[k].joint_origin = o;
     out.axes[k].joint_axis = z;
+    out.axes[k].joint_rotation = R;
+    out.axes[k].angular_velocity = w;
+    out.axes[k].angular_acceleration = alpha;
+    out.axes[k].origin_acceleration = a;
 
     R_parent = R;
     o_parent = o;

@@ -12,6 +12,7 @@
 #include "engine/core/pose.hpp"
 #include "engine/kinematics/workspace.hpp"
 #include "engine/model/model.hpp"
+#include "engine/optimization/worst_case.hpp"
 #include "engine/simulation/simulate.hpp"
 
 namespace stewart {
@@ -91,11 +92,20 @@ struct TuneJobSpec {
   double window = 10.0;          // s of the trajectory simulated per evaluation (0 = all)
 };
 
+// Paper 000's worst case: the motion of all motors that maximises one serial
+// axis's torque or one load case (engine/optimization/worst_case.hpp), both
+// signs, K starts each.
+struct OptimizeJobSpec {
+  std::string objective;         // as written: "axis7", "axis8" or "load:NAME"
+  WorstCaseObjective resolved;   // the axis, or a copy of the project's load case
+  WorstCaseOptions options;
+};
+
 struct JobSpec {
   std::string name;  // unique within the project
-  std::string kind;  // "ik", "workspace", "trajectory", "render", "simulate", "lift_study", "tune"
+  std::string kind;  // "ik", "workspace", "trajectory", "render", "simulate", "lift_study", "tune", "optimize"
   std::variant<IkJobSpec, WorkspaceJobSpec, TrajectoryJobSpec, RenderJobSpec, SimulateJobSpec, LiftStudyJobSpec,
-               TuneJobSpec>
+               TuneJobSpec, OptimizeJobSpec>
       spec;
 };
 

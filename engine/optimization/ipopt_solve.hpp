@@ -1,0 +1,42 @@
+#pragma once
+// Internal to engine/optimization: one Ipopt solve of a WorstCaseProblem
+// through Ipopt's TNLP interface (MUMPS, limited-memory Hessian). The only
+// place that includes Ipopt's headers.
+
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <vector>
+
+#include "engine/optimization/worst_case.hpp"
+#include "engine/optimization/worst_case_problem.hpp"
+
+namespace stewart::optimization_detail {
+
+struct IpoptSettings {
+  int max_iterations = 1000;
+  double tolerance = 1e-7;
+  double max_wall_time_s = 0.0;         // 0 = none
+  double feasibility_tolerance = 1e-6;  // relative, for the best feasible point
+  bool derivative_test = false;
+  std::filesystem::path log;  // Ipopt's output file; empty = none
+  int print_level = 5;        // of the log file
+  const std::atomic<bool>* cancel = nullptr;
+  std::function<void(int iteration)> on_iteration;
+};
+
+struct IpoptOutcome {
+  SolveStatistics statistics;
+  std::vector<IpoptIterate> history;
+  std::vector<double> x;     // Ipopt's final point
+  double x_violation = 0.0;  // its relative constraint violation
+  // The feasible point (relative violation within the tolerance) with the
+  // largest sign * value among all points evaluated; empty if none.
+  std::vector<double> best_feasible_x;
+  double best_feasible_value = 0.0;  // value there (no sign)
+  bool cancelled = false;
+};
+
+IpoptOutcome solveWithIpopt(WorstCaseProblem& problem, const std::vector<double>& x0, const IpoptSettings& settings);
+
+}  // namespace stewart::optimization_detail

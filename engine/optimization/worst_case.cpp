@@ -1,0 +1,583 @@
+#include "engine/optimization/worst_case.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include "engine/core/error.hpp"
+#include "engine/dynamics/inverse_dynamics.hpp"
+#include "engine/dynamics/serial_chain.hpp"
+#include "engine/kinematics/kinematics.hpp"
+#include "engine/optimization/ipopt_solve.hpp"
+#include "engine/optimization/worst_case_eval.hpp"
+#include "engine/optimization/worst_case_problem.hpp"
+
+namespace stewart {
+namespace {
+
+using optimization_detail::IpoptOutcome;
+using optimization_detail::WorstCaseProblem;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kActiveFraction = 1e-3;  // a limit is active within 0.1 % of it
+
+std::string formatNumber(double v, int precision = 4) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
+
+void checkObjective(const Model& model, const WorstCaseObjective& objective) {
+  const int axes = static_cast<int>(model.serial_axes.size());
+  auto check = [&](int axis, const char* what) {
+    if (axis < 0 || axis >= axes)
+      throw InputError(std::string("worst-case optimisation: ") + what + " " + serialAxisId(axis) +
+                       " is not a serial axis of model '" + model.name + "'");
+  };
+  if (objective.kind == WorstCaseObjective::Kind::AxisTorque) {
+    check(objective.axis, "objective axis");
+    return;
+  }
+  check(objective.load.cut_axis, "load case cut");
+  if (objective.load.frame >= 0) check(objective.load.frame, "load case frame");
+  if (objective.load.component < 0 || objective.load.component > 5)
+    throw InputError("worst-case optimisation: load case '" + objective.load.name + "' has no component " +
+                     std::to_string(objective.load.component));
+}
+
+void checkOptions(const WorstCaseOptions& o) {
+  auto fail = [](const std::string& what) { throw InputError("worst-case optimisation: " + what); };
+  if (!(o.t_end > 0.0) || !std::isfinite(o.t_end)) fail("t_end " + formatNumber(o.t_end) + " s, expected > 0");
+  if (o.starts < 1) fail(std::to_string(o.starts) + " starts, expected at least 1");
+  if (o.signs.empty()) fail("no sign to maximise, expected +1, -1 or both");
+  for (int s : o.signs)
+    if (s != 1 && s != -1) fail("sign " + std::to_string(s) + ", expected +1 or -1");
+  for (double t : o.peak_times)
+    if (!(t > 0.0 && t < o.t_end))
+      fail("peak time " + formatNumber(t) + " s, expected inside (0, " + formatNumber(o.t_end) + ") s");
+  if (o.constraint_samples_per_span < 1) fail("constraint_samples_per_span must be at least 1");
+  if (o.verification_density < 1) fail("verification_density must be at least 1");
+  if (o.max_iterations < 1) fail("max_iterations must be at least 1");
+  if (!(o.tolerance > 0.0)) fail("tolerance must be > 0");
+}
+
+// Neutral configuration at rest: the platform at home, every axis at 0.
+SerialChainResult<double> chainAtRest(const Model& model, const std::vector<double>& angle,
+                                      const std::vector<double>& acceleration, const Vec3& gravity) {
+  const ChainPlatformMotion<double> platform = chainPlatformMotion(model.home, Twist::Zero(), Twist::Zero());
+  const std::vector<double> rate(model.serial_axes.size(), 0.0);
+  return serialChainDynamics<double>(model.serial_axes, model.cabin, platform, angle, rate, acceleration, gravity);
+}
+
+std::vector<double> uniformTimes(double t_end, int intervals) {
+  std::vector<double> t(intervals + 1);
+  for (int k = 0; k <= intervals; ++k) t[k] = t_end * k / intervals;
+  t.back() = t_end;
+  return t;
+}
+
+// Cone-constraint instants: samples_per_span per knot span, without the
+// ends (the motion rests at neutral there).
+std::vector<double> coneTimes(const MotorInputs& inputs, int per_span) {
+  std::vector<double> t = uniformTimes(inputs.spline.endTime(), inputs.spline.spanCount() * per_span);
+  return std::vector<double>(t.begin() + 1, t.end() - 1);
+}
+
+struct Usage {
+  double relative_violation;  // > 0 beyond the limit
+  bool active;
+};
+
+// Motor position against a range [min, max], relative to the range.
+Usage rangeUsage(double v, double min, double max, bool& at_max) {
+  const double range = max - min;
+  at_max = v - min > 0.5 * range;
+  const double excess = at_max ? (v - max) / range : (min - v) / range;
+  return {excess, excess > -kActiveFraction};
+}
+
+Usage magnitudeUsage(double v, double limit) {
+  const double r = std::abs(v) / limit - 1.0;
+  return {r, r > -kActiveFraction};
+}
+
+struct LimitTracker {
+  ActiveLimit limit;
+  int count = 0;
+};
+
+void noteActive(std::vector<LimitTracker>& trackers, const std::string& motor, const std::string& limit, double t,
+                bool at_peak) {
+  auto it = std::find_if(trackers.begin(), trackers.end(),
+                         [&](const LimitTracker& tr) { return tr.limit.motor == motor && tr.limit.limit == limit; });
+  if (it == trackers.end()) {
+    trackers.push_back({{motor, limit, t, t, 0.0, false}, 0});
+    it = trackers.end() - 1;
+  }
+  it->limit.last_s = t;
+  it->limit.at_peak = it->limit.at_peak || at_peak;
+  ++it->count;
+}
+
+}  // namespace
+
+std::string WorstCaseObjective::label() const {
+  return kind == Kind::AxisTorque ? serialAxisId(axis) : "load:" + load.name;
+}
+
+const char* WorstCaseObjective::unit() const {
+  return kind == Kind::AxisTorque ? "N m" : loadComponentUnit(load.component);
+}
+
+WorstCaseObjective parseWorstCaseObjective(const Model& model, const std::vector<LoadCase>& load_cases,
+                                           const std::string& text, const std::string& field) {
+  WorstCaseObjective objective;
+  const std::string prefix = "load:";
+  if (text.rfind(prefix, 0) == 0) {
+    const std::string name = text.substr(prefix.size());
+    for (const LoadCase& load : load_cases)
+      if (load.name == name) {
+        objective.kind = WorstCaseObjective::Kind::Load;
+        objective.load = load;
+        return objective;
+      }
+    std::string names;
+    for (const LoadCase& load : load_cases) names += (names.empty() ? "" : ", ") + load.name;
+    throw InputError(field + ": no load case '" + name +
+                     "' in the project (it has: " + (names.empty() ? std::string("none") : names) + ")");
+  }
+  for (std::size_t k = 0; k < model.serial_axes.size(); ++k)
+    if (text == serialAxisId(static_cast<int>(k))) {
+      objective.axis = static_cast<int>(k);
+      return objective;
+    }
+  std::string choices;
+  for (std::size_t k = 0; k < model.serial_axes.size(); ++k) choices += serialAxisId(static_cast<int>(k)) + ", ";
+  throw InputError(field + ": \"" + text + "\" is not an objective, expected " + choices + "or load:NAME");
+}
+
+StaticEstimate staticEstimate(const Model& model, const WorstCaseObjective& objective, const Vec3& gravity) {
+  checkObjective(model, objective);
+  const std::size_t axes = model.serial_axes.size();
+  std::vector<double> angle(axes, 0.0), acceleration(axes, 0.0);
+  StaticEstimate e;
+  if (objective.kind == WorstCaseObjective::Kind::Load) {
+    const ChainPlatformMotion<double> platform = chainPlatformMotion(model.home, Twist::Zero(), Twist::Zero());
+    e.value =
+        optimization_detail::objectiveValueT(objective, platform, chainAtRest(model, angle, acceleration, gravity));
+    return e;
+  }
+  const int k = objective.axis;
+  const SerialAxis& axis = model.serial_axes[k];
+  e.applies = true;
+  e.alpha = axis.max_acceleration;
+  // I: torque per unit acceleration at rest (gravity cancels in the difference).
+  const double at_rest = chainAtRest(model, angle, acceleration, gravity).axes[k].joint_torque;
+  acceleration[k] = 1.0;
+  e.inertia = chainAtRest(model, angle, acceleration, gravity).axes[k].joint_torque - at_rest;
+  acceleration[k] = 0.0;
+  // M_L: the largest gravity torque over the axis's angle.
+  const double lo = axis.endless ? 0.0 : axis.min;
+  const double hi = axis.endless ? 2.0 * std::numbers::pi : axis.max;
+  constexpr int kAngles = 720;
+  for (int j = 0; j <= kAngles; ++j) {
+    angle[k] = lo + (hi - lo) * j / kAngles;
+    e.load = std::max(e.load, std::abs(chainAtRest(model, angle, acceleration, gravity).axes[k].joint_torque));
+  }
+  e.value = e.alpha * e.inertia + e.load;
+  return e;
+}
+
+MotionSamples sampleMotion(const Model& model, const MotorInputs& inputs, const Eigen::MatrixXd& control,
+                           const WorstCaseObjective& objective, const std::vector<double>& times, const Vec3& gravity) {
+  const int n = static_cast<int>(times.size()), motors = inputs.motorCount(), axes = inputs.axisCount();
+  const bool load = objective.kind == WorstCaseObjective::Kind::Load;
+  MotionSamples s;
+  s.time = times;
+  s.position.resize(n, motors);
+  s.velocity.resize(n, motors);
+  s.acceleration.resize(n, motors);
+  s.axis_torques.resize(n, axes);
+  s.lower_cone.resize(n, 6);
+  s.upper_cone.resize(n, 6);
+  s.value.assign(n, kNaN);
+  if (load) {
+    for (Eigen::MatrixXd* m : {&s.point_acceleration, &s.angular_acceleration, &s.gravity}) m->resize(n, 3);
+    s.load_wrench.resize(n, 6);
+  }
+  InverseDynamicsOptions id_options;
+  id_options.gravity = gravity;
+  id_options.include_legs = false;
+  Pose pose = model.home;
+  Eigen::VectorXd q, qd, qdd;
+  for (int k = 0; k < n; ++k) {
+    inputs.sample(control, times[k], q, qd, qdd);
+    s.position.row(k) = q.transpose();
+    s.velocity.row(k) = qd.transpose();
+    s.acceleration.row(k) = qdd.transpose();
+    VecN legs(6), legs_qd(6), legs_qdd(6);
+    for (int i = 0; i < 6; ++i) {
+      legs[i] = q[i];
+      legs_qd[i] = qd[i];
+      legs_qdd[i] = qdd[i];
+    }
+    const FkResult fk = forwardKinematics(model, legs, pose);
+    PlatformMotion motion;
+    bool ok = fk.status == FkStatus::Converged;
+    if (ok) {
+      pose = fk.pose;
+      motion.pose = pose;
+      // qd = J twist; qdd = J twist_dot + (qdd at twist_dot = 0).
+      const Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(
+          Eigen::Matrix<double, 6, 6>(actuatorJacobian(model, pose, legs)));
+      motion.twist = lu.solve(Vec6(legs_qd));
+      VecN q0, qd0, bias;
+      ok = actuatorMotion(model, pose, motion.twist, Twist::Zero(), q0, qd0, bias);
+      if (ok) motion.twist_dot = lu.solve(Vec6(legs_qdd - bias));
+    }
+    s.poses.push_back(pose);
+    if (!ok) {
+      s.failed_samples.push_back(k);
+      s.axis_torques.row(k).setConstant(kNaN);
+      s.lower_cone.row(k).setConstant(kNaN);
+      s.upper_cone.row(k).setConstant(kNaN);
+      continue;
+    }
+    SerialAxesMotion axes_motion;
+    for (int a = 0; a < axes; ++a) {
+      axes_motion.angle.push_back(q[6 + a]);
+      axes_motion.velocity.push_back(qd[6 + a]);
+      axes_motion.acceleration.push_back(qdd[6 + a]);
+    }
+    const InverseDynamicsResult id = inverseDynamics(model, motion, axes_motion, id_options);
+    for (int a = 0; a < axes; ++a) s.axis_torques(k, a) = id.axes[a].joint_torque;
+    VecN lower, upper;
+    jointConeAngles(model, pose, legs, lower, upper);
+    s.lower_cone.row(k) = lower.transpose();
+    s.upper_cone.row(k) = upper.transpose();
+    if (!load) {
+      s.value[k] = id.axes[objective.axis].joint_torque;
+      continue;
+    }
+    // The wrench from the inverse dynamics, the frame from the model's chain of transforms.
+    const LoadCase& lc = objective.load;
+    const Eigen::Isometry3d frame =
+        lc.frame < 0 ? transformOf(pose) : serialAxisFrame(model, pose, axes_motion.angle, lc.frame);
+    const Mat3 R = frame.linear();
+    const Vec3 point = frame * lc.point;
+    const Wrench& cut = id.axes[lc.cut_axis].interface;
+    const Vec3 moment = cut.moment + (id.axes[lc.cut_axis].joint_origin - point).cross(cut.force);
+    s.load_wrench.block<1, 3>(k, 0) = (R.transpose() * cut.force).transpose();
+    s.load_wrench.block<1, 3>(k, 3) = (R.transpose() * moment).transpose();
+    s.value[k] = s.load_wrench(k, lc.component);
+    // Accelerations of the load point and its body.
+    const ChainPlatformMotion<double> platform = chainPlatformMotion(pose, motion.twist, motion.twist_dot);
+    const SerialChainResult<double> chain =
+        serialChainDynamics<double>(model.serial_axes, model.cabin, platform, axes_motion.angle, axes_motion.velocity,
+                                    axes_motion.acceleration, gravity);
+    const auto f = optimization_detail::loadFrameMotionT(lc.frame, platform, chain);
+    const Vec3 r = f.rotation * lc.point;
+    const Vec3 a =
+        f.origin_acceleration + f.angular_acceleration.cross(r) + f.angular_velocity.cross(f.angular_velocity.cross(r));
+    s.point_acceleration.row(k) = (R.transpose() * a).transpose();
+    s.angular_acceleration.row(k) = (R.transpose() * f.angular_acceleration).transpose();
+    s.gravity.row(k) = (R.transpose() * gravity).transpose();
+  }
+  return s;
+}
+
+LimitCheck checkLimits(const Model& model, const MotorInputs& inputs, const MotionSamples& samples, double tolerance,
+                       double peak_time) {
+  LimitCheck check;
+  std::vector<LimitTracker> trackers;
+  const int n = static_cast<int>(samples.time.size());
+  int peak_sample = 0;
+  for (int k = 0; k < n; ++k)
+    if (std::abs(samples.time[k] - peak_time) < std::abs(samples.time[peak_sample] - peak_time)) peak_sample = k;
+  auto consider = [&](const Usage& u, const MotorInput& motor, const std::string& limit, int k, double value,
+                      double bound, const char* unit) {
+    if (u.active) noteActive(trackers, motor.id, limit, samples.time[k], k == peak_sample);
+    if (u.relative_violation > check.max_relative_violation) {
+      check.max_relative_violation = u.relative_violation;
+      check.worst = motor.name + " " + limit + " " + formatNumber(value, 10) + " " + unit + " beyond " +
+                    formatNumber(bound, 10) + " " + unit + " at t = " + formatNumber(samples.time[k], 6) + " s";
+    }
+  };
+  const JointLimits& joints = model.joint_limits;
+  for (int k = 0; k < n; ++k) {
+    bool cone_violated = false;
+    for (int m = 0; m < inputs.motorCount(); ++m) {
+      const MotorInput& motor = inputs.motors[m];
+      const std::string unit = motor.unit();
+      if (motor.bounded) {
+        bool at_max = false;
+        const double q = samples.position(k, m);
+        const Usage u = rangeUsage(q, motor.min, motor.max, at_max);
+        const std::string kind = motor.rotary ? "range" : "stroke";
+        consider(u, motor, kind + (at_max ? "_max" : "_min"), k, q, at_max ? motor.max : motor.min, unit.c_str());
+      }
+      if (motor.max_velocity > 0.0)
+        consider(magnitudeUsage(samples.velocity(k, m), motor.max_velocity), motor, "velocity", k,
+                 samples.velocity(k, m), motor.max_velocity, (unit + "/s").c_str());
+      if (motor.max_acceleration > 0.0)
+        consider(magnitudeUsage(samples.acceleration(k, m), motor.max_acceleration), motor, "acceleration", k,
+                 samples.acceleration(k, m), motor.max_acceleration, (unit + "/s^2").c_str());
+      if (m >= 6) continue;
+      for (int upper = 0; upper < 2; ++upper) {
+        const double limit = upper ? joints.upper_cone_max : joints.lower_cone_max;
+        if (limit <= 0.0) continue;
+        const double angle = upper ? samples.upper_cone(k, m) : samples.lower_cone(k, m);
+        if (!std::isfinite(angle)) continue;
+        const Usage u = magnitudeUsage(angle, limit);
+        consider(u, motor, upper ? "upper_cone" : "lower_cone", k, angle, limit, "rad");
+        cone_violated = cone_violated || u.relative_violation > tolerance;
+      }
+    }
+    if (cone_violated) check.cone_violation_times.push_back(samples.time[k]);
+  }
+  if (check.max_relative_violation <= tolerance) check.worst.clear();
+  for (LimitTracker& tr : trackers) {
+    tr.limit.fraction = n > 0 ? static_cast<double>(tr.count) / n : 0.0;
+    check.active.push_back(tr.limit);
+  }
+  return check;
+}
+
+namespace {
+
+struct StartSetup {
+  double peak_time;
+  Eigen::MatrixXd control;
+};
+
+// Start 0: the neutral motion at t_end / 2; the others: control points
+// perturbed at random within a quarter of each motor's reach.
+std::vector<StartSetup> startSetups(const MotorInputs& inputs, const WorstCaseOptions& o) {
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), instant(0.25, 0.75);
+  std::vector<StartSetup> starts;
+  const int n = inputs.spline.controlPointCount();
+  for (int k = 0; k < o.starts; ++k) {
+    StartSetup s{0.5 * o.t_end, inputs.neutralControlPoints()};
+    if (k > 0) s.peak_time = instant(rng) * o.t_end;
+    if (k < static_cast<int>(o.peak_times.size())) s.peak_time = o.peak_times[k];
+    if (k > 0)
+      for (int m = 0; m < inputs.motorCount(); ++m) {
+        const MotorInput& motor = inputs.motors[m];
+        if (!motor.moving) continue;
+        const double reach = motor.bounded ? 0.25 * std::min(motor.max - motor.neutral, motor.neutral - motor.min)
+                                           : 0.25 * motor.max_velocity * o.t_end;
+        for (int c = CubicBSpline::kRestControlPoints; c < n - CubicBSpline::kRestControlPoints; ++c)
+          s.control(c, m) += reach * unit(rng);
+      }
+    starts.push_back(std::move(s));
+  }
+  return starts;
+}
+
+void addStatistics(SolveStatistics& total, const SolveStatistics& round) {
+  total.status = round.status;
+  total.converged = round.converged;
+  total.iterations += round.iterations;
+  total.objective_evaluations += round.objective_evaluations;
+  total.gradient_evaluations += round.gradient_evaluations;
+  total.constraint_evaluations += round.constraint_evaluations;
+  total.jacobian_evaluations += round.jacobian_evaluations;
+  total.wall_time_s += round.wall_time_s;
+}
+
+void findPeak(const MotionSamples& samples, int sign, WorstCaseRun& run) {
+  run.peak_value = kNaN;
+  for (std::size_t k = 0; k < samples.value.size(); ++k) {
+    const double v = samples.value[k];
+    if (std::isfinite(v) && (!std::isfinite(run.peak_value) || sign * v > sign * run.peak_value)) {
+      run.peak_value = v;
+      run.peak_time_s = samples.time[k];
+    }
+  }
+}
+
+struct RunContext {
+  const Model& model;
+  const MotorInputs& inputs;
+  const WorstCaseObjective& objective;
+  const WorstCaseOptions& options;
+  double scale;
+  std::vector<double> verification_times;
+  const std::atomic<bool>* cancel;
+  std::function<void(double)> progress;  // fraction of this run
+};
+
+WorstCaseRun solveRun(const RunContext& c, int start, int sign, const StartSetup& setup, MotionSamples& motion) {
+  WorstCaseRun run;
+  run.start = start;
+  run.sign = sign;
+  run.peak_instant_s = setup.peak_time;
+  std::vector<double> cone_times = coneTimes(c.inputs, c.options.constraint_samples_per_span);
+  Eigen::MatrixXd control = setup.control;
+  for (int round = 0;; ++round) {
+    WorstCaseProblem problem(c.model, c.inputs, c.objective, sign, setup.peak_time, c.scale, cone_times,
+                             c.options.gravity);
+    std::vector<double> x0(problem.variableCount());
+    problem.variables(control, x0.data());
+    optimization_detail::IpoptSettings settings;
+    settings.max_iterations = c.options.max_iterations;
+    settings.tolerance = c.options.tolerance;
+    settings.max_wall_time_s = c.options.max_wall_time_s;
+    settings.feasibility_tolerance = c.options.constraint_tolerance;
+    settings.derivative_test = c.options.derivative_test;
+    settings.log = c.options.ipopt_log;
+    settings.print_level = c.options.ipopt_print_level;
+    settings.cancel = c.cancel;
+    settings.on_iteration = [&](int iteration) {
+      if (c.progress) c.progress(std::min(1.0, static_cast<double>(iteration) / c.options.max_iterations));
+    };
+    const IpoptOutcome out = optimization_detail::solveWithIpopt(problem, x0, settings);
+    const int offset = run.history.empty() ? 0 : run.history.back().iteration + 1;
+    for (IpoptIterate it : out.history) {
+      it.iteration += offset;
+      run.history.push_back(it);
+    }
+    addStatistics(run.solve, out.statistics);
+    run.constraint_samples = static_cast<int>(problem.coneTimes().size());
+    const bool final_ok = out.statistics.converged && out.x_violation <= c.options.constraint_tolerance;
+    const std::vector<double>* chosen = &out.x;
+    run.best_iterate = false;
+    if (!final_ok && !out.best_feasible_x.empty()) {
+      chosen = &out.best_feasible_x;
+      run.best_iterate = true;
+    }
+    const bool point_feasible = final_ok || run.best_iterate || out.x_violation <= c.options.constraint_tolerance;
+    if (chosen->size() != x0.size()) chosen = &x0;  // Ipopt failed before its first iterate
+    control = problem.controlPoints(chosen->data());
+    run.optimiser_value = problem.value(chosen->data());
+    motion = sampleMotion(c.model, c.inputs, control, c.objective, c.verification_times, c.options.gravity);
+    findPeak(motion, sign, run);
+    run.limits = checkLimits(c.model, c.inputs, motion, c.options.constraint_tolerance, run.peak_time_s);
+    run.feasible = point_feasible && motion.failed_samples.empty() &&
+                   run.limits.max_relative_violation <= c.options.constraint_tolerance;
+    const bool done = run.limits.cone_violation_times.empty() || round >= c.options.refinement_rounds ||
+                      out.cancelled || !motion.failed_samples.empty();
+    if (done) break;
+    // Refinement: the instants where a cone limit is exceeded become constraints.
+    cone_times.insert(cone_times.end(), run.limits.cone_violation_times.begin(), run.limits.cone_violation_times.end());
+    std::sort(cone_times.begin(), cone_times.end());
+    cone_times.erase(std::unique(cone_times.begin(), cone_times.end()), cone_times.end());
+    ++run.refinements;
+  }
+  run.control = control;
+  return run;
+}
+
+void summariseSign(WorstCaseResult& result, WorstCaseSign& sign, std::vector<MotionSamples>& motions) {
+  std::vector<double> peaks;
+  int best_feasible = -1;
+  for (std::size_t r = 0; r < result.runs.size(); ++r) {
+    const WorstCaseRun& run = result.runs[r];
+    if (run.sign != sign.sign || !run.feasible) continue;
+    const bool better_than = [&] {
+      if (best_feasible < 0) return true;
+      const WorstCaseRun& best = result.runs[best_feasible];
+      if (run.ok() != best.ok()) return run.ok();
+      return sign.sign * run.peak_value > sign.sign * best.peak_value;
+    }();
+    if (better_than) best_feasible = static_cast<int>(r);
+    if (run.ok()) peaks.push_back(run.peak_value);
+  }
+  sign.best_run = best_feasible;
+  if (best_feasible >= 0) sign.motion = std::move(motions[best_feasible]);
+  sign.converged_runs = static_cast<int>(peaks.size());
+  if (peaks.empty()) return;
+  std::sort(peaks.begin(), peaks.end(), [&](double a, double b) { return sign.sign * a > sign.sign * b; });
+  sign.best = peaks.front();
+  sign.worst = peaks.back();
+  const std::size_t mid = peaks.size() / 2;
+  sign.median = peaks.size() % 2 ? peaks[mid] : 0.5 * (peaks[mid - 1] + peaks[mid]);
+}
+
+std::string resultMessage(const WorstCaseResult& result) {
+  std::ostringstream s;
+  s.precision(4);
+  s << result.objective << ":";
+  for (std::size_t i = 0; i < result.signs.size(); ++i) {
+    const WorstCaseSign& sign = result.signs[i];
+    s << (i ? "," : "") << (sign.sign > 0 ? " max" : " min");
+    if (sign.best_run < 0) {
+      s << " no feasible motion (Ipopt: ";
+      for (const WorstCaseRun& run : result.runs)
+        if (run.sign == sign.sign) s << run.solve.status << ' ';
+      s << ")";
+      continue;
+    }
+    const WorstCaseRun& best = result.runs[sign.best_run];
+    s << ' ' << best.peak_value << ' ' << result.unit << " at " << best.peak_time_s << " s";
+    if (!best.ok()) s << " (best feasible iterate; Ipopt " << best.solve.status << ")";
+    s << " [" << sign.converged_runs << "/" << result.options.starts << " starts converged]";
+  }
+  s << "; static " << (result.static_estimate.applies ? "estimate alpha I + M_L " : "value at rest ")
+    << result.static_estimate.value << ' ' << result.unit;
+  return s.str();
+}
+
+}  // namespace
+
+WorstCaseResult solveWorstCase(const Model& model, const WorstCaseObjective& objective, const WorstCaseOptions& options,
+                               const WorstCaseProgress& progress, const std::atomic<bool>* cancel) {
+  const auto started = std::chrono::steady_clock::now();
+  checkOptions(options);
+  checkObjective(model, objective);
+  const MotorInputs inputs =
+      motorInputs(model, options.control_points, options.t_end, options.move_hexapod, options.move_axes);
+  if (std::none_of(inputs.motors.begin(), inputs.motors.end(), [](const MotorInput& m) { return m.moving; }))
+    throw InputError("worst-case optimisation: no motor moves, expected the hexapod or a serial axis to move");
+  for (const MotorInput& m : inputs.motors)
+    if (m.bounded && !(m.neutral > m.min && m.neutral < m.max))
+      throw InputError("worst-case optimisation: " + m.name + " neutral " + formatNumber(m.neutral) +
+                       " outside its range [" + formatNumber(m.min) + ", " + formatNumber(m.max) + "]");
+
+  WorstCaseResult result;
+  result.objective = objective.label();
+  result.unit = objective.unit();
+  result.options = options;
+  result.static_estimate = staticEstimate(model, objective, options.gravity);
+  const double scale = std::max(std::abs(result.static_estimate.value), 1.0);
+  const int verification_intervals =
+      inputs.spline.spanCount() * options.constraint_samples_per_span * options.verification_density;
+  RunContext context{model,  inputs, objective, options, scale, uniformTimes(options.t_end, verification_intervals),
+                     cancel, {}};
+  const std::vector<StartSetup> starts = startSetups(inputs, options);
+  const int total = static_cast<int>(options.signs.size()) * options.starts;
+  std::vector<MotionSamples> motions;
+  for (int sign : options.signs)
+    for (int k = 0; k < options.starts; ++k) {
+      if (cancel && cancel->load()) break;
+      const double done = static_cast<double>(result.runs.size()) / total;
+      context.progress = [&](double f) {
+        if (progress) progress(done + f / total);
+      };
+      motions.emplace_back();
+      result.runs.push_back(solveRun(context, k, sign, starts[k], motions.back()));
+    }
+  result.ok = true;
+  for (int sign : options.signs) {
+    WorstCaseSign s;
+    s.sign = sign;
+    summariseSign(result, s, motions);
+    result.ok = result.ok && s.best_run >= 0 && result.runs[s.best_run].ok();
+    result.signs.push_back(std::move(s));
+  }
+  result.message = resultMessage(result);
+  if (cancel && cancel->load()) {
+    result.ok = false;
+    result.message = "cancelled; " + result.message;
+  }
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (progress) progress(1.0);
+  return result;
+}
+
+}  // namespace stewart

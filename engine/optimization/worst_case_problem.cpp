@@ -1,0 +1,390 @@
+#include "engine/optimization/worst_case_problem.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <unsupported/Eigen/AutoDiff>
+#include <utility>
+
+#include "engine/kinematics/kinematics.hpp"
+#include "engine/optimization/worst_case_eval.hpp"
+
+namespace stewart::optimization_detail {
+namespace {
+
+constexpr double kInfinity = 1e19;  // Ipopt's default nlp_upper_bound_inf
+using AD6 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 6, 1>>;
+using AD18 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 18, 1>>;
+// Pose coordinates, their rates and accelerations (18), then angle, rate and
+// acceleration of up to two serial axes.
+constexpr int kValueDerivatives = 24;
+using AD24 = Eigen::AutoDiffScalar<Eigen::Matrix<double, kValueDerivatives, 1>>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+template <typename AD, int Size>
+AD variable(double value, int index) {
+  return AD(value, Size, index);
+}
+
+// d q / d p (6 x 6) and the cone cosines' gradients at pose coordinates p.
+void lengthsAndCosines(const Model& model, const Pose& p, Mat6& dq_dp, Eigen::Matrix<double, 6, 12>& dcos_dp,
+                       Eigen::Matrix<double, 6, 1>& lower, Eigen::Matrix<double, 6, 1>& upper) {
+  Vec6T<AD6> pa, q, lc, uc;
+  for (int c = 0; c < 6; ++c) pa[c] = variable<AD6, 6>(p[c], c);
+  legLengthsAndConeCosinesT(model, pa, q, lc, uc);
+  for (int i = 0; i < 6; ++i) {
+    dq_dp.row(i) = q[i].derivatives().transpose();
+    dcos_dp.col(i) = lc[i].derivatives();
+    dcos_dp.col(6 + i) = uc[i].derivatives();
+    lower[i] = lc[i].value();
+    upper[i] = uc[i].value();
+  }
+}
+
+Mat6 lengthJacobian(const Model& model, const Pose& p) {
+  Mat6 J;
+  Eigen::Matrix<double, 6, 12> unused;
+  Eigen::Matrix<double, 6, 1> l, u;
+  lengthsAndCosines(model, p, J, unused, l, u);
+  return J;
+}
+
+bool solvePose(const Model& model, const Eigen::VectorXd& q_all, Pose& pose) {
+  VecN q(6);
+  for (int i = 0; i < 6; ++i) q[i] = q_all[i];
+  const FkResult fk = forwardKinematics(model, q, pose);
+  if (fk.status != FkStatus::Converged) return false;
+  pose = fk.pose;
+  return true;
+}
+
+}  // namespace
+
+WorstCaseProblem::WorstCaseProblem(const Model& model, const MotorInputs& inputs, const WorstCaseObjective& objective,
+                                   int sign, double peak_time, double objective_scale, std::vector<double> cone_times,
+                                   const Vec3& gravity)
+    : model_(model),
+      inputs_(inputs),
+      objective_(objective),
+      sign_(sign),
+      peak_time_(peak_time),
+      scale_(objective_scale),
+      cone_times_(std::move(cone_times)),
+      gravity_(gravity),
+      peak_pose_(model.home) {
+  assert(inputs.axisCount() <= 2);
+  const int n = inputs_.spline.controlPointCount();
+  variable_index_ = Eigen::MatrixXi::Constant(n, inputs_.motorCount(), -1);
+  for (int m = 0; m < inputs_.motorCount(); ++m) {
+    if (!inputs_.motors[m].moving) continue;
+    for (int k = CubicBSpline::kRestControlPoints; k < n - CubicBSpline::kRestControlPoints; ++k) {
+      variable_index_(k, m) = static_cast<int>(variables_.size());
+      variables_.push_back({m, k});
+    }
+  }
+  addLinearRows();
+  addConeRows();
+  peak_gradient_.assign(variables_.size(), 0.0);
+}
+
+void WorstCaseProblem::addLinearRow(std::vector<Term> terms, double lower, double upper) {
+  bool any_free = false;
+  for (Term& t : terms) {
+    t.variable = variable_index_(t.point, t.motor);
+    any_free = any_free || t.variable >= 0;
+  }
+  if (!any_free) return;
+  row_jacobian_begin_.push_back(static_cast<int>(jacobian_rows_.size()));
+  for (const Term& t : terms)
+    if (t.variable >= 0) {
+      jacobian_rows_.push_back(static_cast<int>(rows_.size()));
+      jacobian_cols_.push_back(t.variable);
+    }
+  Row row;
+  row.lower = lower;
+  row.upper = upper;
+  row.terms = std::move(terms);
+  rows_.push_back(std::move(row));
+}
+
+// Velocity: the derivative's control points 3 (c_{i+1} - c_i) / (u_{i+4} -
+// u_{i+1}) within +-limit (convex hull, sufficient). Acceleration: its value
+// at every knot (exact: piecewise linear). Both divided by the limit.
+void WorstCaseProblem::addLinearRows() {
+  const CubicBSpline& spline = inputs_.spline;
+  const int n = spline.controlPointCount();
+  for (int m = 0; m < inputs_.motorCount(); ++m) {
+    const MotorInput& motor = inputs_.motors[m];
+    if (!motor.moving) continue;
+    if (motor.max_velocity > 0.0)
+      for (int i = 0; i + 1 < n; ++i) {
+        const double a = 3.0 / ((spline.knot(i + 4) - spline.knot(i + 1)) * motor.max_velocity);
+        addLinearRow({{m, i, -a, -1}, {m, i + 1, a, -1}}, -1.0, 1.0);
+      }
+    if (motor.max_acceleration > 0.0)
+      for (int j = 1; j < spline.spanCount(); ++j) {
+        int first = 0;
+        double N[4], dN[4], ddN[4];
+        spline.basis(spline.knot(j + CubicBSpline::kDegree), first, N, dN, ddN);
+        std::vector<Term> terms;
+        for (int k = 0; k < 4; ++k) terms.push_back({m, first + k, ddN[k] / motor.max_acceleration, -1});
+        addLinearRow(std::move(terms), -1.0, 1.0);
+      }
+  }
+}
+
+void WorstCaseProblem::addConeRows() {
+  const JointLimits& lim = model_.joint_limits;
+  const bool legs_move = inputs_.leg_count > 0 && inputs_.motors[0].moving;
+  if (!legs_move || (lim.lower_cone_max <= 0.0 && lim.upper_cone_max <= 0.0)) {
+    cone_times_.clear();
+    return;
+  }
+  for (double t : cone_times_) {
+    ConeSample sample;
+    double dN[4], ddN[4];
+    inputs_.spline.basis(t, sample.first, sample.basis, dN, ddN);
+    sample.pose = model_.home;
+    const int s = static_cast<int>(samples_.size());
+    std::vector<int> columns(24, -1);
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 4; ++j) columns[i * 4 + j] = variable_index_(sample.first + j, i);
+    for (int upper = 0; upper < 2; ++upper) {
+      const double limit = upper ? lim.upper_cone_max : lim.lower_cone_max;
+      if (limit <= 0.0) continue;
+      for (int i = 0; i < 6; ++i) {
+        Row row;
+        row.lower = std::cos(limit);
+        row.upper = kInfinity;
+        row.sample = s;
+        row.leg = i;
+        row.upper_joint = upper == 1;
+        row.cone_limit = limit;
+        row_jacobian_begin_.push_back(static_cast<int>(jacobian_rows_.size()));
+        for (int c : columns)
+          if (c >= 0) {
+            jacobian_rows_.push_back(static_cast<int>(rows_.size()));
+            jacobian_cols_.push_back(c);
+          }
+        rows_.push_back(std::move(row));
+      }
+    }
+    samples_.push_back(sample);
+    sample_columns_.push_back(std::move(columns));
+  }
+}
+
+void WorstCaseProblem::variableBounds(double* lower, double* upper) const {
+  for (std::size_t v = 0; v < variables_.size(); ++v) {
+    const MotorInput& motor = inputs_.motors[variables_[v].first];
+    lower[v] = motor.bounded ? motor.min : -kInfinity;
+    upper[v] = motor.bounded ? motor.max : kInfinity;
+  }
+}
+
+void WorstCaseProblem::constraintBounds(double* lower, double* upper) const {
+  for (std::size_t r = 0; r < rows_.size(); ++r) {
+    lower[r] = rows_[r].lower;
+    upper[r] = rows_[r].upper;
+  }
+}
+
+void WorstCaseProblem::jacobianStructure(int* rows, int* cols) const {
+  for (std::size_t k = 0; k < jacobian_rows_.size(); ++k) {
+    rows[k] = jacobian_rows_[k];
+    cols[k] = jacobian_cols_[k];
+  }
+}
+
+Eigen::MatrixXd WorstCaseProblem::controlPoints(const double* x) const {
+  Eigen::MatrixXd control = inputs_.neutralControlPoints();
+  for (std::size_t v = 0; v < variables_.size(); ++v) control(variables_[v].second, variables_[v].first) = x[v];
+  return control;
+}
+
+void WorstCaseProblem::variables(const Eigen::MatrixXd& control, double* x) const {
+  for (std::size_t v = 0; v < variables_.size(); ++v) x[v] = control(variables_[v].second, variables_[v].first);
+}
+
+bool WorstCaseProblem::sameAsCached(const double* x, std::vector<double>& cache) const {
+  if (cache.size() == variables_.size() && std::equal(cache.begin(), cache.end(), x)) return true;
+  cache.assign(x, x + variables_.size());
+  return false;
+}
+
+bool WorstCaseProblem::updateSamples(const double* x) {
+  if (sameAsCached(x, samples_x_)) return samples_ok_;
+  samples_ok_ = false;
+  const Eigen::MatrixXd control = controlPoints(x);
+  Eigen::VectorXd q(6);
+  for (ConeSample& s : samples_) {
+    for (int i = 0; i < 6; ++i) {
+      q[i] = 0.0;
+      for (int j = 0; j < 4; ++j) q[i] += s.basis[j] * control(s.first + j, i);
+    }
+    if (!solvePose(model_, q, s.pose)) return false;
+    Mat6 dq_dp;
+    Eigen::Matrix<double, 6, 12> dcos_dp;
+    lengthsAndCosines(model_, s.pose, dq_dp, dcos_dp, s.lower_cos, s.upper_cos);
+    // d cos / d q = (d cos / d p) (d q / d p)^-1 (implicit function theorem).
+    const Mat6 dq_dp_t = dq_dp.transpose();
+    const Eigen::Matrix<double, 6, 12> y = dq_dp_t.partialPivLu().solve(dcos_dp);
+    s.cos_by_length = y.transpose();
+  }
+  samples_ok_ = true;
+  return true;
+}
+
+// value(t*) and its gradient. Pose coordinates P = (p, p', p'') follow from
+// the leg motion L = (q, q', q'') through L = G(P) (legMotionT): P by forward
+// kinematics and two linear solves, dP/dL = (dG/dP)^-1.
+bool WorstCaseProblem::updatePeak(const double* x) {
+  if (sameAsCached(x, peak_x_)) return peak_ok_;
+  peak_ok_ = false;
+  const Eigen::MatrixXd control = controlPoints(x);
+  Eigen::VectorXd q, qd, qdd;
+  inputs_.sample(control, peak_time_, q, qd, qdd);
+  int first = 0;
+  double N[4], dN[4], ddN[4];
+  inputs_.spline.basis(peak_time_, first, N, dN, ddN);
+
+  const bool legs_move = inputs_.motors[0].moving;
+  Vec6 p = model_.home, pd = Vec6::Zero(), pdd = Vec6::Zero();
+  Eigen::Matrix<double, 18, 18> dG = Eigen::Matrix<double, 18, 18>::Identity();
+  if (legs_move) {
+    if (!solvePose(model_, q, peak_pose_)) return false;
+    p = peak_pose_;
+    const Mat6 J = lengthJacobian(model_, p);
+    const Eigen::PartialPivLU<Mat6> lu(J);
+    pd = lu.solve(Vec6(qd.head<6>()));
+    Vec6 q0, qd0, bias;
+    legMotionT<double>(model_, chainPlatformMotionFromPoseRates<double>(p, pd, Vec6::Zero()), q0, qd0, bias);
+    pdd = lu.solve(Vec6(qdd.head<6>() - bias));
+    Vec6T<AD18> pa, pda, pdda, qa, qda, qdda;
+    for (int c = 0; c < 6; ++c) {
+      pa[c] = AD18(p[c], 18, c);
+      pda[c] = AD18(pd[c], 18, 6 + c);
+      pdda[c] = AD18(pdd[c], 18, 12 + c);
+    }
+    legMotionT<AD18>(model_, chainPlatformMotionFromPoseRates<AD18>(pa, pda, pdda), qa, qda, qdda);
+    for (int i = 0; i < 6; ++i) {
+      dG.row(i) = qa[i].derivatives().transpose();
+      dG.row(6 + i) = qda[i].derivatives().transpose();
+      dG.row(12 + i) = qdda[i].derivatives().transpose();
+    }
+  }
+
+  Vec6T<AD24> pa, pda, pdda;
+  for (int c = 0; c < 6; ++c) {
+    pa[c] = AD24(p[c], kValueDerivatives, c);
+    pda[c] = AD24(pd[c], kValueDerivatives, 6 + c);
+    pdda[c] = AD24(pdd[c], kValueDerivatives, 12 + c);
+  }
+  const int axes = inputs_.axisCount();
+  std::vector<AD24> angle(axes), rate(axes), acceleration(axes);
+  for (int k = 0; k < axes; ++k) {
+    const int m = inputs_.leg_count + k;
+    angle[k] = AD24(q[m], kValueDerivatives, 18 + 3 * k);
+    rate[k] = AD24(qd[m], kValueDerivatives, 19 + 3 * k);
+    acceleration[k] = AD24(qdd[m], kValueDerivatives, 20 + 3 * k);
+  }
+  const ChainPlatformMotion<AD24> platform = chainPlatformMotionFromPoseRates<AD24>(pa, pda, pdda);
+  const SerialChainResult<AD24> chain =
+      serialChainDynamics<AD24>(model_.serial_axes, model_.cabin, platform, angle, rate, acceleration, gravity_);
+  const AD24 v = objectiveValueT(objective_, platform, chain);
+  if (!std::isfinite(v.value())) return false;
+  peak_value_ = v.value();
+
+  std::fill(peak_gradient_.begin(), peak_gradient_.end(), 0.0);
+  auto addMotor = [&](int m, double by_q, double by_qd, double by_qdd) {
+    for (int j = 0; j < 4; ++j) {
+      const int var = variable_index_(first + j, m);
+      if (var >= 0) peak_gradient_[var] += by_q * N[j] + by_qd * dN[j] + by_qdd * ddN[j];
+    }
+  };
+  if (legs_move) {
+    const Eigen::Matrix<double, 18, 1> dv_dP = v.derivatives().head<18>();
+    const Eigen::Matrix<double, 18, 1> dv_dL = dG.transpose().partialPivLu().solve(dv_dP);
+    for (int i = 0; i < 6; ++i) addMotor(i, dv_dL[i], dv_dL[6 + i], dv_dL[12 + i]);
+  }
+  for (int k = 0; k < axes; ++k) {
+    const int m = inputs_.leg_count + k;
+    if (inputs_.motors[m].moving)
+      addMotor(m, v.derivatives()[18 + 3 * k], v.derivatives()[19 + 3 * k], v.derivatives()[20 + 3 * k]);
+  }
+  peak_ok_ = true;
+  return true;
+}
+
+bool WorstCaseProblem::objective(const double* x, double& f) {
+  if (!updatePeak(x)) return false;
+  f = -sign_ * peak_value_ / scale_;
+  return true;
+}
+
+bool WorstCaseProblem::objectiveGradient(const double* x, double* gradient) {
+  if (!updatePeak(x)) return false;
+  for (std::size_t v = 0; v < variables_.size(); ++v) gradient[v] = -sign_ * peak_gradient_[v] / scale_;
+  return true;
+}
+
+double WorstCaseProblem::value(const double* x) {
+  return updatePeak(x) ? peak_value_ : std::numeric_limits<double>::quiet_NaN();
+}
+
+bool WorstCaseProblem::constraints(const double* x, double* g) {
+  const Eigen::MatrixXd control = controlPoints(x);
+  for (std::size_t r = 0; r < rows_.size(); ++r) {
+    const Row& row = rows_[r];
+    if (row.sample >= 0) continue;
+    double sum = 0.0;
+    for (const Term& t : row.terms) sum += t.coefficient * control(t.point, t.motor);
+    g[r] = sum;
+  }
+  if (samples_.empty()) return true;
+  if (!updateSamples(x)) return false;
+  for (std::size_t r = 0; r < rows_.size(); ++r) {
+    const Row& row = rows_[r];
+    if (row.sample < 0) continue;
+    const ConeSample& s = samples_[row.sample];
+    g[r] = row.upper_joint ? s.upper_cos[row.leg] : s.lower_cos[row.leg];
+  }
+  return true;
+}
+
+bool WorstCaseProblem::constraintJacobian(const double* x, double* values) {
+  if (!samples_.empty() && !updateSamples(x)) return false;
+  for (std::size_t r = 0; r < rows_.size(); ++r) {
+    const Row& row = rows_[r];
+    int k = row_jacobian_begin_[r];
+    if (row.sample < 0) {
+      for (const Term& t : row.terms)
+        if (t.variable >= 0) values[k++] = t.coefficient;
+      continue;
+    }
+    const ConeSample& s = samples_[row.sample];
+    const int cos_row = (row.upper_joint ? 6 : 0) + row.leg;
+    const std::vector<int>& columns = sample_columns_[row.sample];
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 4; ++j)
+        if (columns[i * 4 + j] >= 0) values[k++] = s.cos_by_length(cos_row, i) * s.basis[j];
+  }
+  return true;
+}
+
+double WorstCaseProblem::relativeViolation(const double* g) const {
+  double worst = 0.0;
+  for (std::size_t r = 0; r < rows_.size(); ++r) {
+    const Row& row = rows_[r];
+    if (row.sample < 0) {
+      worst = std::max({worst, g[r] - row.upper, row.lower - g[r]});
+    } else {
+      const double angle = std::acos(std::clamp(g[r], -1.0, 1.0));
+      worst = std::max(worst, angle / row.cone_limit - 1.0);
+    }
+  }
+  return worst;
+}
+
+}  // namespace stewart::optimization_detail

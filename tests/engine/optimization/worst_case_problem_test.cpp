@@ -1,0 +1,125 @@
+// The worst-case NLP's derivatives against central finite differences, on the
+// DLR model, for an axis torque and a load case, at random motions.
+
+#include "engine/optimization/worst_case_problem.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "engine/project/project.hpp"
+#include "tests/test_data.hpp"
+#include "tests/test_support.hpp"
+
+namespace stewart {
+namespace {
+
+using optimization_detail::WorstCaseProblem;
+
+Model dlr() {
+  return loadProject(test::sourceDir() / "projects" / "dlr_8dof.json").model;
+}
+
+// A motion well inside the limits: neutral plus small random control offsets.
+std::vector<double> randomPoint(const WorstCaseProblem& problem, const MotorInputs& inputs, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixXd control = inputs.neutralControlPoints();
+  for (int m = 0; m < inputs.motorCount(); ++m)
+    for (int c = 3; c < control.rows() - 3; ++c) control(c, m) += (m < 6 ? 0.05 : 0.8) * u(rng);
+  std::vector<double> x(problem.variableCount());
+  problem.variables(control, x.data());
+  return x;
+}
+
+void expectGradientMatchesDifferences(WorstCaseProblem& problem, std::vector<double> x) {
+  const int n = problem.variableCount();
+  std::vector<double> grad(n);
+  ASSERT_TRUE(problem.objectiveGradient(x.data(), grad.data()));
+  double scale = 0.0;
+  for (double g : grad) scale = std::max(scale, std::abs(g));
+  ASSERT_GT(scale, 0.0);
+  for (int v = 0; v < n; ++v) {
+    const double h = 1e-6, x0 = x[v];
+    double fp = 0.0, fm = 0.0;
+    x[v] = x0 + h;
+    ASSERT_TRUE(problem.objective(x.data(), fp));
+    x[v] = x0 - h;
+    ASSERT_TRUE(problem.objective(x.data(), fm));
+    x[v] = x0;
+    EXPECT_NEAR(grad[v], (fp - fm) / (2 * h), 1e-6 * scale + 1e-5 * std::abs(grad[v])) << "variable " << v;
+  }
+}
+
+void expectJacobianMatchesDifferences(WorstCaseProblem& problem, std::vector<double> x) {
+  const int n = problem.variableCount(), m = problem.constraintCount(), nnz = problem.jacobianNonZeros();
+  std::vector<int> rows(nnz), cols(nnz);
+  problem.jacobianStructure(rows.data(), cols.data());
+  std::vector<double> values(nnz);
+  ASSERT_TRUE(problem.constraintJacobian(x.data(), values.data()));
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(m, n);
+  for (int k = 0; k < nnz; ++k) dense(rows[k], cols[k]) += values[k];
+  std::vector<double> gp(m), gm(m);
+  for (int v = 0; v < n; ++v) {
+    const double h = 1e-6, x0 = x[v];
+    x[v] = x0 + h;
+    ASSERT_TRUE(problem.constraints(x.data(), gp.data()));
+    x[v] = x0 - h;
+    ASSERT_TRUE(problem.constraints(x.data(), gm.data()));
+    x[v] = x0;
+    for (int r = 0; r < m; ++r)
+      ASSERT_NEAR(dense(r, v), (gp[r] - gm[r]) / (2 * h), 1e-6 + 1e-5 * std::abs(dense(r, v)))
+          << "row " << r << " variable " << v;
+  }
+}
+
+TEST(WorstCaseProblem, AxisTorqueGradientMatchesFiniteDifferences) {
+  const Model model = dlr();
+  const MotorInputs inputs = motorInputs(model, 10, 3.0);
+  for (int axis : {0, 1}) {
+    WorstCaseObjective objective;
+    objective.axis = axis;
+    WorstCaseProblem problem(model, inputs, objective, 1, 1.37, 1000.0, {0.5, 1.37, 2.2}, Vec3(0, 0, -9.81));
+    EXPECT_EQ(problem.variableCount(), 8 * 4);
+    expectGradientMatchesDifferences(problem, randomPoint(problem, inputs, 3 + axis));
+  }
+}
+
+TEST(WorstCaseProblem, LoadCaseGradientMatchesFiniteDifferences) {
+  const Model model = dlr();
+  const MotorInputs inputs = motorInputs(model, 10, 3.0);
+  for (int component = 0; component < 6; ++component) {
+    WorstCaseObjective objective;
+    objective.kind = WorstCaseObjective::Kind::Load;
+    objective.load.cut_axis = component % 2;
+    objective.load.frame = component % 3 - 1;
+    objective.load.point = Vec3(0.3, -0.2, 0.5);
+    objective.load.component = component;
+    WorstCaseProblem problem(model, inputs, objective, -1, 1.81, 1000.0, {1.0}, Vec3(0, 0, -9.81));
+    expectGradientMatchesDifferences(problem, randomPoint(problem, inputs, 11 + component));
+  }
+}
+
+TEST(WorstCaseProblem, ConstraintJacobianMatchesFiniteDifferences) {
+  const Model model = dlr();
+  const MotorInputs inputs = motorInputs(model, 9, 2.0);
+  WorstCaseProblem problem(model, inputs, WorstCaseObjective{}, 1, 1.0, 1.0, {0.3, 0.71, 1.0, 1.64}, Vec3(0, 0, -9.81));
+  // Velocity hull and knot accelerations of 8 motors, 12 cone rows per sample.
+  EXPECT_GT(problem.constraintCount(), 4 * 12);
+  expectJacobianMatchesDifferences(problem, randomPoint(problem, inputs, 5));
+}
+
+TEST(WorstCaseProblem, NeutralMotionIsFeasibleAndAtRest) {
+  const Model model = dlr();
+  const MotorInputs inputs = motorInputs(model, 12, 5.0);
+  WorstCaseProblem problem(model, inputs, WorstCaseObjective{}, 1, 2.5, 1.0, {1.0, 2.0}, Vec3(0, 0, -9.81));
+  std::vector<double> x(problem.variableCount()), g(problem.constraintCount());
+  problem.variables(inputs.neutralControlPoints(), x.data());
+  ASSERT_TRUE(problem.constraints(x.data(), g.data()));
+  EXPECT_EQ(problem.relativeViolation(g.data()), 0.0);
+  // Axis 7 turns about the vertical: no torque at rest.
+  EXPECT_NEAR(problem.value(x.data()), 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace stewart

@@ -1,0 +1,231 @@
+// Worst-case optimisation on the DLR 8-DOF model: the hand-derivable optimum
+// of a single axis, the full problem against the static estimate, an
+// independent re-evaluation at ten times the sampling, and Ipopt's own
+// derivative checker.
+
+#include "engine/optimization/worst_case.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "engine/core/error.hpp"
+#include "engine/project/project.hpp"
+#include "tests/test_data.hpp"
+#include "tests/test_support.hpp"
+
+namespace stewart {
+namespace {
+
+Model dlr() {
+  return loadProject(test::sourceDir() / "projects" / "dlr_8dof.json").model;
+}
+
+WorstCaseObjective axisObjective(int axis) {
+  WorstCaseObjective o;
+  o.axis = axis;
+  return o;
+}
+
+TEST(MotorInputs, EightMotorsWithTheModelsLimitsStartingAtNeutral) {
+  const Model model = dlr();
+  const MotorInputs inputs = motorInputs(model, 30, 5.0);
+  ASSERT_EQ(inputs.motorCount(), 8);
+  EXPECT_EQ(inputs.motors[0].id, "leg1");
+  EXPECT_EQ(inputs.motors[6].id, "axis7");
+  EXPECT_EQ(inputs.motors[7].id, "axis8");
+  EXPECT_NEAR(inputs.motors[6].max_velocity, 230.0 * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_NEAR(inputs.motors[7].max_acceleration, 130.0 * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_FALSE(inputs.motors[6].bounded);
+  EXPECT_TRUE(inputs.motors[0].bounded);
+  Eigen::VectorXd q, qd, qdd;
+  inputs.sample(inputs.neutralControlPoints(), 1.7, q, qd, qdd);
+  EXPECT_GT(q[0], 1.75);
+  EXPECT_LT(q[0], 2.45);
+  EXPECT_LT(qd.norm(), 1e-12);  // basis derivatives sum to zero up to rounding
+  EXPECT_LT(qdd.norm(), 1e-12);
+}
+
+TEST(MotorInputs, RejectsTooFewControlPointsAndModelsWithoutAxes) {
+  const Model model = dlr();
+  EXPECT_NE(test::errorOf([&] { motorInputs(model, 6, 5.0); }).find("at least 7"), std::string::npos);
+  Model no_axes = model;
+  no_axes.serial_axes.clear();
+  EXPECT_NE(test::errorOf([&] { motorInputs(no_axes, 30, 5.0); }).find("serial axes"), std::string::npos);
+}
+
+TEST(StaticEstimate, AlphaTimesInertiaPlusGravityLoad) {
+  const Model model = dlr();
+  const StaticEstimate e7 = staticEstimate(model, axisObjective(0), Vec3(0, 0, -9.81));
+  const SerialAxis& a7 = model.serial_axes[0];
+  const SerialAxis& a8 = model.serial_axes[1];
+  // About axis 7 (vertical): turntable 300, axis-8 body (its z horizontal
+  // along the base x) and the cabin about the vertical at their offsets, and
+  // the reflected drive inertia.
+  EXPECT_GT(e7.inertia, a7.moving.inertia(2, 2) + a7.reflectedInertia());
+  EXPECT_NEAR(e7.load, 0.0, 1e-9);  // a vertical axis carries no gravity torque
+  EXPECT_NEAR(e7.value, e7.alpha * e7.inertia, 1e-9);
+  const StaticEstimate e8 = staticEstimate(model, axisObjective(1), Vec3(0, 0, -9.81));
+  // Cabin com 0.1 m off the roll axis: M_L = 500 kg g 0.1 m.
+  EXPECT_NEAR(e8.load, 500.0 * 9.81 * 0.1, 1e-6);
+  const double cabin_about_axis = model.cabin.inertia(2, 2) + model.cabin.mass * 0.1 * 0.1;
+  EXPECT_NEAR(e8.inertia, cabin_about_axis + a8.moving.inertia(2, 2) + a8.reflectedInertia(), 1e-9);
+}
+
+// Axis 8 alone, the hexapod held: the torque is I theta'' + gravity, so the
+// worst case is alpha_max I + M_L (the cabin's com horizontal while the axis
+// accelerates at its limit).
+TEST(WorstCase, SingleAxisFindsAlphaMaxTimesInertiaPlusLoad) {
+  const Model model = dlr();
+  WorstCaseOptions o;
+  o.control_points = 30;
+  o.t_end = 8.0;
+  o.move_hexapod = false;
+  o.move_axes = {false, true};
+  // The neutral start finds a local optimum near the hanging position
+  // (alpha I plus little gravity); random starts reach the cabin's com
+  // horizontal.
+  o.starts = 4;
+  const WorstCaseResult r = solveWorstCase(model, axisObjective(1), o);
+  ASSERT_TRUE(r.ok) << r.message;
+  const double expected = r.static_estimate.value;
+  ASSERT_EQ(r.signs.size(), 2u);
+  const WorstCaseRun& up = r.runs[r.signs[0].best_run];
+  const WorstCaseRun& down = r.runs[r.signs[1].best_run];
+  EXPECT_NEAR(up.peak_value, expected, 0.005 * expected) << r.message;
+  EXPECT_NEAR(down.peak_value, -expected, 0.005 * expected) << r.message;
+  EXPECT_LE(up.limits.max_relative_violation, 1e-6) << up.limits.worst;
+  // At the peak the axis is at its acceleration limit.
+  bool acceleration_at_peak = false;
+  for (const ActiveLimit& a : up.limits.active)
+    acceleration_at_peak = acceleration_at_peak || (a.motor == "axis8" && a.limit == "acceleration" && a.at_peak);
+  EXPECT_TRUE(acceleration_at_peak);
+}
+
+// Axis 7 alone (vertical, no gravity torque): alpha_max I from the neutral
+// start, for both signs.
+TEST(WorstCase, SingleVerticalAxisFindsAlphaMaxTimesInertia) {
+  const Model model = dlr();
+  WorstCaseOptions o;
+  o.control_points = 12;
+  o.t_end = 3.0;
+  o.move_hexapod = false;
+  o.move_axes = {true, false};
+  const WorstCaseResult r = solveWorstCase(model, axisObjective(0), o);
+  ASSERT_TRUE(r.ok) << r.message;
+  const double expected = r.static_estimate.alpha * r.static_estimate.inertia;
+  EXPECT_NEAR(r.runs[r.signs[0].best_run].peak_value, expected, 1e-4 * expected) << r.message;
+  EXPECT_NEAR(r.runs[r.signs[1].best_run].peak_value, -expected, 1e-4 * expected) << r.message;
+}
+
+// The whole platform: the hexapod's motion raises the worst case well above
+// alpha I + M_L (paper 000, Figure 2); the optimiser's peak is reproduced
+// by the independent inverse dynamics on a grid ten times as fine, where
+// every limit holds.
+TEST(WorstCase, HexapodMotionRaisesAxis7TorqueAboveTheStaticEstimate) {
+  const Model model = dlr();
+  WorstCaseOptions o;
+  o.control_points = 14;
+  o.t_end = 5.0;
+  o.signs = {1};
+  const WorstCaseResult r = solveWorstCase(model, axisObjective(0), o);
+  ASSERT_TRUE(r.ok) << r.message;
+  const WorstCaseRun& run = r.runs[r.signs[0].best_run];
+  EXPECT_GT(run.peak_value, 1.5 * r.static_estimate.value) << r.message;
+  EXPECT_NEAR(run.peak_value, run.optimiser_value, 0.01 * std::abs(run.optimiser_value));
+  EXPECT_NEAR(run.peak_time_s, run.peak_instant_s, 0.05);
+  const MotorInputs inputs = motorInputs(model, o.control_points, o.t_end);
+  const int intervals = inputs.spline.spanCount() * o.constraint_samples_per_span * 10;
+  std::vector<double> fine;
+  for (int k = 0; k <= intervals; ++k) fine.push_back(o.t_end * (k + 0.5 * (k < intervals)) / intervals);
+  const MotionSamples check = sampleMotion(model, inputs, run.control, axisObjective(0), fine, o.gravity);
+  ASSERT_TRUE(check.failed_samples.empty());
+  const double peak = *std::max_element(check.value.begin(), check.value.end());
+  EXPECT_NEAR(peak, run.optimiser_value, 0.01 * run.optimiser_value);
+  const LimitCheck limits = checkLimits(model, inputs, check, 1e-6, run.peak_time_s);
+  EXPECT_LE(limits.max_relative_violation, 1e-6) << limits.worst;
+  // Motion starts and ends at neutral at rest.
+  const Eigen::MatrixXd neutral = inputs.neutralControlPoints();
+  Eigen::VectorXd q, qd, qdd;
+  for (double t : {0.0, o.t_end}) {
+    inputs.sample(run.control, t, q, qd, qdd);
+    for (int m = 0; m < 8; ++m) {
+      EXPECT_NEAR(q[m], neutral(0, m), 1e-12);
+      EXPECT_NEAR(qd[m], 0.0, 1e-9);
+      EXPECT_NEAR(qdd[m], 0.0, 1e-9);
+    }
+  }
+  EXPECT_GT(run.solve.iterations, 0);
+  EXPECT_GT(run.solve.objective_evaluations, 0);
+  EXPECT_FALSE(run.history.empty());
+}
+
+TEST(WorstCase, IpoptDerivativeCheckerFindsNoErrors) {
+  const Model model = dlr();
+  test::TempDir dir;
+  for (const char* which : {"axis", "load"}) {
+    WorstCaseObjective objective = axisObjective(0);
+    if (std::string(which) == "load") {
+      objective.kind = WorstCaseObjective::Kind::Load;
+      objective.load.name = "tilt";
+      objective.load.cut_axis = 1;
+      objective.load.frame = 1;
+      objective.load.point = Vec3(0.0, 0.0, 0.4);
+      objective.load.component = 4;
+    }
+    WorstCaseOptions o;
+    o.control_points = 9;
+    o.t_end = 3.0;
+    o.starts = 2;  // the second start is a random motion
+    o.signs = {1};
+    o.max_iterations = 2;
+    o.derivative_test = true;
+    o.ipopt_log = dir.path() / (std::string(which) + "_ipopt.log");
+    solveWorstCase(model, objective, o);
+    std::ifstream in(o.ipopt_log);
+    std::stringstream log;
+    log << in.rdbuf();
+    const std::string text = log.str();
+    EXPECT_NE(text.find("Starting derivative checker for first derivatives."), std::string::npos) << which;
+    EXPECT_NE(text.find("No errors detected by derivative checker."), std::string::npos) << which << "\n" << text;
+    EXPECT_EQ(text.find("Derivative checker detected"), std::string::npos) << which << "\n" << text;
+  }
+}
+
+TEST(WorstCase, BadOptionsAreInputErrors) {
+  const Model model = dlr();
+  WorstCaseOptions o;
+  o.t_end = 0.0;
+  EXPECT_NE(test::errorOf([&] { solveWorstCase(model, axisObjective(0), o); }).find("t_end 0 s"), std::string::npos);
+  o = {};
+  o.peak_times = {7.0};
+  EXPECT_NE(test::errorOf([&] { solveWorstCase(model, axisObjective(0), o); }).find("peak time 7 s"),
+            std::string::npos);
+  o = {};
+  o.move_hexapod = false;
+  o.move_axes = {false, false};
+  EXPECT_NE(test::errorOf([&] { solveWorstCase(model, axisObjective(0), o); }).find("no motor moves"),
+            std::string::npos);
+  EXPECT_NE(test::errorOf([&] { solveWorstCase(model, axisObjective(2), {}); }).find("axis9"), std::string::npos);
+}
+
+TEST(WorstCase, ObjectiveNames) {
+  const Model model = dlr();
+  LoadCase load;
+  load.name = "flange";
+  EXPECT_EQ(parseWorstCaseObjective(model, {load}, "axis8", "--objective").axis, 1);
+  const WorstCaseObjective o = parseWorstCaseObjective(model, {load}, "load:flange", "--objective");
+  EXPECT_EQ(o.kind, WorstCaseObjective::Kind::Load);
+  EXPECT_EQ(o.label(), "load:flange");
+  EXPECT_NE(test::errorOf([&] { parseWorstCaseObjective(model, {load}, "load:x", "--objective"); }).find("flange"),
+            std::string::npos);
+  EXPECT_NE(test::errorOf([&] {
+              parseWorstCaseObjective(model, {}, "axis9", "/jobs/3/objective");
+            }).find("/jobs/3/objective: \"axis9\" is not an objective, expected axis7, axis8, or load:NAME"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace stewart
