@@ -162,6 +162,60 @@ TEST(WorstCase, HexapodMotionRaisesAxis7TorqueAboveTheStaticEstimate) {
   EXPECT_FALSE(run.history.empty());
 }
 
+// Cone limits checked at one instant per span are exceeded in between; the
+// verification finds those instants, adds them, and the re-solve holds every
+// limit on the fine grid.
+TEST(WorstCase, ConeViolationsBetweenSamplesAreRefinedAway) {
+  const Model model = dlr();
+  WorstCaseOptions o;
+  o.control_points = 14;
+  o.t_end = 3.0;
+  o.signs = {1};
+  o.constraint_samples_per_span = 1;
+  const WorstCaseResult r = solveWorstCase(model, axisObjective(1), o);
+  ASSERT_TRUE(r.ok) << r.message;
+  const WorstCaseRun& run = r.runs.front();
+  EXPECT_GE(run.refinements, 1);
+  EXPECT_GT(run.constraint_samples, 11 - 1);
+  EXPECT_LE(run.limits.max_relative_violation, 1e-6) << run.limits.worst;
+}
+
+// Stopped after three iterations: not converged, the job must fail, but the
+// best feasible point evaluated is returned and labelled as such.
+TEST(WorstCase, UnconvergedSolveReturnsTheBestFeasibleIterate) {
+  const Model model = dlr();
+  WorstCaseOptions o;
+  o.control_points = 12;
+  o.t_end = 3.0;
+  o.signs = {1};
+  o.max_iterations = 3;
+  const WorstCaseResult r = solveWorstCase(model, axisObjective(0), o);
+  EXPECT_FALSE(r.ok);
+  const WorstCaseRun& run = r.runs.front();
+  EXPECT_EQ(run.solve.status, "MAXITER_EXCEEDED");
+  EXPECT_FALSE(run.ok());
+  EXPECT_TRUE(run.feasible);
+  EXPECT_TRUE(run.best_iterate);
+  EXPECT_EQ(r.signs[0].best_run, 0);
+  EXPECT_EQ(r.signs[0].converged_runs, 0);
+  EXPECT_LE(run.limits.max_relative_violation, 1e-6);
+  EXPECT_NE(r.message.find("best feasible iterate; Ipopt MAXITER_EXCEEDED"), std::string::npos) << r.message;
+}
+
+TEST(WorstCase, CancelStopsBeforeTheNextSolve) {
+  const Model model = dlr();
+  WorstCaseOptions o;
+  o.control_points = 12;
+  o.t_end = 3.0;
+  o.starts = 3;
+  std::atomic<bool> cancel{false};
+  const WorstCaseResult r = solveWorstCase(
+      model, axisObjective(0), o, [&](double f) { cancel = cancel || f > 0.0; }, &cancel);
+  EXPECT_FALSE(r.ok);
+  EXPECT_LT(r.runs.size(), 6u);
+  EXPECT_EQ(r.message.rfind("cancelled", 0), 0u) << r.message;
+}
+
 TEST(WorstCase, IpoptDerivativeCheckerFindsNoErrors) {
   const Model model = dlr();
   test::TempDir dir;
