@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "app/render/chart_renderer.hpp"
 #include "engine/core/error.hpp"
 
 namespace stewart::cli {
@@ -21,6 +22,20 @@ double secondsNow() {
 constexpr double kProgressDelaySeconds = 0.5;
 
 }  // namespace
+
+void drawJobFigures(JobOutcome& outcome, const std::filesystem::path& out_dir) {
+  for (const Figure& figure : outcome.figures) {
+    try {
+      render::writeChartPng(figure.chart, out_dir / figure.file);
+      outcome.files.push_back(figure.file);
+    } catch (const std::exception& e) {
+      outcome.status = "failed";
+      if (!outcome.message.empty()) outcome.message += "; ";
+      outcome.message += "figure " + figure.file + ": " + e.what();
+      return;
+    }
+  }
+}
 
 void addOverrideOption(CLI::App& app, std::vector<std::string>& overrides) {
   app.add_option("--set", overrides,

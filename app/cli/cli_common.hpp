@@ -34,6 +34,12 @@ Command addRunCommand(CLI::App& root);
 Command addTrajectoryCommand(CLI::App& root);
 Command addRenderCommand(CLI::App& root);
 Command addSimulateCommand(CLI::App& root);
+Command addOptimizeCommand(CLI::App& root);
+
+// Draws the charts a job produced (JobOutcome::figures) into PNG files in
+// out_dir and appends their names to its files. A figure that cannot be drawn
+// (no offscreen context, no font) fails the job with the reason.
+void drawJobFigures(JobOutcome& outcome, const std::filesystem::path& out_dir);
 
 // Adds the repeatable `--set PATH=VALUE` option.
 void addOverrideOption(CLI::App& app, std::vector<std::string>& overrides);

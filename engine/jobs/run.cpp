@@ -8,6 +8,7 @@
 
 #include "engine/core/error.hpp"
 #include "engine/jobs/kinematic_jobs.hpp"
+#include "engine/jobs/optimize_job.hpp"
 #include "engine/jobs/simulation_jobs.hpp"
 
 namespace stewart {
@@ -45,6 +46,8 @@ JobOutcome runJob(const Project& project, const JobSpec& job, const std::filesys
       runLiftStudyJob(context, *study, outcome);
     } else if (const auto* tune = std::get_if<TuneJobSpec>(&job.spec)) {
       runTuneJob(context, *tune, outcome);
+    } else if (const auto* optimize = std::get_if<OptimizeJobSpec>(&job.spec)) {
+      runOptimizeJob(context, *optimize, outcome);
     } else if (const auto runner = jobRunners().find(job.kind); runner != jobRunners().end()) {
       runner->second(project, job, out_dir, progress, outcome);
     } else {

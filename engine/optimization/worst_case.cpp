@@ -354,26 +354,78 @@ struct StartSetup {
   Eigen::MatrixXd control;
 };
 
-// Start 0: the neutral motion at t_end / 2; the others: control points
-// perturbed at random within a quarter of each motor's reach.
+// The largest factor s <= 1 for which neutral + s * delta keeps motor m's
+// control points within its range and its velocity hull and knot
+// accelerations within 90 % of the limits (the linear constraints).
+double feasibleScale(const MotorInputs& inputs, int m, const Eigen::VectorXd& delta) {
+  const MotorInput& motor = inputs.motors[m];
+  const CubicBSpline& spline = inputs.spline;
+  const int n = spline.controlPointCount();
+  double s = 1.0;
+  auto limit = [&](double usage, double bound) {
+    if (bound > 0.0 && std::abs(usage) * s > 0.9 * bound) s = 0.9 * bound / std::abs(usage);
+  };
+  for (int c = 0; c < n; ++c)
+    if (motor.bounded) limit(delta[c], delta[c] > 0 ? motor.max - motor.neutral : motor.neutral - motor.min);
+  for (int i = 0; i + 1 < n; ++i)
+    limit(3.0 * (delta[i + 1] - delta[i]) / (spline.knot(i + 4) - spline.knot(i + 1)), motor.max_velocity);
+  for (int j = 1; j < spline.spanCount(); ++j) {
+    int first = 0;
+    double N[4], dN[4], ddN[4];
+    spline.basis(spline.knot(j + CubicBSpline::kDegree), first, N, dN, ddN);
+    double a = 0.0;
+    for (int k = 0; k < 4; ++k) a += ddN[k] * delta[first + k];
+    limit(a, motor.max_acceleration);
+  }
+  return s;
+}
+
+// A smooth random perturbation of the free control points: values in [-1, 1]
+// at six anchors, zero at the fixed ends, interpolated linearly.
+Eigen::VectorXd smoothRandomPerturbation(int n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  constexpr int kAnchors = 6;
+  const int lo = CubicBSpline::kRestControlPoints - 1, hi = n - CubicBSpline::kRestControlPoints;
+  std::vector<double> anchor(kAnchors + 2, 0.0);
+  for (int a = 1; a <= kAnchors; ++a) anchor[a] = unit(rng);
+  Eigen::VectorXd delta = Eigen::VectorXd::Zero(n);
+  for (int c = lo + 1; c < hi; ++c) {
+    const double u = static_cast<double>(c - lo) / (hi - lo) * (kAnchors + 1);
+    const int a = std::min(static_cast<int>(u), kAnchors);
+    delta[c] = anchor[a] + (u - a) * (anchor[a + 1] - anchor[a]);
+  }
+  return delta;
+}
+
+// Accelerations are piecewise linear between knots, so their extremes, and
+// with them the peaks of inertial torques, fall on knots: default instants
+// t* are snapped to the nearest knot inside (0, t_end).
+double nearestInteriorKnot(const CubicBSpline& spline, double t) {
+  const int j = std::clamp(static_cast<int>(std::lround(t / spline.knotSpacing())), 1, spline.spanCount() - 1);
+  return spline.knot(j + CubicBSpline::kDegree);
+}
+
+// Start 0: close to the neutral motion, at the knot nearest t_end / 2; the
+// others: smooth random motions as large as the linear limits allow, at
+// random knots.
 std::vector<StartSetup> startSetups(const MotorInputs& inputs, const WorstCaseOptions& o) {
   std::mt19937_64 rng(o.seed);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0), instant(0.25, 0.75);
+  std::uniform_real_distribution<double> instant(0.25, 0.75);
   std::vector<StartSetup> starts;
   const int n = inputs.spline.controlPointCount();
   for (int k = 0; k < o.starts; ++k) {
-    StartSetup s{0.5 * o.t_end, inputs.neutralControlPoints()};
-    if (k > 0) s.peak_time = instant(rng) * o.t_end;
+    StartSetup s{nearestInteriorKnot(inputs.spline, 0.5 * o.t_end), inputs.neutralControlPoints()};
+    if (k > 0) s.peak_time = nearestInteriorKnot(inputs.spline, instant(rng) * o.t_end);
     if (k < static_cast<int>(o.peak_times.size())) s.peak_time = o.peak_times[k];
-    if (k > 0)
-      for (int m = 0; m < inputs.motorCount(); ++m) {
-        const MotorInput& motor = inputs.motors[m];
-        if (!motor.moving) continue;
-        const double reach = motor.bounded ? 0.25 * std::min(motor.max - motor.neutral, motor.neutral - motor.min)
-                                           : 0.25 * motor.max_velocity * o.t_end;
-        for (int c = CubicBSpline::kRestControlPoints; c < n - CubicBSpline::kRestControlPoints; ++c)
-          s.control(c, m) += reach * unit(rng);
-      }
+    // Start 0 moves a tenth of the way: the neutral motion itself is a
+    // stationary point of objectives that vanish at rest by symmetry.
+    const double size = k == 0 ? 0.1 : 1.0;
+    for (int m = 0; m < inputs.motorCount(); ++m) {
+      if (!inputs.motors[m].moving) continue;
+      Eigen::VectorXd delta = smoothRandomPerturbation(n, rng);
+      if (!inputs.motors[m].bounded && inputs.motors[m].max_velocity <= 0.0) delta *= std::numbers::pi;
+      s.control.col(m) += size * feasibleScale(inputs, m, delta) * delta;
+    }
     starts.push_back(std::move(s));
   }
   return starts;
@@ -408,6 +460,7 @@ struct RunContext {
   const WorstCaseOptions& options;
   double scale;
   std::vector<double> verification_times;
+  double verification_spacing;  // s
   const std::atomic<bool>* cancel;
   std::function<void(double)> progress;  // fraction of this run
 };
@@ -416,12 +469,12 @@ WorstCaseRun solveRun(const RunContext& c, int start, int sign, const StartSetup
   WorstCaseRun run;
   run.start = start;
   run.sign = sign;
-  run.peak_instant_s = setup.peak_time;
+  double peak_time = setup.peak_time;
   std::vector<double> cone_times = coneTimes(c.inputs, c.options.constraint_samples_per_span);
   Eigen::MatrixXd control = setup.control;
-  for (int round = 0;; ++round) {
-    WorstCaseProblem problem(c.model, c.inputs, c.objective, sign, setup.peak_time, c.scale, cone_times,
-                             c.options.gravity);
+  for (;;) {
+    run.peak_instant_s = peak_time;
+    WorstCaseProblem problem(c.model, c.inputs, c.objective, sign, peak_time, c.scale, cone_times, c.options.gravity);
     std::vector<double> x0(problem.variableCount());
     problem.variables(control, x0.data());
     optimization_detail::IpoptSettings settings;
@@ -460,14 +513,36 @@ WorstCaseRun solveRun(const RunContext& c, int start, int sign, const StartSetup
     run.limits = checkLimits(c.model, c.inputs, motion, c.options.constraint_tolerance, run.peak_time_s);
     run.feasible = point_feasible && motion.failed_samples.empty() &&
                    run.limits.max_relative_violation <= c.options.constraint_tolerance;
-    const bool done = run.limits.cone_violation_times.empty() || round >= c.options.refinement_rounds ||
-                      out.cancelled || !motion.failed_samples.empty();
-    if (done) break;
-    // Refinement: the instants where a cone limit is exceeded become constraints.
-    cone_times.insert(cone_times.end(), run.limits.cone_violation_times.begin(), run.limits.cone_violation_times.end());
-    std::sort(cone_times.begin(), cone_times.end());
-    cone_times.erase(std::unique(cone_times.begin(), cone_times.end()), cone_times.end());
-    ++run.refinements;
+    if (out.cancelled || !motion.failed_samples.empty()) break;
+    if (!run.limits.cone_violation_times.empty()) {
+      if (run.refinements >= c.options.refinement_rounds) break;
+      // Refinement: the instants where a cone limit is exceeded become
+      // constraints, and the spans they lie in get twice as many samples
+      // per round (a binding cone otherwise just moves between samples).
+      const CubicBSpline& spline = c.inputs.spline;
+      const int per_span = c.options.constraint_samples_per_span << (run.refinements + 1);
+      std::vector<int> spans;
+      for (double t : run.limits.cone_violation_times) {
+        cone_times.push_back(t);
+        spans.push_back(std::min(static_cast<int>(t / spline.knotSpacing()), spline.spanCount() - 1));
+      }
+      spans.erase(std::unique(spans.begin(), spans.end()), spans.end());
+      for (int j : spans)
+        for (int i = 0; i < per_span; ++i) {
+          const double t = (j + static_cast<double>(i) / per_span) * spline.knotSpacing();
+          if (t > 0.0) cone_times.push_back(t);
+        }
+      std::sort(cone_times.begin(), cone_times.end());
+      cone_times.erase(std::unique(cone_times.begin(), cone_times.end()), cone_times.end());
+      ++run.refinements;
+      continue;
+    }
+    // Peak search: the motion peaks beyond t*; maximise there instead.
+    const bool peak_elsewhere = std::abs(run.peak_time_s - peak_time) > 1.5 * c.verification_spacing &&
+                                sign * (run.peak_value - run.optimiser_value) > 1e-4 * std::abs(run.optimiser_value);
+    if (!peak_elsewhere || run.peak_moves >= c.options.peak_search_rounds) break;
+    peak_time = run.peak_time_s;
+    ++run.peak_moves;
   }
   run.control = control;
   return run;
@@ -547,8 +622,15 @@ WorstCaseResult solveWorstCase(const Model& model, const WorstCaseObjective& obj
   const double scale = std::max(std::abs(result.static_estimate.value), 1.0);
   const int verification_intervals =
       inputs.spline.spanCount() * options.constraint_samples_per_span * options.verification_density;
-  RunContext context{model,  inputs, objective, options, scale, uniformTimes(options.t_end, verification_intervals),
-                     cancel, {}};
+  RunContext context{model,
+                     inputs,
+                     objective,
+                     options,
+                     scale,
+                     uniformTimes(options.t_end, verification_intervals),
+                     options.t_end / verification_intervals,
+                     cancel,
+                     {}};
   const std::vector<StartSetup> starts = startSetups(inputs, options);
   const int total = static_cast<int>(options.signs.size()) * options.starts;
   std::vector<MotionSamples> motions;

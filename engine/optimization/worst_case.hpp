@@ -6,13 +6,18 @@
 // component (load_case.hpp), at its worst instant, subject to the stroke,
 // velocity and acceleration limits of every motor and the joint cone limits.
 //
-// The max over time. Start k maximises the value at a fixed instant t*_k
-// (options.peak_times, or t_end/2 for the first start and instants drawn in
-// [0.25, 0.75] t_end for the others): max over motions of max over t equals
+// The max over time. A solve maximises the value at a fixed instant t*
+// (options.peak_times, or the knot nearest t_end/2 for the first start and
+// knots drawn in [0.25, 0.75] t_end for the others; accelerations are
+// piecewise linear, so inertial peaks fall on knots): max over motions of max over t equals
 // max over t* of (max over motions of the value at t*), and each inner
-// problem is smooth. The multi-start searches over t* and over starting
-// motions; the reported peak is the largest value on the dense verification
-// grid, which the tests compare with the value at t*.
+// problem is smooth. When the solved motion peaks elsewhere on the
+// verification grid (the value is only continuous in t: accelerations are
+// piecewise linear), t* moves to that peak and the problem is solved again
+// from the motion found (peak_search_rounds times at most), so that the
+// value at t* is the motion's peak. The multi-start searches over starting
+// instants and motions; the reported peak is the largest value on the dense
+// verification grid.
 //
 // Constraints, enforced so that a check at verification density finds them
 // held: the stroke (and a bounded axis's range) through the B-spline's convex
@@ -22,8 +27,9 @@
 // the knots (it is piecewise linear between them), the cone angles at
 // constraint_samples_per_span instants per knot span, with verification at
 // verification_density times as many instants; instants where a cone limit
-// is exceeded by more than constraint_tolerance (relative) are added and the
-// problem is solved again (refinement_rounds times at most).
+// is exceeded by more than constraint_tolerance (relative) are added, the
+// knot spans they lie in get twice the samples per round, and the problem is
+// solved again (refinement_rounds times at most).
 //
 // Derivatives are exact: Eigen's AutoDiff through the leg-length and cone
 // functions, the map from pose rates to actuator rates (inverted by the
@@ -66,12 +72,13 @@ struct WorstCaseOptions {
   int starts = 1;                    // K per sign
   std::uint64_t seed = 1;            // random starting motions and peak instants of starts 2..K
   std::vector<int> signs = {1, -1};  // maximise +value, -value, or both (reported separately)
-  std::vector<double> peak_times;    // s: t* of start k (k < size), else the default above
+  std::vector<double> peak_times;    // s: t* of start k (k < size, used as given), else the default above
   bool move_hexapod = true;          // false: legs held at neutral
   std::vector<bool> move_axes;       // one per serial axis; empty = all move
-  int constraint_samples_per_span = 4;
+  int constraint_samples_per_span = 2;
   int verification_density = 10;  // verification grid: this many times the constraint samples
   int refinement_rounds = 3;
+  int peak_search_rounds = 3;
   double constraint_tolerance = 1e-6;  // relative: violation / limit (stroke: / stroke range)
   int max_iterations = 1000;           // Ipopt iterations per solve
   double tolerance = 1e-7;             // Ipopt's tol (the objective is scaled by the static estimate)
@@ -168,6 +175,7 @@ struct WorstCaseRun {
   SolveStatistics solve;              // summed over the refinement rounds
   std::vector<IpoptIterate> history;  // every iteration of every round, renumbered consecutively
   int refinements = 0;                // re-solves after the verification added cone samples
+  int peak_moves = 0;                 // re-solves after t* moved to the motion's peak
   int constraint_samples = 0;         // cone-constraint instants of the last round
   // The point returned: Ipopt's final iterate if it converged and is
   // feasible, else the best feasible point evaluated (best_iterate = true);

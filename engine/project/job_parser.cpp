@@ -1,6 +1,7 @@
 #include "engine/project/job_parser.hpp"
 
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -23,6 +24,7 @@ struct JobContext {
   const Model& model;
   const std::vector<TrajectorySpec>& trajectories;
   const std::vector<Camera>& cameras;
+  const std::vector<LoadCase>& load_cases;
   const std::filesystem::path& base_dir;
 };
 
@@ -319,6 +321,90 @@ JobVariant parseTuneJob(ObjectReader& job, const JobContext& context) {
   return spec;
 }
 
+// --- "optimize" -------------------------------------------------------------------
+
+// A non-negative integer of any size (a random seed).
+std::uint64_t readSeed(ObjectReader& job, std::uint64_t fallback) {
+  const json* v = job.optional("seed");
+  if (!v) return fallback;
+  const bool non_negative = v->is_number_unsigned() || (v->is_number_integer() && v->get<std::int64_t>() >= 0);
+  if (!non_negative) fail(job.at("seed"), "not a non-negative integer", *v, "an integer >= 0");
+  return v->get<std::uint64_t>();
+}
+
+std::vector<int> parseSigns(ObjectReader& job) {
+  static constexpr std::array<std::string_view, 3> kSigns{"both", "positive", "negative"};
+  const std::string signs = job.choice("signs", "both", kSigns);
+  if (signs == "positive") return {1};
+  if (signs == "negative") return {-1};
+  return {1, -1};
+}
+
+// Instants t* of the first starts, each strictly inside (0, t_end); no more of
+// them than starts, since the rest would be silently unused.
+std::vector<double> parsePeakTimes(ObjectReader& job, double t_end, int starts) {
+  const json* times = job.optional("peak_times");
+  if (!times) return {};
+  const Location at = job.at("peak_times");
+  requireArray(*times, at, 0, static_cast<std::size_t>(starts),
+               "instants in (0, t_end) (s), at most one per start (starts = " + std::to_string(starts) + ")");
+  const NumberRule inside{0.0, t_end, true, true, "s"};
+  std::vector<double> result;
+  for (std::size_t k = 0; k < times->size(); ++k) result.push_back(readNumber((*times)[k], at.child(k), inside));
+  return result;
+}
+
+// "move": "hexapod" and the model's axis ids, each at most once; at least one.
+void parseMove(ObjectReader& job, const Model& model, WorstCaseOptions& options) {
+  const json* move = job.optional("move");
+  if (!move) return;
+  const Location at = job.at("move");
+  std::string choices = "\"hexapod\"";
+  for (std::size_t k = 0; k < model.serial_axes.size(); ++k)
+    choices += ", \"" + serialAxisId(static_cast<int>(k)) + "\"";
+  requireArray(*move, at, 1, 1 + model.serial_axes.size(), "motor groups that move: " + choices);
+  options.move_hexapod = false;
+  options.move_axes.assign(model.serial_axes.size(), false);
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t i = 0; i < move->size(); ++i) {
+    const std::string id = readString((*move)[i], at.child(i));
+    if (const auto [it, inserted] = seen.emplace(id, i); !inserted)
+      fail(at.child(i), "listed twice (also at " + at.child(it->second).where() + ")", id, "each group once");
+    if (id == "hexapod") {
+      options.move_hexapod = true;
+      continue;
+    }
+    bool known = false;
+    for (std::size_t k = 0; k < model.serial_axes.size(); ++k)
+      if (id == serialAxisId(static_cast<int>(k))) {
+        options.move_axes[k] = true;
+        known = true;
+      }
+    if (!known) fail(at.child(i), "not a motor group of the platform", id, "one of " + choices);
+  }
+}
+
+JobVariant parseOptimizeJob(ObjectReader& job, const JobContext& context) {
+  OptimizeJobSpec spec;
+  spec.objective = job.string("objective");
+  const Location objective_at = job.at("objective");
+  spec.resolved = parseWorstCaseObjective(context.model, context.load_cases, spec.objective,
+                                          objective_at.source + ": " + objective_at.where());
+  WorstCaseOptions& o = spec.options;
+  o.control_points = job.integer("control_points", o.control_points, 7, 200);
+  o.t_end = job.number("t_end", o.t_end, positive("s"));
+  o.starts = job.integer("starts", o.starts, 1, 100);
+  o.seed = readSeed(job, o.seed);
+  o.signs = parseSigns(job);
+  o.peak_times = parsePeakTimes(job, o.t_end, o.starts);
+  parseMove(job, context.model, o);
+  o.constraint_samples_per_span = job.integer("constraint_samples_per_span", o.constraint_samples_per_span, 1, 50);
+  o.max_iterations = job.integer("max_iterations", o.max_iterations, 1, 100000);
+  o.tolerance = job.number("tolerance", o.tolerance, positive());
+  o.max_wall_time_s = job.number("max_wall_time_s", o.max_wall_time_s, nonNegative("s"));
+  return spec;
+}
+
 // --- Registry --------------------------------------------------------------------
 
 using JobKindParser = JobVariant (*)(ObjectReader&, const JobContext&);
@@ -327,7 +413,7 @@ const std::map<std::string, JobKindParser>& jobKinds() {
   static const std::map<std::string, JobKindParser> kinds{
       {"ik", parseIkJob},         {"workspace", parseWorkspaceJob}, {"trajectory", parseTrajectoryJob},
       {"render", parseRenderJob}, {"simulate", parseSimulateJob},   {"lift_study", parseLiftStudyJob},
-      {"tune", parseTuneJob}};
+      {"tune", parseTuneJob},     {"optimize", parseOptimizeJob}};
   return kinds;
 }
 
@@ -335,9 +421,9 @@ const std::map<std::string, JobKindParser>& jobKinds() {
 
 std::vector<JobSpec> parseJobs(const json& jobs, const Location& at, const Model& model,
                                const std::vector<TrajectorySpec>& trajectories, const std::vector<Camera>& cameras,
-                               const std::filesystem::path& base_dir) {
+                               const std::vector<LoadCase>& load_cases, const std::filesystem::path& base_dir) {
   requireArray(jobs, at, 0, std::numeric_limits<std::size_t>::max(), "job objects {\"name\", \"kind\", ...}");
-  const JobContext context{model, trajectories, cameras, base_dir};
+  const JobContext context{model, trajectories, cameras, load_cases, base_dir};
   std::vector<JobSpec> specs;
   std::map<std::string, std::size_t> names;
   for (std::size_t i = 0; i < jobs.size(); ++i) {

@@ -18,6 +18,7 @@
 #include "engine/project/camera_parser.hpp"
 #include "engine/project/job_parser.hpp"
 #include "engine/project/json_reader.hpp"
+#include "engine/project/load_case_parser.hpp"
 #include "engine/project/platform_parser.hpp"
 #include "engine/project/trajectory_parser.hpp"
 #include "engine/scene/scene_builder.hpp"
@@ -219,8 +220,12 @@ Project parseProject(const nlohmann::json& document, const std::string& source, 
         project_detail::parseTrajectories(*trajectories, top.at("trajectories"), project.model, base_dir);
   if (const nlohmann::json* cameras = top.optional("cameras"))
     project.cameras = project_detail::parseCameras(*cameras, top.at("cameras"));
-  project.jobs = project_detail::parseJobs(top.required("jobs", "an array of job objects"), top.at("jobs"),
-                                           project.model, project.trajectories, project.cameras, base_dir);
+  // Before the jobs: "optimize" jobs name them.
+  if (const nlohmann::json* load_cases = top.optional("load_cases"))
+    project.load_cases = project_detail::parseLoadCases(*load_cases, top.at("load_cases"), project.model);
+  project.jobs =
+      project_detail::parseJobs(top.required("jobs", "an array of job objects"), top.at("jobs"), project.model,
+                                project.trajectories, project.cameras, project.load_cases, base_dir);
   top.finish();
   project.document = document;
   return project;

@@ -12,6 +12,7 @@
 #include "engine/core/error.hpp"
 #include "engine/jobs/job_spec.hpp"
 #include "engine/model/model.hpp"
+#include "engine/optimization/load_case.hpp"
 #include "engine/scene/scene.hpp"
 #include "engine/trajectory/trajectory_spec.hpp"
 
@@ -26,7 +27,8 @@ struct Project {
   nlohmann::json document;  // the document as validated (overrides applied)
   Model model;
   std::vector<TrajectorySpec> trajectories;
-  std::vector<Camera> cameras;  // views defined by the project, beside the presets
+  std::vector<Camera> cameras;       // views defined by the project, beside the presets
+  std::vector<LoadCase> load_cases;  // components "optimize" jobs can maximise ("load:NAME")
   std::vector<JobSpec> jobs;
 };
 

@@ -49,6 +49,20 @@ Home dlrHome() {
   return {poseOf(d["home"]), d["home_ik"]["actuators"]};
 }
 
+// The jobs of an example project except its "optimize" jobs (paper 000's
+// worst cases take minutes; tests/app/cli_optimize_test.cpp runs a small one),
+// comma-separated for --jobs.
+std::string jobsExceptOptimize(const std::string& file) {
+  const json doc = json::parse(readFile(project(file)));
+  std::string names;
+  for (const json& job : doc["jobs"]) {
+    if (job["kind"] == "optimize") continue;
+    if (!names.empty()) names += ',';
+    names += job["name"].get<std::string>();
+  }
+  return names;
+}
+
 // Writes a copy of the 8-DOF example with one change applied to its JSON.
 template <typename Edit>
 fs::path modifiedProject(const fs::path& dir, const std::string& name, Edit edit) {
@@ -203,8 +217,8 @@ TEST(CliWorkspace, SummaryAndCsvAgree) {
 TEST(CliRun, WritesResultsAndCsvFiles) {
   const fs::path dir = scratchDir() / "out";
   // The video job at a small size, to keep the test quick.
-  const CliResult r =
-      runCli({"run", project("dlr_8dof.json").string(), "--out", dir.string(), "--set", "jobs.5.size=[320,180]"});
+  const CliResult r = runCli({"run", project("dlr_8dof.json").string(), "--out", dir.string(), "--set",
+                              "jobs.5.size=[320,180]", "--jobs", jobsExceptOptimize("dlr_8dof.json")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("[1/7] ik 'ik_around_home' ok"), std::string::npos) << r.err;
   const json results = json::parse(readFile(dir / "results.json"));
@@ -260,8 +274,9 @@ TEST(CliRun, TimedPosesGetVelocityColumnsAndMetrics) {
 
 TEST(CliRun, SeveralProjectsGetOneFolderEachAndAnIndex) {
   const fs::path dir = scratchDir() / "out";
-  const CliResult r =
-      runCli({"run", project("dlr_8dof.json").string(), project("stewart_lift.json").string(), "--out", dir.string()});
+  const std::string jobs = jobsExceptOptimize("dlr_8dof.json") + "," + jobsExceptOptimize("stewart_lift.json");
+  const CliResult r = runCli({"run", project("dlr_8dof.json").string(), project("stewart_lift.json").string(), "--out",
+                              dir.string(), "--jobs", jobs});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json index = json::parse(readFile(dir / "results.json"));
   ASSERT_EQ(index["projects"].size(), 2u);

@@ -139,7 +139,7 @@ TEST(WorstCase, HexapodMotionRaisesAxis7TorqueAboveTheStaticEstimate) {
   const MotorInputs inputs = motorInputs(model, o.control_points, o.t_end);
   const int intervals = inputs.spline.spanCount() * o.constraint_samples_per_span * 10;
   std::vector<double> fine;
-  for (int k = 0; k <= intervals; ++k) fine.push_back(o.t_end * (k + 0.5 * (k < intervals)) / intervals);
+  for (int k = 0; k <= intervals; ++k) fine.push_back(o.t_end * k / intervals);
   const MotionSamples check = sampleMotion(model, inputs, run.control, axisObjective(0), fine, o.gravity);
   ASSERT_TRUE(check.failed_samples.empty());
   const double peak = *std::max_element(check.value.begin(), check.value.end());
@@ -166,14 +166,16 @@ TEST(WorstCase, HexapodMotionRaisesAxis7TorqueAboveTheStaticEstimate) {
 // verification finds those instants, adds them, and the re-solve holds every
 // limit on the fine grid.
 TEST(WorstCase, ConeViolationsBetweenSamplesAreRefinedAway) {
-  const Model model = dlr();
+  // Joint cones of 3 deg about the home leg directions bind every motion.
+  Model model = dlr();
+  model.joint_limits.lower_cone_max = model.joint_limits.upper_cone_max = 3.0 * std::numbers::pi / 180.0;
   WorstCaseOptions o;
   o.control_points = 14;
-  o.t_end = 3.0;
+  o.t_end = 5.0;
   o.signs = {1};
   o.constraint_samples_per_span = 1;
-  const WorstCaseResult r = solveWorstCase(model, axisObjective(1), o);
-  ASSERT_TRUE(r.ok) << r.message;
+  const WorstCaseResult r = solveWorstCase(model, axisObjective(0), o);
+  ASSERT_TRUE(r.ok) << r.message << " " << r.runs.front().limits.worst << " refinements " << r.runs.front().refinements;
   const WorstCaseRun& run = r.runs.front();
   EXPECT_GE(run.refinements, 1);
   EXPECT_GT(run.constraint_samples, 11 - 1);

@@ -119,9 +119,35 @@ TEST(Project, HexapodExampleCompilesWithSerialAxes) {
   EXPECT_NEAR(f8.linear().col(2).dot(Vec3::UnitZ()), 0.0, 1e-12);
   EXPECT_NEAR(m.cabin.mass, 500.0, 0);
 
-  ASSERT_EQ(p.jobs.size(), 7u);  // ik, workspace, three trajectory jobs, a render job and a simulation
+  // ik, workspace, three trajectory jobs, a render job, a simulation, then paper 000's worst cases: axes 7 and 8
+  // and one job per load case.
+  ASSERT_EQ(p.jobs.size(), 13u);
   EXPECT_EQ(p.jobs[0].kind, "ik");
   EXPECT_EQ(p.jobs[2].kind, "trajectory");
+  ASSERT_EQ(p.load_cases.size(), 4u);
+  for (std::size_t k = 7; k < p.jobs.size(); ++k) EXPECT_EQ(p.jobs[k].kind, "optimize") << p.jobs[k].name;
+  const auto& axis7 = std::get<OptimizeJobSpec>(p.jobs[7].spec);
+  EXPECT_EQ(axis7.resolved.kind, WorstCaseObjective::Kind::AxisTorque);
+  EXPECT_EQ(axis7.resolved.axis, 0);
+  EXPECT_EQ(axis7.options.control_points, 30);  // paper 000: N = 30, 5 s for axis 7, 3 s for axis 8
+  EXPECT_EQ(axis7.options.t_end, 5.0);
+  const auto& axis8 = std::get<OptimizeJobSpec>(p.jobs[8].spec);
+  EXPECT_EQ(axis8.resolved.axis, 1);
+  EXPECT_EQ(axis8.options.control_points, 30);
+  EXPECT_EQ(axis8.options.t_end, 3.0);
+  for (std::size_t k = 0; k < p.load_cases.size(); ++k) {
+    const auto& load = std::get<OptimizeJobSpec>(p.jobs[9 + k].spec);
+    EXPECT_EQ(p.jobs[9 + k].name, "load_" + p.load_cases[k].name);
+    EXPECT_EQ(load.resolved.kind, WorstCaseObjective::Kind::Load);
+    EXPECT_EQ(load.resolved.load.name, p.load_cases[k].name);
+    EXPECT_FALSE(p.load_cases[k].note.empty()) << p.load_cases[k].name;
+  }
+  // The turntable bearing's tilting moment: cut and frame axis 7, moment about x.
+  EXPECT_EQ(p.load_cases[0].cut_axis, 0);
+  EXPECT_EQ(p.load_cases[0].frame, 0);
+  EXPECT_EQ(p.load_cases[0].component, 3);
+  EXPECT_EQ(p.load_cases[2].cut_axis, 1);
+  EXPECT_EQ(p.load_cases[2].component, 0);
   ASSERT_EQ(p.trajectories.size(), 3u);
   const auto& ik = std::get<IkJobSpec>(p.jobs[0].spec);
   ASSERT_EQ(ik.poses.size(), 5u);
@@ -306,7 +332,8 @@ TEST(Project, MalformedDocumentsNameTheField) {
        [](json& d) { d["platform"]["actuators"]["per_leg"] = json::array({json::object()}); },
        "/platform/actuators/per_leg", "an array of 6"},
       {"unknown job kind", "organ_breathing.json", [](json& d) { d["jobs"][0]["kind"] = "teleport"; }, "/jobs/0/kind",
-       "one of \"ik\", \"lift_study\", \"render\", \"simulate\", \"trajectory\", \"tune\", \"workspace\""},
+       "one of \"ik\", \"lift_study\", \"optimize\", \"render\", \"simulate\", \"trajectory\", \"tune\", "
+       "\"workspace\""},
       {"ik job without poses", "organ_breathing.json", [](json& d) { d["jobs"][0].erase("poses"); }, "/jobs/0/poses",
        "exactly one of"},
       {"pose without position", "dlr_8dof.json", [](json& d) { d["jobs"][0]["poses"][3].erase("position"); },

@@ -1,0 +1,50 @@
+#include "engine/jobs/optimize_job.hpp"
+
+#include <map>
+
+#include "engine/jobs/optimize_report.hpp"
+#include "engine/plot/optimization_charts.hpp"
+
+namespace stewart {
+
+void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobOutcome& outcome) {
+  const Model& model = context.project.model;
+  const std::string stem = fileStemForJob(context.job.name);
+  const bool load_case = spec.resolved.kind == WorstCaseObjective::Kind::Load;
+  // Every output path is checked before the solve, which may take minutes.
+  std::map<int, std::filesystem::path> trajectory_csv;
+  for (int sign : spec.options.signs)
+    trajectory_csv[sign] = context.outputFile(stem + "_" + signWord(sign) + "_trajectory.csv");
+  const std::filesystem::path runs_csv = context.outputFile(stem + "_runs.csv");
+  const std::filesystem::path history_csv = context.outputFile(stem + "_history.csv");
+  const std::filesystem::path load_json = load_case ? context.outputFile(stem + "_load_case.json") : "";
+  context.report(0.0);
+  const WorstCaseResult result =
+      solveWorstCase(model, spec.resolved, spec.options, [&](double f) { context.report(0.95 * f); });
+  const MotorInputs inputs = motorInputs(model, spec.options.control_points, spec.options.t_end,
+                                         spec.options.move_hexapod, spec.options.move_axes);
+
+  for (const WorstCaseSign& sign : result.signs) {
+    if (sign.best_run < 0 || sign.motion.time.empty()) continue;  // nothing feasible to show
+    writeWorstCaseMotionCsv(model, inputs, spec.resolved, sign.motion, trajectory_csv.at(sign.sign));
+    outcome.files.push_back(trajectory_csv.at(sign.sign).filename().string());
+  }
+  writeWorstCaseRunsCsv(result, runs_csv);
+  outcome.files.push_back(runs_csv.filename().string());
+  writeWorstCaseHistoryCsv(result, history_csv);
+  outcome.files.push_back(history_csv.filename().string());
+  if (load_case) {
+    writeJsonFileAtomically(loadCaseDocument(spec.resolved, result), load_json);
+    outcome.files.push_back(load_json.filename().string());
+  }
+
+  worstCaseMetrics(result, outcome.metrics, outcome.units);
+  outcome.tables = {{"runs", worstCaseRunsTable(result)}, {"active_limits", worstCaseActiveLimits(result)}};
+  outcome.figures = worstCaseFigures(inputs, result, stem);
+  for (const Figure& figure : outcome.figures) context.outputFile(figure.file);
+  outcome.message = worstCaseSummary(result);
+  if (!result.ok) outcome.status = "failed";
+  context.report(1.0);
+}
+
+}  // namespace stewart

@@ -1,0 +1,409 @@
+#include "engine/jobs/optimize_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <vector>
+
+#include "engine/jobs/report.hpp"
+#include "engine/jobs/run.hpp"
+
+namespace stewart {
+namespace {
+
+constexpr const char* kAxes[3] = {"x", "y", "z"};
+
+nlohmann::json nullable(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+void put(nlohmann::json& metrics, nlohmann::json& units, const std::string& key, double value,
+         const std::string& unit) {
+  metrics[key] = nullable(value);
+  if (!unit.empty()) units[key] = unit;
+}
+
+const WorstCaseRun* bestRun(const WorstCaseResult& result, const WorstCaseSign& sign) {
+  return sign.best_run >= 0 && sign.best_run < static_cast<int>(result.runs.size()) ? &result.runs[sign.best_run]
+                                                                                    : nullptr;
+}
+
+// The Ipopt status reported for a sign: its best run's, else its first run's
+// (no run reached a feasible point).
+std::string signStatus(const WorstCaseResult& result, const WorstCaseSign& sign) {
+  if (const WorstCaseRun* best = bestRun(result, sign)) return best->solve.status;
+  for (const WorstCaseRun& run : result.runs)
+    if (run.sign == sign.sign) return run.solve.status;
+  return "NOT_RUN";
+}
+
+// The |value| the peaks are compared with: the static estimate (axis) or the
+// value at rest (load case); 0 when there is nothing to compare with, as for a
+// moment that vanishes at rest by symmetry and is left with round-off only
+// (below a millionth of the largest peak), where a ratio would be noise.
+double staticReference(const WorstCaseResult& result) {
+  double largest_peak = 0.0;
+  for (const WorstCaseRun& run : result.runs)
+    if (run.feasible && std::isfinite(run.peak_value)) largest_peak = std::max(largest_peak, std::abs(run.peak_value));
+  const double reference = std::abs(result.static_estimate.value);
+  return reference > 1e-6 * largest_peak ? reference : 0.0;
+}
+
+// The motion sample nearest to time t.
+Eigen::Index sampleAt(const MotionSamples& motion, double t) {
+  Eigen::Index best = 0;
+  for (std::size_t k = 0; k < motion.time.size(); ++k)
+    if (std::abs(motion.time[k] - t) < std::abs(motion.time[best] - t)) best = static_cast<Eigen::Index>(k);
+  return best;
+}
+
+std::string joinCsv(const std::vector<std::string>& cells) {
+  std::string line;
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    if (c) line += ',';
+    line += cells[c];
+  }
+  return line + '\n';
+}
+
+std::vector<std::string> motionHeader(const Model& model, const MotorInputs& inputs,
+                                      const WorstCaseObjective& objective, const MotionSamples& motion) {
+  std::vector<std::string> header{"t_s"};
+  for (const MotorInput& m : inputs.motors) {
+    const std::string unit = m.unit();
+    header.push_back(m.id + "_" + unit);
+    header.push_back(m.id + "_" + unit + "_per_s");
+    header.push_back(m.id + "_" + unit + "_per_s2");
+  }
+  for (std::size_t k = 0; k < model.serial_axes.size(); ++k)
+    header.push_back(serialAxisId(static_cast<int>(k)) + "_torque_N_m");
+  header.push_back("value_" + unitKeySuffix(objective.unit()));
+  if (motion.load_wrench.cols() == 6)
+    for (const char* c : {"fx_N", "fy_N", "fz_N", "mx_N_m", "my_N_m", "mz_N_m"}) header.push_back(c);
+  const std::pair<const Eigen::MatrixXd*, const char*> vectors[3] = {
+      {&motion.point_acceleration, "a"}, {&motion.angular_acceleration, "alpha"}, {&motion.gravity, "g"}};
+  for (const auto& [matrix, prefix] : vectors) {
+    if (matrix->cols() != 3) continue;
+    const std::string unit = matrix == &motion.angular_acceleration ? "_rad_per_s2" : "_m_per_s2";
+    for (const char* axis : kAxes) header.push_back(std::string(prefix) + axis + unit);
+  }
+  return header;
+}
+
+void appendRow(std::string& out, const Eigen::MatrixXd& m, Eigen::Index k) {
+  for (Eigen::Index c = 0; c < m.cols(); ++c) {
+    out += ',';
+    out += formatShortest(m(k, c));
+  }
+}
+
+nlohmann::json vectorAt(const Eigen::MatrixXd& m, Eigen::Index k) {
+  if (m.cols() != 3 || k >= m.rows()) return nullptr;
+  return nlohmann::json::array({nullable(m(k, 0)), nullable(m(k, 1)), nullable(m(k, 2))});
+}
+
+nlohmann::json runToJson(const WorstCaseRun& run, const std::string& u) {
+  return {{"sign", signWord(run.sign)},
+          {"start", run.start + 1},
+          {"peak_instant_s", run.peak_instant_s},
+          {"ipopt_status", run.solve.status},
+          {"converged", run.solve.converged},
+          {"feasible", run.feasible},
+          {"best_iterate", run.best_iterate},
+          {"iterations", run.solve.iterations},
+          {"objective_evaluations", run.solve.objective_evaluations},
+          {"gradient_evaluations", run.solve.gradient_evaluations},
+          {"constraint_evaluations", run.solve.constraint_evaluations},
+          {"jacobian_evaluations", run.solve.jacobian_evaluations},
+          {"wall_time_s", run.solve.wall_time_s},
+          {"optimiser_value_" + u, nullable(run.optimiser_value)},
+          {"peak_value_" + u, nullable(run.peak_value)},
+          {"peak_time_s", nullable(run.peak_time_s)},
+          {"max_relative_violation", nullable(run.limits.max_relative_violation)},
+          {"worst_violation", run.limits.worst},
+          {"refinements", run.refinements},
+          {"peak_moves", run.peak_moves},
+          {"constraint_samples", run.constraint_samples}};
+}
+
+// The columns of <job>_runs.csv in runToJson's order (nlohmann::json sorts keys).
+std::vector<std::string> runColumns(const std::string& u) {
+  return {"sign",
+          "start",
+          "peak_instant_s",
+          "ipopt_status",
+          "converged",
+          "feasible",
+          "best_iterate",
+          "iterations",
+          "objective_evaluations",
+          "gradient_evaluations",
+          "constraint_evaluations",
+          "jacobian_evaluations",
+          "wall_time_s",
+          "optimiser_value_" + u,
+          "peak_value_" + u,
+          "peak_time_s",
+          "max_relative_violation",
+          "worst_violation",
+          "refinements",
+          "peak_moves",
+          "constraint_samples"};
+}
+
+std::string csvValue(const nlohmann::json& value) {
+  if (value.is_string()) return csvCell(value.get<std::string>());
+  if (value.is_boolean()) return value.get<bool>() ? "true" : "false";
+  if (value.is_number_integer()) return std::to_string(value.get<std::int64_t>());
+  if (value.is_number()) return formatShortest(value.get<double>());
+  return "";  // null: an empty cell
+}
+
+nlohmann::json activeLimitToJson(const ActiveLimit& a) {
+  return {{"motor", a.motor},   {"limit", a.limit},       {"first_s", a.first_s},
+          {"last_s", a.last_s}, {"fraction", a.fraction}, {"at_peak", a.at_peak}};
+}
+
+// The wrench at sample k as {"fx_N": .., "mx_N_m": ..}.
+nlohmann::json wrenchAt(const MotionSamples& motion, Eigen::Index k) {
+  nlohmann::json wrench = nlohmann::json::object();
+  if (motion.load_wrench.cols() != 6 || k >= motion.load_wrench.rows()) return wrench;
+  for (int c = 0; c < 6; ++c)
+    wrench[std::string(loadComponentName(c)) + "_" + unitKeySuffix(loadComponentUnit(c))] =
+        nullable(motion.load_wrench(k, c));
+  return wrench;
+}
+
+nlohmann::json loadCaseToJson(const LoadCase& load) {
+  return {{"name", load.name},
+          {"cut", serialAxisId(load.cut_axis)},
+          {"frame", loadFrameName(load.frame)},
+          {"point_m", vec3ToJson(load.point)},
+          {"component", loadComponentName(load.component)},
+          {"unit", loadComponentUnit(load.component)},
+          {"note", load.note},
+          {"description", describeLoadCase(load)}};
+}
+
+std::string formatValue(double v, int precision, bool sign = false) {
+  std::ostringstream s;
+  s << std::setprecision(precision);
+  if (sign) s << std::showpos;
+  s << v;
+  return s.str();
+}
+
+std::string convergenceSummary(const WorstCaseResult& result) {
+  const int starts = result.options.starts;
+  bool all = true;
+  for (const WorstCaseSign& sign : result.signs) all = all && sign.converged_runs == starts;
+  std::string text = std::to_string(starts) + (starts == 1 ? " start per sign" : " starts per sign");
+  if (all) return text + (starts == 1 ? " converged" : " all converged");
+  for (std::size_t i = 0; i < result.signs.size(); ++i) {
+    text += i == 0 ? ", converged: " : ", ";
+    text += signWord(result.signs[i].sign);
+    text += ' ';
+    text += std::to_string(result.signs[i].converged_runs);
+    text += " of ";
+    text += std::to_string(starts);
+  }
+  return text;
+}
+
+}  // namespace
+
+const char* signWord(int sign) {
+  return sign < 0 ? "negative" : "positive";
+}
+
+std::string unitKeySuffix(const std::string& unit) {
+  std::string suffix = unit;
+  std::replace(suffix.begin(), suffix.end(), ' ', '_');
+  return suffix;
+}
+
+void writeWorstCaseMotionCsv(const Model& model, const MotorInputs& inputs, const WorstCaseObjective& objective,
+                             const MotionSamples& motion, const std::filesystem::path& path) {
+  std::string out = joinCsv(motionHeader(model, inputs, objective, motion));
+  const Eigen::Index motors = motion.position.cols();
+  for (std::size_t s = 0; s < motion.time.size(); ++s) {
+    const auto k = static_cast<Eigen::Index>(s);
+    out += formatShortest(motion.time[s]);
+    for (Eigen::Index i = 0; i < motors; ++i)
+      for (const Eigen::MatrixXd* m : {&motion.position, &motion.velocity, &motion.acceleration}) {
+        out += ',';
+        out += formatShortest((*m)(k, i));
+      }
+    appendRow(out, motion.axis_torques, k);
+    out += ',';
+    out += formatShortest(s < motion.value.size() ? motion.value[s] : std::nan(""));
+    for (const Eigen::MatrixXd* m :
+         {&motion.load_wrench, &motion.point_acceleration, &motion.angular_acceleration, &motion.gravity})
+      if (m->rows() > k) appendRow(out, *m, k);
+    out += '\n';
+  }
+  writeTextFileAtomically(out, path);
+}
+
+nlohmann::json worstCaseRunsTable(const WorstCaseResult& result) {
+  const std::string u = unitKeySuffix(result.unit);
+  nlohmann::json runs = nlohmann::json::array();
+  for (const WorstCaseRun& run : result.runs) runs.push_back(runToJson(run, u));
+  return runs;
+}
+
+nlohmann::json worstCaseActiveLimits(const WorstCaseResult& result) {
+  nlohmann::json limits = nlohmann::json::object();
+  for (const WorstCaseSign& sign : result.signs) {
+    nlohmann::json list = nlohmann::json::array();
+    if (const WorstCaseRun* best = bestRun(result, sign))
+      for (const ActiveLimit& a : best->limits.active) list.push_back(activeLimitToJson(a));
+    limits[signWord(sign.sign)] = list;
+  }
+  return limits;
+}
+
+void writeWorstCaseRunsCsv(const WorstCaseResult& result, const std::filesystem::path& path) {
+  const std::vector<std::string> columns = runColumns(unitKeySuffix(result.unit));
+  std::string out = joinCsv(columns);
+  for (const nlohmann::json& run : worstCaseRunsTable(result)) {
+    std::vector<std::string> cells;
+    for (const std::string& c : columns) cells.push_back(csvValue(run[c]));
+    out += joinCsv(cells);
+  }
+  writeTextFileAtomically(out, path);
+}
+
+void writeWorstCaseHistoryCsv(const WorstCaseResult& result, const std::filesystem::path& path) {
+  std::string out = joinCsv({"sign", "start", "iteration", "objective_" + unitKeySuffix(result.unit),
+                             "primal_infeasibility", "dual_infeasibility", "barrier", "step"});
+  for (const WorstCaseRun& run : result.runs)
+    for (const IpoptIterate& it : run.history)
+      out += joinCsv({signWord(run.sign), std::to_string(run.start + 1), std::to_string(it.iteration),
+                      formatShortest(it.objective), formatShortest(it.primal_infeasibility),
+                      formatShortest(it.dual_infeasibility), formatShortest(it.barrier), formatShortest(it.step)});
+  writeTextFileAtomically(out, path);
+}
+
+nlohmann::json loadCaseDocument(const WorstCaseObjective& objective, const WorstCaseResult& result) {
+  const std::string u = unitKeySuffix(result.unit);
+  nlohmann::json doc;
+  doc["software"] = softwareInfo();
+  doc["objective"] = result.objective;
+  doc["load_case"] = loadCaseToJson(objective.load);
+  doc["conventions"] =
+      "wrench through the cut on the body it carries, components in the load frame, moments about the point; "
+      "accelerations of the point and of the frame's body without gravity, and gravity, in the load frame";
+  doc["gravity_base_m_per_s2"] = vec3ToJson(result.options.gravity);
+  doc["value_at_rest_" + u] = nullable(result.static_estimate.value);
+  nlohmann::json signs = nlohmann::json::object();
+  for (const WorstCaseSign& sign : result.signs) {
+    nlohmann::json entry;
+    const WorstCaseRun* best = bestRun(result, sign);
+    entry["ok"] = best != nullptr && best->ok();
+    entry["ipopt_status"] = signStatus(result, sign);
+    if (best && !sign.motion.time.empty()) {
+      const Eigen::Index k = sampleAt(sign.motion, best->peak_time_s);
+      entry["peak_" + u] = nullable(best->peak_value);
+      entry["peak_time_s"] = nullable(best->peak_time_s);
+      entry["wrench"] = wrenchAt(sign.motion, k);
+      entry["point_acceleration_m_per_s2"] = vectorAt(sign.motion.point_acceleration, k);
+      entry["angular_acceleration_rad_per_s2"] = vectorAt(sign.motion.angular_acceleration, k);
+      entry["gravity_m_per_s2"] = vectorAt(sign.motion.gravity, k);
+    }
+    signs[signWord(sign.sign)] = entry;
+  }
+  doc["signs"] = signs;
+  return doc;
+}
+
+void worstCaseMetrics(const WorstCaseResult& result, nlohmann::json& metrics, nlohmann::json& units) {
+  const std::string u = unitKeySuffix(result.unit);
+  const StaticEstimate& estimate = result.static_estimate;
+  if (estimate.applies) {
+    put(metrics, units, "static_estimate_" + u, estimate.value, result.unit);
+    put(metrics, units, "static_inertia_kg_m2", estimate.inertia, "kg m^2");
+    put(metrics, units, "static_load_N_m", estimate.load, "N m");
+    put(metrics, units, "static_alpha_rad_per_s2", estimate.alpha, "rad/s^2");
+  } else {
+    put(metrics, units, "static_value_" + u, estimate.value, result.unit);
+  }
+  const double reference = staticReference(result);
+  for (const WorstCaseSign& sign : result.signs) {
+    const std::string s = signWord(sign.sign);
+    const WorstCaseRun* best = bestRun(result, sign);
+    const double nan = std::nan("");
+    const double peak = best ? best->peak_value : nan;
+    put(metrics, units, s + "_peak_" + u, peak, result.unit);
+    put(metrics, units, s + "_peak_time_s", best ? best->peak_time_s : nan, "s");
+    put(metrics, units, s + "_ratio_to_static", reference > 0.0 ? std::abs(peak) / reference : nan, "");
+    metrics[s + "_converged_starts"] = sign.converged_runs;
+    const bool spread = sign.converged_runs > 0;
+    put(metrics, units, s + "_best_" + u, spread ? sign.best : nan, result.unit);
+    put(metrics, units, s + "_worst_" + u, spread ? sign.worst : nan, result.unit);
+    put(metrics, units, s + "_median_" + u, spread ? sign.median : nan, result.unit);
+    metrics[s + "_ipopt_status"] = signStatus(result, sign);
+  }
+  SolveStatistics total;
+  for (const WorstCaseRun& run : result.runs) {
+    total.iterations += run.solve.iterations;
+    total.objective_evaluations += run.solve.objective_evaluations;
+    total.gradient_evaluations += run.solve.gradient_evaluations;
+    total.constraint_evaluations += run.solve.constraint_evaluations;
+    total.jacobian_evaluations += run.solve.jacobian_evaluations;
+    total.wall_time_s += run.solve.wall_time_s;
+  }
+  metrics["iterations"] = total.iterations;
+  metrics["objective_evaluations"] = total.objective_evaluations;
+  metrics["gradient_evaluations"] = total.gradient_evaluations;
+  metrics["constraint_evaluations"] = total.constraint_evaluations;
+  metrics["jacobian_evaluations"] = total.jacobian_evaluations;
+  put(metrics, units, "solve_time_s", total.wall_time_s, "s");
+  metrics["starts"] = result.options.starts;
+}
+
+std::string worstCaseSummary(const WorstCaseResult& result) {
+  if (!result.ok) {
+    // The engine's own message has every sign's peak, status and convergence.
+    std::string failed;
+    for (const WorstCaseSign& sign : result.signs) {
+      const WorstCaseRun* best = bestRun(result, sign);
+      if (best && best->ok()) continue;
+      failed += failed.empty() ? "" : ", ";
+      failed += signWord(sign.sign);
+      failed += best ? ": best run not converged, Ipopt " : ": no feasible run, Ipopt ";
+      failed += signStatus(result, sign);
+    }
+    std::string text = "failed (";
+    text += failed.empty() ? std::string("no result") : failed;
+    text += "): ";
+    return text + result.message;
+  }
+  std::string text = result.objective + ": ";
+  double largest_ratio = 0.0;
+  for (std::size_t i = 0; i < result.signs.size(); ++i) {
+    const WorstCaseRun* best_run = bestRun(result, result.signs[i]);
+    if (!best_run) continue;  // not when ok, which needs every sign's best run
+    const WorstCaseRun& best = *best_run;
+    text += i ? ", " : "";
+    text += formatValue(best.peak_value, 4, true);
+    text += " " + result.unit + " at ";
+    text += formatValue(best.peak_time_s, 3);
+    text += " s";
+    if (staticReference(result) > 0.0)
+      largest_ratio = std::max(largest_ratio, std::abs(best.peak_value) / staticReference(result));
+  }
+  const bool axis = result.static_estimate.applies;
+  text += axis ? "; static estimate " : "; at rest ";
+  text += formatValue(staticReference(result) > 0.0 ? result.static_estimate.value : 0.0, 4);
+  text += " " + result.unit;
+  if (largest_ratio > 0.0) {
+    text += " (x";
+    text += formatValue(largest_ratio, 3);
+    text += ')';
+  }
+  return text + "; " + convergenceSummary(result);
+}
+
+}  // namespace stewart

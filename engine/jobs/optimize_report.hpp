@@ -1,0 +1,68 @@
+#pragma once
+// CSV, JSON and metrics of a worst-case optimisation (paper 000, problem (2);
+// engine/optimization/worst_case.hpp), shared by the optimize job and (later)
+// the GUI so that every front end reports the same fields. Starts are
+// numbered from 1 in every output; signs are the words "positive" (+1,
+// maximise the value) and "negative" (-1, maximise its negative).
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "engine/model/model.hpp"
+#include "engine/optimization/motor_inputs.hpp"
+#include "engine/optimization/worst_case.hpp"
+
+namespace stewart {
+
+// "positive" for +1, "negative" for -1.
+const char* signWord(int sign);
+
+// The unit as a key suffix: "N m" -> "N_m", "N" -> "N".
+std::string unitKeySuffix(const std::string& unit);
+
+// One row per sample of a sign's best motion: t_s; per motor (MotorInputs
+// order) position, velocity and acceleration (<id>_m, <id>_m_per_s,
+// <id>_m_per_s2 or _rad...); <axis id>_torque_N_m of every serial axis;
+// value_<u>; for a load case also the wrench (fx_N .. mz_N_m), the point's
+// acceleration (ax_m_per_s2 ..), the angular acceleration (alphax_rad_per_s2
+// ..) and gravity (gx_m_per_s2 ..), all in the load frame. Written atomically;
+// InputError if it cannot be written.
+void writeWorstCaseMotionCsv(const Model& model, const MotorInputs& inputs, const WorstCaseObjective& objective,
+                             const MotionSamples& motion, const std::filesystem::path& path);
+
+// One object per run (sign-major, as WorstCaseResult::runs): sign, start,
+// peak_instant_s, ipopt_status, converged, feasible, best_iterate, iterations,
+// the four evaluation counts, wall_time_s, optimiser_value_<u>, peak_value_<u>,
+// peak_time_s, max_relative_violation, worst_violation, refinements,
+// peak_moves (re-solves after t* moved to the motion's peak),
+// constraint_samples.
+nlohmann::json worstCaseRunsTable(const WorstCaseResult& result);
+
+// {"positive": [ActiveLimit objects of the sign's best run], ...}.
+nlohmann::json worstCaseActiveLimits(const WorstCaseResult& result);
+
+// The runs table as CSV, one row per run in the column order above.
+void writeWorstCaseRunsCsv(const WorstCaseResult& result, const std::filesystem::path& path);
+
+// Every Ipopt iteration of every run: sign, start, iteration, objective_<u>,
+// primal_infeasibility, dual_infeasibility, barrier, step.
+void writeWorstCaseHistoryCsv(const WorstCaseResult& result, const std::filesystem::path& path);
+
+// A load case for a finite-element analysis: the load case (name, cut, frame,
+// point, component, unit, note, description), gravity in the base frame, the
+// value at rest and, per sign, the peak value and time, the whole wrench at
+// the peak, the point's acceleration, the angular acceleration and gravity in
+// the load frame at the peak. Only for a load-case objective.
+nlohmann::json loadCaseDocument(const WorstCaseObjective& objective, const WorstCaseResult& result);
+
+// Flat metrics with unit-suffixed keys and their units: the static estimate,
+// per sign the peak, its time, the ratio to the static estimate, the spread
+// over the starts and Ipopt's status of the best run, and totals over runs.
+void worstCaseMetrics(const WorstCaseResult& result, nlohmann::json& metrics, nlohmann::json& units);
+
+// One line: "axis7: +2345 N m at 2.48 s, -2290 N m at 2.51 s; static estimate
+// 1523 N m (x1.54); 3 starts per sign all converged", or what failed.
+std::string worstCaseSummary(const WorstCaseResult& result);
+
+}  // namespace stewart

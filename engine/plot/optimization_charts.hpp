@@ -1,0 +1,25 @@
+#pragma once
+// The figures of a worst-case optimisation (paper 000), as backend-neutral
+// charts: the objective over time of each sign's best motion beside the
+// static estimate (the paper's Figure 2); per sign the motors' positions,
+// velocities and accelerations as fractions of their limits, so legs and
+// axes share one scale; Ipopt's objective per iteration of every run; and the
+// peak value reached by every start.
+
+#include <string>
+#include <vector>
+
+#include "engine/optimization/motor_inputs.hpp"
+#include "engine/optimization/worst_case.hpp"
+#include "engine/plot/trajectory_charts.hpp"
+
+namespace stewart {
+
+// Files "<file_stem>_value.png", "<file_stem>_motion_<sign>_position.png",
+// "..._velocity.png", "..._acceleration.png" per sign with a best run,
+// "<file_stem>_history.png" and "<file_stem>_starts.png". `inputs` are the
+// motor inputs the result was solved with (ids, limits, which motors move).
+std::vector<Figure> worstCaseFigures(const MotorInputs& inputs, const WorstCaseResult& result,
+                                     const std::string& file_stem, int max_points_per_series = 3000);
+
+}  // namespace stewart

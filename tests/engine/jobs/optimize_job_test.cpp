@@ -1,0 +1,390 @@
+// The "optimize" job kind through runJob on the DLR 8-DOF model: small,
+// quick problems whose optimum can be derived by hand (axis 8 alone moving:
+// M = alpha I + M_L, the static estimate), the files, metrics, tables,
+// figures and, for a load case, the load case JSON for a finite-element
+// analysis.
+
+#include "engine/jobs/optimize_job.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "engine/jobs/optimize_report.hpp"
+#include "engine/jobs/run.hpp"
+#include "engine/project/project.hpp"
+#include "tests/test_data.hpp"
+#include "tests/test_support.hpp"
+
+namespace stewart {
+namespace {
+
+using nlohmann::json;
+using ::testing::HasSubstr;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The DLR project with one load case and two small jobs, axis 8 alone
+// moving: axis 8's torque, and the moment about the roll axis through axis
+// 8's bearing (the drive torque without the motor's reflected inertia, which
+// sits on the parent side of the cut). 5 s, not paper 000's 3 s: reaching
+// full acceleration with the cabin's centre of mass level with the axis
+// (90 deg away) and coming back to rest takes about 3.5 s at 130 deg/s^2; 20
+// control points, since the B-spline's hull constraints on velocity are
+// conservative with fewer.
+Project smallDlrProject() {
+  json doc = readJsonFile(test::sourceDir() / "projects" / "dlr_8dof.json");
+  doc["load_cases"] = json::parse(R"([{"name": "roll_drive", "cut": "axis8", "component": "mz",
+    "note": "moment about the roll axis"}])");
+  doc["jobs"] = json::parse(R"([
+    {"name": "worst axis8", "kind": "optimize", "objective": "axis8", "move": ["axis8"], "control_points": 20,
+     "t_end": 5.0, "starts": 1},
+    {"name": "bearing", "kind": "optimize", "objective": "load:roll_drive", "move": ["axis8"],
+     "control_points": 20, "t_end": 5.0, "starts": 1, "signs": "positive"},
+    {"name": "cut_short", "kind": "optimize", "objective": "axis8", "move": ["axis8"], "control_points": 20,
+     "t_end": 5.0, "signs": "positive", "max_iterations": 2}])");
+  return parseProject(doc, (test::sourceDir() / "projects" / "dlr_8dof.json").string(), test::sourceDir() / "projects");
+}
+
+std::vector<std::string> lines(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+std::vector<std::string> cells(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream s(line);
+  for (std::string cell; std::getline(s, cell, ',');) out.push_back(cell);
+  return out;
+}
+
+// Axis 8 of the DLR model by hand: what it turns (its own moving part and the
+// cabin, about its z axis through the joint, plus the reflected drive
+// inertia), and the largest gravity torque (the cabin's centre of mass is
+// off the horizontal roll axis).
+struct Axis8ByHand {
+  double inertia, load, alpha;
+  double estimate() const { return alpha * inertia + load; }
+};
+Axis8ByHand axis8ByHand(const Model& m) {
+  const SerialAxis& axis = m.serial_axes[1];
+  const auto about_z = [](const RigidBodyInertia& b) {
+    return b.inertia(2, 2) + b.mass * (b.com.x() * b.com.x() + b.com.y() * b.com.y());
+  };
+  const double r = std::hypot(m.cabin.com.x(), m.cabin.com.y());
+  return {about_z(axis.moving) + about_z(m.cabin) + axis.reflectedInertia(), m.cabin.mass * 9.81 * r,
+          axis.max_acceleration};
+}
+
+// The jobs run once for the whole suite (each solve takes a fraction of a second).
+class OptimizeJob : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    project_ = new Project(smallDlrProject());
+    dir_ = new std::filesystem::path(std::filesystem::path(STEWART_TEST_OUTPUT_DIR) / "optimize_job");
+    std::filesystem::remove_all(*dir_);
+    std::filesystem::create_directories(*dir_);
+    axis_ = new JobOutcome(runJob(*project_, project_->jobs[0], *dir_));
+    load_ = new JobOutcome(runJob(*project_, project_->jobs[1], *dir_));
+    cut_short_ = new JobOutcome(runJob(*project_, project_->jobs[2], *dir_));
+  }
+  static void TearDownTestSuite() {
+    delete cut_short_;
+    delete load_;
+    delete axis_;
+    delete dir_;
+    delete project_;
+  }
+  static const Project& project() { return *project_; }
+  static const std::filesystem::path& dir() { return *dir_; }
+  static const JobOutcome& axis() { return *axis_; }
+  static const JobOutcome& load() { return *load_; }
+  static const JobOutcome& cutShort() { return *cut_short_; }
+
+ private:
+  static inline Project* project_ = nullptr;
+  static inline std::filesystem::path* dir_ = nullptr;
+  static inline JobOutcome* axis_ = nullptr;
+  static inline JobOutcome* load_ = nullptr;
+  static inline JobOutcome* cut_short_ = nullptr;
+};
+
+TEST_F(OptimizeJob, Axis8AloneReachesTheStaticEstimateByHand) {
+  const JobOutcome& o = axis();
+  ASSERT_EQ(o.status, "ok") << o.message;
+  EXPECT_EQ(o.kind, "optimize");
+  const json& m = o.metrics;
+  const Axis8ByHand hand = axis8ByHand(project().model);
+  EXPECT_NEAR(hand.inertia, 345.8, 0.05);  // 30 + 250 + 500 * 0.1^2 + 80^2 * (0.008 + 0.0015)
+  EXPECT_NEAR(hand.load, 490.5, 1e-9);     // 500 kg * 9.81 m/s^2 * 0.1 m
+  EXPECT_NEAR(m["static_inertia_kg_m2"].get<double>(), hand.inertia, 1e-6 * hand.inertia);
+  EXPECT_NEAR(m["static_load_N_m"].get<double>(), hand.load, 1e-3 * hand.load);
+  EXPECT_NEAR(m["static_alpha_rad_per_s2"].get<double>(), 130.0 * kDeg, 1e-12);
+  const double estimate = m["static_estimate_N_m"].get<double>();
+  EXPECT_NEAR(estimate, hand.estimate(), 1e-3 * hand.estimate());
+  // With the base at rest, M = I theta'' + m g r sin(theta) <= alpha I + M_L,
+  // reached at full acceleration with the cabin's centre of mass level with the axis.
+  const double positive = m["positive_peak_N_m"].get<double>(), negative = m["negative_peak_N_m"].get<double>();
+  EXPECT_GE(positive, 0.99 * estimate);
+  EXPECT_NEAR(positive, hand.estimate(), 0.01 * hand.estimate());
+  EXPECT_NEAR(negative, -hand.estimate(), 0.01 * hand.estimate());
+  EXPECT_NEAR(m["positive_ratio_to_static"].get<double>(), 1.0, 0.01);
+  const double peak_time = m["positive_peak_time_s"].get<double>();
+  EXPECT_GT(peak_time, 0.0);
+  EXPECT_LT(peak_time, 5.0);
+  EXPECT_EQ(m["positive_converged_starts"], 1);
+  EXPECT_EQ(m["negative_converged_starts"], 1);
+  // One start: best, worst and median are its peak.
+  EXPECT_DOUBLE_EQ(m["positive_best_N_m"].get<double>(), positive);
+  EXPECT_DOUBLE_EQ(m["positive_median_N_m"].get<double>(), positive);
+  EXPECT_DOUBLE_EQ(m["negative_worst_N_m"].get<double>(), negative);
+  EXPECT_THAT(m["positive_ipopt_status"].get<std::string>(), ::testing::AnyOf("SUCCESS", "STOP_AT_ACCEPTABLE_POINT"));
+  EXPECT_EQ(m["starts"], 1);
+  EXPECT_GT(m["iterations"].get<int>(), 0);
+  EXPECT_GE(m["objective_evaluations"].get<int>(), m["iterations"].get<int>());
+  EXPECT_GT(m["jacobian_evaluations"].get<int>(), 0);
+  EXPECT_GT(m["solve_time_s"].get<double>(), 0.0);
+  EXPECT_EQ(o.units["positive_peak_N_m"], "N m");
+  EXPECT_EQ(o.units["static_inertia_kg_m2"], "kg m^2");
+  EXPECT_EQ(o.units["positive_peak_time_s"], "s");
+  EXPECT_THAT(o.message, HasSubstr("axis8: +"));
+  EXPECT_THAT(o.message, HasSubstr("static estimate "));
+  EXPECT_THAT(o.message, HasSubstr("1 start per sign converged"));
+}
+
+TEST_F(OptimizeJob, Axis8WritesTrajectoriesRunsAndHistory) {
+  const JobOutcome& o = axis();
+  ASSERT_EQ(o.status, "ok") << o.message;
+  EXPECT_EQ(o.files,
+            (std::vector<std::string>{"worst_axis8_positive_trajectory.csv", "worst_axis8_negative_trajectory.csv",
+                                      "worst_axis8_runs.csv", "worst_axis8_history.csv"}));
+  for (const char* sign : {"positive", "negative"}) {
+    const std::vector<std::string> rows = lines(dir() / ("worst_axis8_" + std::string(sign) + "_trajectory.csv"));
+    // One row per sample of the verification grid: the spans of 20 control
+    // points, 4 constraint samples per span, 10 times as dense, both ends.
+    const WorstCaseOptions defaults;
+    const int spans = motorInputs(project().model, 20, 5.0).spline.spanCount();
+    EXPECT_EQ(spans, 17);
+    ASSERT_EQ(rows.size(), 1u + spans * defaults.constraint_samples_per_span * defaults.verification_density + 1u);
+    const std::vector<std::string> header = cells(rows[0]);
+    ASSERT_EQ(header.size(), 1u + 8u * 3u + 2u + 1u);  // t, 8 motors x 3, 2 axis torques, the value
+    EXPECT_EQ(rows[0].rfind("t_s,leg1_m,leg1_m_per_s,leg1_m_per_s2,leg2_m,", 0), 0u);
+    EXPECT_THAT(rows[0], HasSubstr(",axis7_rad,axis7_rad_per_s,axis7_rad_per_s2,axis8_rad,axis8_rad_per_s,"
+                                   "axis8_rad_per_s2,axis7_torque_N_m,axis8_torque_N_m,value_N_m"));
+    EXPECT_EQ(header.back(), "value_N_m");
+    EXPECT_EQ(cells(rows[1])[0], "0");
+    EXPECT_NEAR(std::stod(cells(rows.back())[0]), 5.0, 1e-9);
+    double extreme = 0.0, largest_acceleration = 0.0;
+    for (std::size_t r = 1; r < rows.size(); ++r) {
+      const std::vector<std::string> c = cells(rows[r]);
+      ASSERT_EQ(c.size(), header.size()) << "row " << r;
+      const double value = std::stod(c.back()), axis8_torque = std::stod(c[c.size() - 2]);
+      EXPECT_DOUBLE_EQ(value, axis8_torque);                              // the objective is axis 8's torque
+      EXPECT_NEAR(std::stod(c[1]), std::stod(cells(rows[1])[1]), 1e-12);  // leg 1 held at its neutral length
+      extreme = std::string(sign) == "positive" ? std::max(extreme, value) : std::min(extreme, value);
+      largest_acceleration = std::max(largest_acceleration, std::abs(std::stod(c[1 + 7 * 3 + 2])));
+    }
+    EXPECT_NEAR(extreme, o.metrics[std::string(sign) + "_peak_N_m"].get<double>(), 1e-9 * std::abs(extreme));
+    EXPECT_LE(largest_acceleration, 130.0 * kDeg * (1.0 + 1e-6));
+  }
+  const std::vector<std::string> runs = lines(dir() / "worst_axis8_runs.csv");
+  ASSERT_EQ(runs.size(), 3u);  // header, one start per sign
+  EXPECT_EQ(runs[0],
+            "sign,start,peak_instant_s,ipopt_status,converged,feasible,best_iterate,iterations,objective_evaluations,"
+            "gradient_evaluations,constraint_evaluations,jacobian_evaluations,wall_time_s,optimiser_value_N_m,"
+            "peak_value_N_m,peak_time_s,max_relative_violation,worst_violation,refinements,peak_moves,"
+            "constraint_samples");
+  EXPECT_EQ(runs[1].rfind("positive,1,", 0), 0u);
+  EXPECT_EQ(runs[2].rfind("negative,1,", 0), 0u);
+  // t* is a knot (spacing 5 s / 17 spans): the first start's default is the
+  // one nearest t_end / 2, and a peak search moves it from knot to knot.
+  for (int r : {1, 2}) {
+    const double spans = std::stod(cells(runs[r])[2]) / (5.0 / 17.0);
+    EXPECT_NEAR(spans, std::round(spans), 1e-9) << runs[r];
+  }
+  EXPECT_EQ(cells(runs[1])[4], "true");  // converged
+  EXPECT_EQ(cells(runs[1])[5], "true");  // feasible
+  const std::vector<std::string> history = lines(dir() / "worst_axis8_history.csv");
+  EXPECT_EQ(history[0], "sign,start,iteration,objective_N_m,primal_infeasibility,dual_infeasibility,barrier,step");
+  EXPECT_GE(history.size(), 1u + 2u * 2u);
+  EXPECT_EQ(history[1].rfind("positive,1,", 0), 0u);
+  EXPECT_EQ(history.back().rfind("negative,1,", 0), 0u);
+}
+
+TEST_F(OptimizeJob, Axis8TablesAndFigures) {
+  const JobOutcome& o = axis();
+  ASSERT_TRUE(o.tables.is_object());
+  ASSERT_EQ(o.tables["runs"].size(), 2u);
+  const json& run = o.tables["runs"][0];
+  EXPECT_EQ(run["sign"], "positive");
+  EXPECT_EQ(run["start"], 1);
+  EXPECT_EQ(run["converged"], true);
+  EXPECT_DOUBLE_EQ(run["peak_value_N_m"].get<double>(), o.metrics["positive_peak_N_m"].get<double>());
+  EXPECT_TRUE(o.tables["active_limits"]["positive"].is_array());
+  EXPECT_TRUE(o.tables["active_limits"]["negative"].is_array());
+  // Reaching alpha I + M_L needs axis 8 at its acceleration limit at the peak.
+  bool acceleration_at_peak = false;
+  for (const json& a : o.tables["active_limits"]["positive"])
+    acceleration_at_peak = acceleration_at_peak || (a["motor"] == "axis8" && a["limit"] == "acceleration");
+  EXPECT_TRUE(acceleration_at_peak) << o.tables["active_limits"].dump();
+  std::vector<std::string> files;
+  for (const Figure& f : o.figures) files.push_back(f.file);
+  EXPECT_EQ(files,
+            (std::vector<std::string>{
+                "worst_axis8_value.png", "worst_axis8_motion_positive_position.png",
+                "worst_axis8_motion_positive_velocity.png", "worst_axis8_motion_positive_acceleration.png",
+                "worst_axis8_motion_negative_position.png", "worst_axis8_motion_negative_velocity.png",
+                "worst_axis8_motion_negative_acceleration.png", "worst_axis8_history.png", "worst_axis8_starts.png"}));
+  const Chart& value = o.figures[0].chart;
+  ASSERT_EQ(value.series.size(), 2u);
+  ASSERT_EQ(value.limits.size(), 2u);  // static estimate +-
+  EXPECT_DOUBLE_EQ(value.limits[0].y, o.metrics["static_estimate_N_m"].get<double>());
+  EXPECT_DOUBLE_EQ(value.limits[1].y, -o.metrics["static_estimate_N_m"].get<double>());
+  EXPECT_EQ(value.y_unit, "N m");
+  // Only axis 8 moves, and it reaches its acceleration limit: the fraction touches 1.
+  const Chart& acceleration = o.figures[3].chart;
+  ASSERT_EQ(acceleration.series.size(), 1u);
+  EXPECT_EQ(acceleration.series[0].name, "axis8");
+  double largest = 0.0;
+  for (double y : acceleration.series[0].y) largest = std::max(largest, std::abs(y));
+  EXPECT_NEAR(largest, 1.0, 1e-3);
+  const Chart& starts = o.figures.back().chart;
+  ASSERT_EQ(starts.series.size(), 2u);
+  EXPECT_EQ(starts.series[0].x, std::vector<double>{1.0});
+}
+
+TEST_F(OptimizeJob, LoadCaseWritesTheFiniteElementLoadCase) {
+  const JobOutcome& o = load();
+  ASSERT_EQ(o.status, "ok") << o.message;
+  EXPECT_EQ(o.files, (std::vector<std::string>{"bearing_positive_trajectory.csv", "bearing_runs.csv",
+                                               "bearing_history.csv", "bearing_load_case.json"}));
+  EXPECT_FALSE(o.metrics.contains("static_estimate_N_m"));
+  EXPECT_FALSE(o.metrics.contains("negative_peak_N_m"));
+  // At rest the cabin hangs below the axis: no moment about it, so no ratio.
+  EXPECT_NEAR(o.metrics["static_value_N_m"].get<double>(), 0.0, 1e-6);
+  EXPECT_TRUE(o.metrics["positive_ratio_to_static"].is_null());
+  // By hand: alpha times what turns beyond the cut (no reflected drive inertia) plus M_L.
+  const Axis8ByHand hand = axis8ByHand(project().model);
+  const double drive_side = hand.alpha * (hand.inertia - project().model.serial_axes[1].reflectedInertia()) + hand.load;
+  EXPECT_NEAR(drive_side, 1137.1, 0.1);
+  const double peak = o.metrics["positive_peak_N_m"].get<double>();
+  EXPECT_NEAR(peak, drive_side, 0.01 * drive_side);
+  EXPECT_THAT(o.message, HasSubstr("load:roll_drive: +"));
+  EXPECT_THAT(o.message, HasSubstr("; at rest "));
+
+  std::ifstream in(dir() / "bearing_load_case.json");
+  const json doc = json::parse(in);
+  EXPECT_EQ(doc["objective"], "load:roll_drive");
+  const json& lc = doc["load_case"];
+  EXPECT_EQ(lc["name"], "roll_drive");
+  EXPECT_EQ(lc["cut"], "axis8");
+  EXPECT_EQ(lc["frame"], "axis8");
+  EXPECT_EQ(lc["component"], "mz");
+  EXPECT_EQ(lc["unit"], "N m");
+  EXPECT_EQ(lc["note"], "moment about the roll axis");
+  EXPECT_EQ(lc["point_m"], json::parse("[0.0, 0.0, 0.0]"));
+  EXPECT_EQ(doc["gravity_base_m_per_s2"], json::parse("[0.0, 0.0, -9.81]"));
+  const json& positive = doc["signs"]["positive"];
+  EXPECT_EQ(positive["ok"], true);
+  EXPECT_DOUBLE_EQ(positive["peak_N_m"].get<double>(), peak);
+  const json& wrench = positive["wrench"];
+  ASSERT_EQ(wrench.size(), 6u);
+  for (const char* key : {"fx_N", "fy_N", "fz_N", "mx_N_m", "my_N_m", "mz_N_m"})
+    EXPECT_TRUE(wrench[key].is_number()) << key;
+  EXPECT_NEAR(wrench["mz_N_m"].get<double>(), peak, 1e-9 * std::abs(peak));  // the maximised component
+  // The axis carries the whole weight (650 kg) across its bearing: |f| >= m g at any instant.
+  const double force =
+      std::hypot(wrench["fx_N"].get<double>(), wrench["fy_N"].get<double>(), wrench["fz_N"].get<double>());
+  EXPECT_GT(force, 0.99 * 650.0 * 9.81);
+  for (const char* key : {"point_acceleration_m_per_s2", "angular_acceleration_rad_per_s2", "gravity_m_per_s2"}) {
+    ASSERT_EQ(positive[key].size(), 3u) << key;
+    for (const json& v : positive[key]) EXPECT_TRUE(v.is_number()) << key;
+  }
+  // At the peak the roll axis accelerates at its limit, about its own z axis.
+  EXPECT_NEAR(positive["angular_acceleration_rad_per_s2"][2].get<double>(), hand.alpha, 1e-3 * hand.alpha);
+  // Gravity in the turning load frame keeps the base frame's magnitude.
+  double g = 0.0;
+  for (const json& v : positive["gravity_m_per_s2"]) g += v.get<double>() * v.get<double>();
+  EXPECT_NEAR(std::sqrt(g), 9.81, 1e-9);
+
+  const std::vector<std::string> rows = lines(dir() / "bearing_positive_trajectory.csv");
+  EXPECT_THAT(rows[0], HasSubstr(",value_N_m,fx_N,fy_N,fz_N,mx_N_m,my_N_m,mz_N_m,ax_m_per_s2,ay_m_per_s2,"
+                                 "az_m_per_s2,alphax_rad_per_s2,alphay_rad_per_s2,alphaz_rad_per_s2,gx_m_per_s2,"
+                                 "gy_m_per_s2,gz_m_per_s2"));
+  const std::size_t columns = cells(rows[0]).size();
+  EXPECT_EQ(columns, 1u + 8u * 3u + 2u + 1u + 6u + 9u);
+  for (std::size_t r = 1; r < rows.size(); ++r) ASSERT_EQ(cells(rows[r]).size(), columns) << "row " << r;
+}
+
+TEST_F(OptimizeJob, UnconvergedSolveFailsTheJobButKeepsItsFiles) {
+  const JobOutcome& o = cutShort();
+  EXPECT_EQ(o.status, "failed");
+  EXPECT_THAT(o.message, HasSubstr("failed (positive: "));
+  EXPECT_THAT(o.message, HasSubstr("Ipopt MAXITER_EXCEEDED"));
+  EXPECT_THAT(o.message, HasSubstr("): axis8: "));  // then the engine's own account
+  EXPECT_EQ(o.metrics["positive_ipopt_status"], "MAXITER_EXCEEDED");
+  EXPECT_EQ(o.metrics["positive_converged_starts"], 0);
+  EXPECT_TRUE(o.metrics["positive_median_N_m"].is_null());
+  // Two iterations per solve; the run may re-solve after refinements or a moved t*.
+  const WorstCaseOptions defaults;
+  EXPECT_GE(o.metrics["iterations"].get<int>(), 2);
+  EXPECT_LE(o.metrics["iterations"].get<int>(), 2 * (1 + defaults.refinement_rounds + defaults.peak_search_rounds));
+  EXPECT_EQ(lines(dir() / "cut_short_runs.csv").size(), 2u);
+  EXPECT_EQ(cells(lines(dir() / "cut_short_runs.csv")[1])[4], "false");  // converged
+}
+
+// A result put together by hand: the summary and metrics without a solve.
+WorstCaseResult handMadeResult(double at_rest) {
+  WorstCaseResult r;
+  r.objective = "load:tilt";
+  r.unit = "N m";
+  r.static_estimate.value = at_rest;
+  r.options.starts = 1;
+  r.options.signs = {1};
+  WorstCaseRun run;
+  run.solve.status = "SUCCESS";
+  run.solve.converged = true;
+  run.feasible = true;
+  run.peak_value = 6650.0;
+  run.peak_time_s = 1.5;
+  r.runs.push_back(run);
+  WorstCaseSign sign;
+  sign.best_run = 0;
+  sign.converged_runs = 1;
+  sign.best = sign.worst = sign.median = 6650.0;
+  r.signs.push_back(sign);
+  r.ok = true;
+  return r;
+}
+
+TEST(OptimizeJobReport, RoundOffAtRestGivesNoRatio) {
+  // A moment that vanishes at rest by symmetry comes out as round-off.
+  const WorstCaseResult r = handMadeResult(-3e-14);
+  json metrics, units;
+  worstCaseMetrics(r, metrics, units);
+  EXPECT_TRUE(metrics["positive_ratio_to_static"].is_null());
+  EXPECT_EQ(worstCaseSummary(r), "load:tilt: +6650 N m at 1.5 s; at rest 0 N m; 1 start per sign converged");
+  const WorstCaseResult real = handMadeResult(-1330.0);
+  json real_metrics;
+  worstCaseMetrics(real, real_metrics, units);
+  EXPECT_DOUBLE_EQ(real_metrics["positive_ratio_to_static"].get<double>(), 5.0);
+  EXPECT_EQ(worstCaseSummary(real),
+            "load:tilt: +6650 N m at 1.5 s; at rest -1330 N m (x5); 1 start per sign converged");
+}
+
+TEST(OptimizeJobReport, UnitSuffixesAndSignWords) {
+  EXPECT_EQ(unitKeySuffix("N m"), "N_m");
+  EXPECT_EQ(unitKeySuffix("N"), "N");
+  EXPECT_STREQ(signWord(1), "positive");
+  EXPECT_STREQ(signWord(-1), "negative");
+}
+
+}  // namespace
+}  // namespace stewart
