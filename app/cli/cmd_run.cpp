@@ -8,7 +8,6 @@
 #include <set>
 
 #include "app/cli/cli_common.hpp"
-#include "app/render/chart_renderer.hpp"
 #include "engine/core/error.hpp"
 #include "engine/jobs/report_markdown.hpp"
 
@@ -104,22 +103,6 @@ std::vector<PlannedProject> plan(const RunOptions& o) {
   return planned;
 }
 
-// Draws the charts a job produced into PNG files beside its other outputs.
-// A figure that cannot be drawn (no offscreen context, no font) fails the job
-// with the reason; the run goes on and still writes results.json and report.md.
-void writeFigures(JobOutcome& outcome, const fs::path& out_dir) {
-  for (const Figure& figure : outcome.figures) {
-    try {
-      render::writeChartPng(figure.chart, out_dir / figure.file);
-      outcome.files.push_back(figure.file);
-    } catch (const std::exception& e) {
-      outcome.status = "failed";
-      outcome.message += std::string(outcome.message.empty() ? "" : "; ") + "figure " + figure.file + ": " + e.what();
-      return;
-    }
-  }
-}
-
 void writeResults(const ProjectRun& run, const fs::path& out_dir) {
   writeJsonFileAtomically(resultsDocument(run), out_dir / "results.json");
   writeTextFileAtomically(runReportMarkdown(run), out_dir / "report.md");
@@ -151,7 +134,7 @@ ProjectRun runProject(const PlannedProject& p, const RunOptions& o, int& counter
       throw;
     }
     line.finish();
-    if (o.figures) writeFigures(outcome, p.out_dir);
+    if (o.figures) drawJobFigures(outcome, p.out_dir);
     const std::string prefix = p.folder.empty() ? "" : p.folder + ": ";
     fmt::print(stderr, "[{}/{}] {}{} '{}' {} {:.3f} s{}\n", counter, total, prefix, job->kind, job->name,
                outcome.status, outcome.wall_time_s, outcome.message.empty() ? "" : " -- " + outcome.message);
