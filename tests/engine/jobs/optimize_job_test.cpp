@@ -8,6 +8,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -88,7 +89,10 @@ class OptimizeJob : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     project_ = new Project(smallDlrProject());
-    dir_ = new std::filesystem::path(std::filesystem::path(STEWART_TEST_OUTPUT_DIR) / "optimize_job");
+    // One folder per process: ctest runs every test of the suite in a process
+    // of its own, in parallel, and each runs this set-up.
+    dir_ = new std::filesystem::path(std::filesystem::temp_directory_path() /
+                                     ("stewart_optimize_job_" + std::to_string(::getpid())));
     std::filesystem::remove_all(*dir_);
     std::filesystem::create_directories(*dir_);
     axis_ = new JobOutcome(runJob(*project_, project_->jobs[0], *dir_));
@@ -96,6 +100,8 @@ class OptimizeJob : public ::testing::Test {
     cut_short_ = new JobOutcome(runJob(*project_, project_->jobs[2], *dir_));
   }
   static void TearDownTestSuite() {
+    std::error_code ec;
+    std::filesystem::remove_all(*dir_, ec);
     delete cut_short_;
     delete load_;
     delete axis_;
