@@ -229,7 +229,9 @@ Command addOptimizeCommand(CLI::App& root) {
                   "Starts per sign (multi-start over peak instants and motions); "
                   "1..100 (default 1)")
       ->type_name("K");
-  app->add_option("--seed", options->seed, "Seed of the random starts 2..K, >= 0 (default 1)")->type_name("S");
+  app->add_option("--seed", options->seed,
+                  "Seed of the random starting motions (every start) and peak instants (starts 2..K), >= 0 (default 1)")
+      ->type_name("S");
   app->add_option("--sign", options->sign, "Maximise the value, its negative or both (default both)")
       ->type_name("both|positive|negative");
   app->add_option("--move", options->move,

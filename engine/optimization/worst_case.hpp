@@ -70,7 +70,7 @@ struct WorstCaseOptions {
   int control_points = 30;           // N per motor (paper 000: 30)
   double t_end = 5.0;                // s (paper 000: 5 s for axis 7, 3 s for axis 8)
   int starts = 1;                    // K per sign
-  std::uint64_t seed = 1;            // random starting motions and peak instants of starts 2..K
+  std::uint64_t seed = 1;            // the random starting motions (every start) and peak instants (starts 2..K)
   std::vector<int> signs = {1, -1};  // maximise +value, -value, or both (reported separately)
   std::vector<double> peak_times;    // s: t* of start k (k < size, used as given), else the default above
   bool move_hexapod = true;          // false: legs held at neutral

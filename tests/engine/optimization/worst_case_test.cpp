@@ -84,8 +84,8 @@ TEST(WorstCase, SingleAxisFindsAlphaMaxTimesInertiaPlusLoad) {
   o.t_end = 8.0;
   o.move_hexapod = false;
   o.move_axes = {false, true};
-  // The neutral start finds a local optimum near the hanging position
-  // (alpha I plus little gravity); random starts reach the cabin's com
+  // A start near the neutral motion can stop at a local optimum near the hanging position
+  // (alpha I plus little gravity); the larger random starts reach the cabin's com
   // horizontal.
   o.starts = 4;
   const WorstCaseResult r = solveWorstCase(model, axisObjective(1), o);
