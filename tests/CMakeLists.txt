@@ -44,7 +44,7 @@ if(STEWART_BUILD_TESTS)
   endif()
 
   # Graphics-layer tests, one executable per app library (tests/app/<lib>/*_test.cpp).
-  foreach(_lib render window video media)
+  foreach(_lib render window video media workbench gui)
     file(GLOB _lib_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/${_lib}/*_test.cpp)
     if(_lib_tests AND TARGET stewart_${_lib})
       add_executable(stewart_${_lib}_tests ${_lib_tests})
@@ -76,6 +76,30 @@ if(STEWART_BUILD_TESTS)
       endif()
     endif()
   endforeach()
+
+  # Panels and the plot widget: ImGui frames without GL (tests/panels).
+  file(GLOB _panel_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/panels/*_test.cpp)
+  if(_panel_tests AND TARGET stewart_panels)
+    add_executable(stewart_panels_tests ${_panel_tests})
+    target_link_libraries(stewart_panels_tests PRIVATE stewart_panels stewart_plot GTest::gtest GTest::gmock
+                                                       GTest::gtest_main)
+    target_compile_definitions(stewart_panels_tests PRIVATE ${_test_definitions})
+    gtest_discover_tests(stewart_panels_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  endif()
+
+  # The GUI in a real window under Xvfb (headless GUI tests are in tests/app/gui).
+  find_program(XVFB_RUN_FOR_GUI xvfb-run)
+  if(TARGET stewart AND XVFB_RUN_FOR_GUI)
+    set(_gui_window_dir ${STEWART_TEST_OUTPUT_DIR}/gui-window)
+    file(MAKE_DIRECTORY ${_gui_window_dir})
+    add_test(NAME gui_window_script
+      COMMAND ${XVFB_RUN_FOR_GUI} -a -s "-screen 0 1600x900x24 -nolisten tcp"
+              $<TARGET_FILE:stewart> gui --script ${CMAKE_CURRENT_SOURCE_DIR}/gui/scripts/window_smoke.txt
+              --state-dir ${_gui_window_dir}/state --no-recovery --fps --screenshot ${_gui_window_dir}/window.png
+              ${PROJECT_SOURCE_DIR}/projects/dlr_8dof.json)
+    set_tests_properties(gui_window_script PROPERTIES WORKING_DIRECTORY ${_gui_window_dir} TIMEOUT 180
+                                                      RESOURCE_LOCK xvfb)
+  endif()
 
   add_test(NAME engine_include_boundary
     COMMAND ${CMAKE_COMMAND} -DENGINE_DIR=${PROJECT_SOURCE_DIR}/engine

@@ -35,6 +35,7 @@ Command addTrajectoryCommand(CLI::App& root);
 Command addRenderCommand(CLI::App& root);
 Command addSimulateCommand(CLI::App& root);
 Command addOptimizeCommand(CLI::App& root);
+Command addGuiCommand(CLI::App& root);
 
 // Draws the charts a job produced (JobOutcome::figures) into PNG files in
 // out_dir and appends their names to its files. A figure that cannot be drawn

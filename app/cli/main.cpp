@@ -28,7 +28,7 @@ int runCli(int argc, char** argv) {
   const std::vector<Command> commands = {addValidateCommand(app), addDescribeCommand(app),  addIkCommand(app),
                                          addFkCommand(app),       addWorkspaceCommand(app), addTrajectoryCommand(app),
                                          addSimulateCommand(app), addRenderCommand(app),    addRunCommand(app),
-                                         addOptimizeCommand(app)};
+                                         addOptimizeCommand(app), addGuiCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -31,7 +31,7 @@ bool haveDisplay() {
 
 }  // namespace
 
-WindowContext::WindowContext(int width, int height, const std::string& title, bool visible) {
+WindowContext::WindowContext(int width, int height, const std::string& title, bool visible, int samples) {
   if (width <= 0 || height <= 0) {
     throw std::runtime_error("window size: got " + std::to_string(width) + "x" + std::to_string(height) +
                              ", expected positive width and height");
@@ -57,7 +57,7 @@ WindowContext::WindowContext(int width, int height, const std::string& title, bo
   glfwWindowHint(GLFW_ALPHA_BITS, 8);
   glfwWindowHint(GLFW_DEPTH_BITS, 24);
   glfwWindowHint(GLFW_STENCIL_BITS, 8);
-  glfwWindowHint(GLFW_SAMPLES, 4);  // the offscreen renderer's default MSAA
+  glfwWindowHint(GLFW_SAMPLES, samples);  // 4 = the offscreen renderer's default MSAA
   glfwWindowHint(GLFW_DOUBLEBUFFER, GLFW_TRUE);
   glfwWindowHint(GLFW_VISIBLE, visible ? GLFW_TRUE : GLFW_FALSE);
 

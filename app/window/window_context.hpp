@@ -25,7 +25,9 @@ class WindowContext {
   // undefined on some window systems; tests use visible windows).
   // Throws std::runtime_error with a clear message when there is no display,
   // glfwInit fails or no 3.3 core context can be created.
-  WindowContext(int width, int height, const std::string& title, bool visible = true);
+  // `samples` is the default framebuffer's MSAA (the GUI draws its 3D view
+  // into a multisampled texture of its own and asks for none here).
+  WindowContext(int width, int height, const std::string& title, bool visible = true, int samples = 4);
   ~WindowContext();
   WindowContext(const WindowContext&) = delete;
   WindowContext& operator=(const WindowContext&) = delete;

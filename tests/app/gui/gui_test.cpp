@@ -1,0 +1,309 @@
+// The GUI workbench run headless (OSMesa) with scripted input: golden
+// screenshots of every panel, editing and undo, the unsaved-changes prompt,
+// autosave recovery, and script errors. Each test runs the same GuiApp as the
+// window, in its own folder under the build's test-output/gui/ (screenshots
+// stay there for a person to look at). STEWART_UPDATE_GOLDEN=1 rewrites the
+// goldens in tests/golden/gui (then look at them).
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "app/gui/gui_runner.hpp"
+#include "app/gui/script.hpp"
+#include "app/render/image.hpp"
+#include "app/workbench/session_files.hpp"
+#include "engine/core/error.hpp"
+#include "panels/panel_states.hpp"
+
+namespace stewart::gui {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kChannelTolerance = 24;
+// The panels are text and flat colours; 0.5 % of the pixels leaves room for
+// llvmpipe's anti-aliasing of the viewport, not for a moved widget.
+constexpr double kMaxDifferingFraction = 0.005;
+
+fs::path source(const std::string& relative) {
+  return fs::path(STEWART_SOURCE_DIR) / relative;
+}
+
+bool updatingGoldens() {
+  const char* v = std::getenv("STEWART_UPDATE_GOLDEN");
+  return v != nullptr && std::string(v) == "1";
+}
+
+// A folder of its own per test (ctest runs tests in parallel processes), with
+// a fresh state folder so no recent list or autosave leaks between tests.
+class GuiRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::path(STEWART_TEST_OUTPUT_DIR) / "gui" / (std::string(info->test_suite_name()) + "." + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+
+  // Runs a script file on a project from `cwd` (relative paths in the
+  // script resolve there); returns the exit code.
+  int runFile(const fs::path& script, const fs::path& project, const fs::path& cwd, bool offer_recovery = false) {
+    GuiRunOptions options;
+    options.headless = true;
+    options.width = 1280;
+    options.height = 800;
+    options.script = script;
+    options.app.project = project;
+    options.app.state_dir = dir_ / "state";
+    options.app.offer_recovery = offer_recovery;
+    const fs::path previous = fs::current_path();
+    fs::current_path(cwd);
+    const int code = runGui(options);
+    fs::current_path(previous);
+    return code;
+  }
+  // Runs a script (text) in the repository (the Project panel lists projects/
+  // from there); screenshots in these scripts use absolute paths.
+  int run(const std::string& script_text, const fs::path& project = source("projects/dlr_8dof.json"),
+          bool offer_recovery = false) {
+    const fs::path script = dir_ / "script.txt";
+    std::ofstream(script) << script_text;
+    return runFile(script, project, STEWART_SOURCE_DIR, offer_recovery);
+  }
+  std::string out(const std::string& name) const { return (dir_ / name).string(); }
+
+  fs::path dir_;
+};
+
+void expectMatchesGolden(const fs::path& actual_file, const std::string& name) {
+  const fs::path golden = source("tests/golden/gui") / (name + ".png");
+  const render::Image actual = render::readPng(actual_file);
+  if (updatingGoldens()) {
+    render::writePng(actual, golden);
+    GTEST_SKIP() << "golden written: " << golden << " (look at it before committing)";
+  }
+  ASSERT_TRUE(fs::exists(golden)) << "no golden " << golden << "; the actual image is " << actual_file
+                                  << " (run with STEWART_UPDATE_GOLDEN=1 to create it)";
+  const render::ImageDiff diff = render::compareImages(actual, render::readPng(golden), kChannelTolerance);
+  const fs::path diff_file = fs::path(actual_file).replace_extension("").string() + "_diff.png";
+  render::writePng(diff.diff_image, diff_file);
+  EXPECT_LE(diff.fraction_differing, kMaxDifferingFraction)
+      << name << ": " << diff.fraction_differing * 100 << " % of pixels differ by more than " << kChannelTolerance
+      << "; actual " << actual_file << ", golden " << golden << ", diff " << diff_file;
+}
+
+// Every panel of the tab bar, with the 8-DOF example open.
+class PanelGolden : public GuiRun, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(PanelGolden, MatchesTheGoldenScreenshot) {
+  const std::string panel = GetParam();
+  const std::string file = out("panel.png");
+  ASSERT_EQ(run("tab \"" + panel + "\"\nframes 3\nscreenshot " + file + "\n"), 0);
+  std::string name = "panel_" + panel;
+  for (char& c : name)
+    if (c == ' ') c = '_';
+  expectMatchesGolden(file, name);
+}
+
+std::vector<std::string> panelNames() {
+  std::vector<std::string> names;
+  for (const auto& entry : panels::panelList()) names.emplace_back(entry.name);
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Panels, PanelGolden, ::testing::ValuesIn(panelNames()), [](const auto& info) {
+  std::string n = info.param;
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+});
+
+TEST_F(GuiRun, EditingAGeometryValueChangesTheViewportAndUndoRestoresIt) {
+  // The repository's script, run in this test's folder (its screenshots land here).
+  ASSERT_EQ(runFile(source("tests/gui/scripts/geometry_edit_undo.txt"), source("projects/dlr_8dof.json"), dir_), 0);
+  const render::Image before = render::readPng(out("before_edit.png"));
+  const render::Image after = render::readPng(out("after_edit.png"));
+  // A 1.2 m -> 1.6 m base moves the base plate and every leg: a large share of the image changes.
+  EXPECT_GT(render::compareImages(after, before, kChannelTolerance).fraction_differing, 0.02);
+}
+
+TEST_F(GuiRun, RendersAVideoSavesTheViewportAndExportsPlots) {
+  ASSERT_EQ(runFile(source("tests/gui/scripts/render_export.txt"), source("projects/dlr_8dof.json"), dir_), 0);
+  const fs::path folder = dir_ / "results" / "gui_render";
+  ASSERT_TRUE(fs::exists(folder / "heave.mp4"));
+  EXPECT_GT(fs::file_size(folder / "heave.mp4"), 1000u);
+  const render::Image viewport = render::readPng(folder / "viewport.png");
+  EXPECT_GT(viewport.width, 400);
+  EXPECT_GT(viewport.height, 300);
+  int plots = 0;
+  for (const auto& entry : fs::directory_iterator(folder / "plots")) plots += entry.path().extension() == ".png";
+  EXPECT_GE(plots, 4);
+}
+
+// The panels' scripts (tests/gui/scripts): each runs a capability from its
+// panel in the background and checks the result with its own expectations.
+struct ScriptCase {
+  const char* script;
+  const char* project;
+};
+
+class PanelScript : public GuiRun, public ::testing::WithParamInterface<ScriptCase> {};
+
+TEST_P(PanelScript, PassesItsExpectations) {
+  const ScriptCase c = GetParam();
+  EXPECT_EQ(
+      runFile(source(std::string("tests/gui/scripts/") + c.script), source(std::string("projects/") + c.project), dir_),
+      0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scripts, PanelScript,
+                         ::testing::Values(ScriptCase{"trajectory_build.txt", "dlr_8dof.json"},
+                                           ScriptCase{"trajectory_pipeline.txt", "dlr_8dof.json"},
+                                           ScriptCase{"simulation_run.txt", "dlr_8dof.json"},
+                                           ScriptCase{"simulation_cancel.txt", "organ_breathing.json"},
+                                           ScriptCase{"tuning_step.txt", "dlr_8dof.json"},
+                                           ScriptCase{"optimisation_run.txt", "dlr_8dof.json"},
+                                           ScriptCase{"optimisation_cancel.txt", "dlr_8dof.json"},
+                                           ScriptCase{"optimisation_load_case.txt", "dlr_8dof.json"}),
+                         [](const auto& info) {
+                           std::string n = fs::path(info.param.script).stem().string();
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+TEST_F(GuiRun, OrbitingTheViewportChangesItAndAPresetRestoresIt) {
+  const std::string script =
+      "screenshot " + out("home.png") + " viewport\ndrag 300 300 420 340\nexpect_viewport_differs " + out("home.png") +
+      "\nscroll Viewport/image 2\nclick Viewport/isometric\nexpect_viewport_matches " + out("home.png") + " 0.0005\n";
+  EXPECT_EQ(run(script), 0);
+}
+
+TEST_F(GuiRun, ComparesTheDesignWithAFrozenVariant) {
+  const std::string script = R"(tab Compare
+click "Compare/Freeze current as variant"
+tab Geometry
+set Geometry/platform.geometry.base_radius 1.5
+tab Compare
+click Compare/Compare
+wait_jobs 120
+expect_log "key figures"
+expect_no_errors
+)";
+  EXPECT_EQ(run(script), 0);
+}
+
+TEST_F(GuiRun, AFailedExpectationNamesTheScriptLineAndExitsWithOne) {
+  EXPECT_EQ(run("frames 1\nexpect_value /platform/geometry/base_radius 99\n"), 1);
+}
+
+TEST_F(GuiRun, AnUnknownWidgetIsBadInput) {
+  EXPECT_EQ(run("click Geometry/no_such_widget\n"), 2);
+}
+
+TEST_F(GuiRun, TheUnsavedChangesPromptCancelsOrDiscards) {
+  const std::string script = R"(tab Geometry
+set Geometry/platform.geometry.base_radius 1.5
+expect_dirty true
+key ctrl+n
+click "Unsaved changes/Cancel"
+expect_dirty true
+expect_value /platform/geometry/base_radius 1.5
+key ctrl+n
+click "Unsaved changes/Discard"
+expect_dirty false
+expect_value /name "untitled hexapod"
+expect_log "discarded unsaved changes"
+)";
+  EXPECT_EQ(run(script), 0);
+}
+
+TEST_F(GuiRun, OpensAProjectFromTheFolderBrowser) {
+  const std::string script = R"(tab Project
+click "Project/Browse..."
+click "Project/browse projects/"
+double_click "Project/browse organ_breathing.json"
+expect_value /platform/family rss6
+expect_dirty false
+expect_log "opened"
+)";
+  EXPECT_EQ(run(script), 0);
+}
+
+TEST_F(GuiRun, TunedGainsGoIntoTheSimulateJobsAsOneUndoableEdit) {
+  const std::string script = R"script(tab "PID tuning"
+click "PID tuning/Write to simulate jobs"
+expect_value /jobs/6/control/gains/0/kp 22202000 1000
+expect_log "wrote the tuned gains to 1 simulate job(s)"
+expect_dirty true
+key ctrl+z
+expect_dirty false
+expect_no_errors
+)script";
+  EXPECT_EQ(run(script), 0);
+}
+
+TEST_F(GuiRun, SaveAsWritesTheEditedProjectAtomically) {
+  const fs::path copy = dir_ / "copy.json";
+  const std::string script =
+      "tab Geometry\nset Geometry/platform.geometry.platform_radius 0.8\ntab Project\n"
+      "click \"Project/save as path\"\ntype " +
+      copy.string() + "\nclick \"Project/Save As\"\nframes 2\nexpect_dirty false\nexpect_no_errors\n";
+  ASSERT_EQ(run(script), 0);
+  const nlohmann::json saved = readJsonFile(copy);
+  EXPECT_DOUBLE_EQ(saved["platform"]["geometry"]["platform_radius"].get<double>(), 0.8);
+  EXPECT_FALSE(fs::exists(copy.string() + ".tmp"));
+  // The original is untouched.
+  EXPECT_DOUBLE_EQ(
+      readJsonFile(source("projects/dlr_8dof.json"))["platform"]["geometry"]["platform_radius"].get<double>(), 0.9);
+}
+
+TEST_F(GuiRun, AnAutosaveLeftByACrashIsOfferedAndRecovered) {
+  // What a crashed session leaves behind: the autosave of the project with an edit.
+  nlohmann::json edited = readJsonFile(source("projects/dlr_8dof.json"));
+  edited["platform"]["geometry"]["base_radius"] = 1.35;
+  workbench::AutosaveStore store(dir_ / "state" / "autosave");
+  ASSERT_FALSE(store.write(source("projects/dlr_8dof.json"), edited).has_value());
+  const std::string script = "frames 2\nscreenshot " + out("offer.png") +
+                             "\nclick \"Recover/Recover\"\nexpect_value /platform/geometry/base_radius 1.35\n"
+                             "expect_dirty true\nexpect_log \"recovered unsaved changes\"\n";
+  EXPECT_EQ(run(script, source("projects/dlr_8dof.json"), true), 0);
+}
+
+TEST_F(GuiRun, DecliningRecoveryRemovesTheAutosave) {
+  nlohmann::json edited = readJsonFile(source("projects/dlr_8dof.json"));
+  edited["name"] = "edited";
+  workbench::AutosaveStore store(dir_ / "state" / "autosave");
+  ASSERT_FALSE(store.write(source("projects/dlr_8dof.json"), edited).has_value());
+  EXPECT_EQ(run("click \"Recover/Discard\"\nexpect_dirty false\n", source("projects/dlr_8dof.json"), true), 0);
+  EXPECT_FALSE(store.find(source("projects/dlr_8dof.json")).has_value());
+}
+
+TEST(Script, ParsesCommandsQuotesAndComments) {
+  const Script s = parseScript("# a comment\n\nclick \"Unsaved changes/Save\"  # trailing\nframes 3\n", "s.txt");
+  ASSERT_EQ(s.commands.size(), 2u);
+  EXPECT_EQ(s.commands[0].line, 3);
+  EXPECT_EQ(s.commands[0].name, "click");
+  ASSERT_EQ(s.commands[0].args.size(), 1u);
+  EXPECT_EQ(s.commands[0].args[0], "Unsaved changes/Save");
+  EXPECT_EQ(s.commands[1].args[0], "3");
+}
+
+TEST(Script, RejectsUnknownCommandsAndWrongArgumentCounts) {
+  try {
+    parseScript("frames 1\nclik Geometry/x\n", "s.txt");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.txt:2: unknown command \"clik\""), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parseScript("frames\n", "s.txt"), InputError);
+  EXPECT_THROW(parseScript("set a\n", "s.txt"), InputError);
+  EXPECT_THROW(parseScript("type \"unterminated\n", "s.txt"), InputError);
+}
+
+}  // namespace
+}  // namespace stewart::gui

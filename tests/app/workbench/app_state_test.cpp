@@ -1,0 +1,195 @@
+// The GUI application's state without a GUI: queued commands applied once
+// per frame, background jobs (progress, cancel, errors into the log),
+// autosave and recovery, the discard prompt, motions and the timeline.
+
+#include "app/workbench/app_state.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+namespace stewart::workbench {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+fs::path example() {
+  return fs::path(STEWART_SOURCE_DIR) / "projects" / "dlr_8dof.json";
+}
+
+fs::path freshDir(const std::string& name) {
+  const fs::path dir = fs::path(STEWART_TEST_OUTPUT_DIR) / "workbench" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(AppState, QueuedEditsApplyOnlyWhenTheFrameAppliesThem) {
+  AppState s(freshDir("queue"));
+  ASSERT_TRUE(s.openProject(example()));
+  s.queueSetValue("/platform/geometry/base_radius", 1.3);
+  EXPECT_DOUBLE_EQ(s.document.json()["platform"]["geometry"]["base_radius"].get<double>(), 1.2);
+  EXPECT_EQ(s.queuedCount(), 1u);
+  s.applyQueued();
+  EXPECT_DOUBLE_EQ(s.document.json()["platform"]["geometry"]["base_radius"].get<double>(), 1.3);
+  s.queueUndo();
+  s.applyQueued();
+  EXPECT_DOUBLE_EQ(s.document.json()["platform"]["geometry"]["base_radius"].get<double>(), 1.2);
+  EXPECT_TRUE(s.log.contains("undo: set /platform/geometry/base_radius"));
+}
+
+TEST(AppState, ACommandThatThrowsIsLoggedNotFatal) {
+  AppState s(freshDir("throwing"));
+  s.queue("broken", [](AppState&) { throw std::runtime_error("boom"); });
+  s.applyQueued();
+  EXPECT_TRUE(s.log.contains("broken: boom"));
+  EXPECT_EQ(s.log.count(LogLevel::Error), 1);
+}
+
+TEST(AppState, OpeningAMissingFileKeepsTheDocumentAndLogsWhy) {
+  AppState s(freshDir("missing"));
+  ASSERT_TRUE(s.openProject(example()));
+  EXPECT_FALSE(s.openProject("/no/such/project.json"));
+  EXPECT_EQ(s.document.path(), example());
+  EXPECT_TRUE(s.log.contains("/no/such/project.json"));
+}
+
+TEST(AppState, DiscardingAskFirstWhenDirty) {
+  AppState s(freshDir("discard"));
+  ASSERT_TRUE(s.openProject(example()));
+  bool ran = false;
+  s.requestDiscarding("quit", [&](AppState&) { ran = true; });
+  EXPECT_TRUE(ran) << "a clean document needs no prompt";
+  ran = false;
+  s.document.setValue("/platform/geometry/base_radius", 1.3);
+  s.requestDiscarding("quit", [&](AppState&) { ran = true; });
+  EXPECT_FALSE(ran);
+  ASSERT_TRUE(s.pending_discard.has_value());
+  EXPECT_EQ(s.pending_discard->what, "quit");
+}
+
+TEST(AppState, AutosaveWritesWhenDirtyAndRecoveryRestoresTheEdit) {
+  const fs::path state_dir = freshDir("autosave");
+  {
+    AppState s(state_dir);
+    ASSERT_TRUE(s.openProject(example()));
+    EXPECT_FALSE(s.autosaveIfDue(0s)) << "nothing to save while clean";
+    s.document.setValue("/platform/geometry/base_radius", 1.33);
+    EXPECT_TRUE(s.autosaveIfDue(0s));
+    EXPECT_FALSE(s.autosaveIfDue(0s)) << "unchanged since the last autosave";
+    // The session "crashes" here: no save, no discard.
+  }
+  AppState next(state_dir);
+  ASSERT_TRUE(next.openProject(example()));
+  ASSERT_TRUE(next.recovery_offer.has_value());
+  EXPECT_DOUBLE_EQ(next.recovery_offer->document["platform"]["geometry"]["base_radius"].get<double>(), 1.33);
+  next.acceptRecovery();
+  EXPECT_DOUBLE_EQ(next.document.json()["platform"]["geometry"]["base_radius"].get<double>(), 1.33);
+  EXPECT_TRUE(next.document.dirty());
+  EXPECT_EQ(next.document.path(), example());
+  // Saving elsewhere clears the autosave of the original.
+  ASSERT_TRUE(next.saveAs(state_dir / "recovered.json"));
+  EXPECT_FALSE(next.autosaves.find(example()).has_value());
+}
+
+TEST(AppState, TheNewestAutosaveIsFoundWithoutAProject) {
+  const fs::path state_dir = freshDir("newest");
+  AutosaveStore store(state_dir / "autosave");
+  ASSERT_FALSE(store.write({}, newProjectDocument()).has_value());
+  const auto newest = store.newest();
+  ASSERT_TRUE(newest.has_value());
+  EXPECT_TRUE(newest->project_path.empty());
+  store.remove({});
+  EXPECT_FALSE(store.newest().has_value());
+}
+
+TEST(RecentFiles, KeepsTheLastTenNewestFirstWithoutDuplicates) {
+  const fs::path dir = freshDir("recent");
+  {
+    RecentFiles recent(dir / "recent.json");
+    for (int i = 0; i < 12; ++i) {
+      std::string name = "p";  // appended in steps: g++ 12 warns falsely (-Wrestrict) on "p" + ...
+      name += std::to_string(i);
+      name += ".json";
+      recent.add(dir / name);
+    }
+    recent.add(dir / "p5.json");
+  }
+  RecentFiles reloaded(dir / "recent.json");
+  ASSERT_EQ(reloaded.paths().size(), RecentFiles::kMax);
+  EXPECT_EQ(reloaded.paths()[0].filename(), "p5.json");
+  EXPECT_EQ(reloaded.paths()[1].filename(), "p11.json");
+}
+
+TEST(BackgroundJobs, ReportProgressApplyResultsOnPollAndCancel) {
+  AppState s(freshDir("jobs"));
+  std::atomic<bool> release{false};
+  const int id = s.jobs.start("counting", [&](JobControl& c) -> JobFinish {
+    c.setProgress(0.5);
+    while (!c.cancelled() && !release) std::this_thread::sleep_for(1ms);
+    const bool cancelled = c.cancelled();
+    return [cancelled](AppState& st) { st.log.info(cancelled ? "was cancelled" : "ran to the end"); };
+  });
+  for (int i = 0; i < 1000 && s.jobs.running().front().progress < 0.5; ++i) std::this_thread::sleep_for(1ms);
+  EXPECT_DOUBLE_EQ(s.jobs.running().front().progress, 0.5);
+  EXPECT_TRUE(s.jobs.isRunning("counting"));
+  EXPECT_EQ(s.jobs.poll(s), 0);
+  s.jobs.cancel(id);
+  s.jobs.waitAll();
+  EXPECT_EQ(s.jobs.poll(s), 1);
+  EXPECT_TRUE(s.log.contains("was cancelled"));
+  EXPECT_FALSE(s.jobs.anyRunning());
+}
+
+TEST(BackgroundJobs, AnExceptionInAJobBecomesALoggedError) {
+  AppState s(freshDir("job_error"));
+  s.jobs.start("failing", [](JobControl&) -> JobFinish { throw std::runtime_error("no convergence"); });
+  s.jobs.waitAll();
+  s.jobs.poll(s);
+  EXPECT_TRUE(s.log.contains("failing: no convergence"));
+  EXPECT_EQ(s.log.count(LogLevel::Error), 1);
+}
+
+TEST(BackgroundJobs, ResultsOfAnEarlierProjectAreDroppedWhenAnotherOpens) {
+  AppState s(freshDir("job_generation"));
+  ASSERT_TRUE(s.openProject(example()));
+  std::atomic<bool> release{false};
+  s.jobs.start("slow", [&](JobControl&) -> JobFinish {
+    while (!release) std::this_thread::sleep_for(1ms);
+    return [](AppState& st) { st.log.info("applied the old result"); };
+  });
+  s.newProject();  // cancels it; its result must not reach the new document
+  release = true;
+  s.jobs.waitAll();
+  s.jobs.poll(s);
+  EXPECT_FALSE(s.log.contains("applied the old result"));
+  EXPECT_TRUE(s.log.contains("slow: result dropped"));
+}
+
+TEST(Motion, InterpolatesPosesAndAnglesAndLoopsTheTimeline) {
+  Motion m;
+  m.times = {0.0, 1.0, 2.0};
+  m.poses = {Pose::Zero(), Pose::Constant(1.0), Pose::Constant(3.0)};
+  m.axis_angles = {{0.0}, {1.0}, {2.0}};
+  const SceneState at = m.stateAt(1.5);
+  EXPECT_DOUBLE_EQ(at.pose[0], 2.0);
+  EXPECT_DOUBLE_EQ(at.axis_angles[0], 1.5);
+  EXPECT_EQ(m.sampleAt(-1.0), 0);
+  EXPECT_EQ(m.sampleAt(5.0), 2);
+  Timeline t;
+  t.playing = true;
+  t.time = 1.9;
+  t.advance(m, 0.2);
+  EXPECT_DOUBLE_EQ(t.time, 0.0) << "loops to the start";
+  t.loop = false;
+  t.time = 1.9;
+  t.advance(m, 0.2);
+  EXPECT_DOUBLE_EQ(t.time, 2.0);
+  EXPECT_FALSE(t.playing);
+}
+
+}  // namespace
+}  // namespace stewart::workbench

@@ -1,0 +1,236 @@
+// The Simulation panel: finding the project's simulate job and its options,
+// cropping, the simulation job run without a thread (and through
+// BackgroundJobs, cancelled), and the panel drawn in ImGui frames without a
+// renderer.
+
+#include "panels/simulation_panel.hpp"
+
+#include <gtest/gtest.h>
+#include <imgui.h>
+
+#include <filesystem>
+
+#include "app/workbench/app_state.hpp"
+#include "panels/widgets.hpp"
+#include "tests/panels/imgui_frames.hpp"
+
+namespace stewart::panels {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path example() {
+  return fs::path(STEWART_SOURCE_DIR) / "projects" / "dlr_8dof.json";
+}
+
+fs::path freshDir(const std::string& name) {
+  const fs::path dir = fs::path(STEWART_TEST_OUTPUT_DIR) / "simulation_panel" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+const TrajectorySpec& specNamed(const Project& project, const std::string& name) {
+  for (const auto& spec : project.trajectories)
+    if (spec.name == name) return spec;
+  throw std::runtime_error("no trajectory " + name);
+}
+
+// Simulates the first `duration` seconds here and applies the finish like BackgroundJobs::poll.
+void simulateNow(workbench::AppState& state, SimulationPanelState& panel, const std::string& name, double duration) {
+  const auto project = state.document.project();
+  workbench::JobControl control;
+  const workbench::JobFinish finish =
+      simulationJob(project, specNamed(*project, name), simulationOptionsFor(*project, name, 1e-3, true), duration,
+                    state.document.compiledRevision(), panel.feedback, control);
+  ASSERT_TRUE(finish);
+  finish(state);
+}
+
+TEST(SimulationPanel, FindsTheProjectsSimulateJobOfATrajectory) {
+  workbench::AppState state(freshDir("job"));
+  ASSERT_TRUE(state.openProject(example()));
+  const auto project = state.document.project();
+  std::string job;
+  const SimulateJobSpec* spec = simulateJobFor(*project, "heave_sine", &job);
+  ASSERT_NE(spec, nullptr);
+  EXPECT_EQ(job, "heave_sine_simulation");
+  EXPECT_EQ(spec->trajectory, "heave_sine");
+  EXPECT_EQ(simulateJobFor(*project, "roll_chirp", &job), nullptr);
+  EXPECT_EQ(job, "");
+}
+
+TEST(SimulationPanel, ALiftTestTakesTheStudysSettingsAndALoadedOneItsPayload) {
+  workbench::AppState state(freshDir("lift"));
+  ASSERT_TRUE(state.openProject(fs::path(STEWART_SOURCE_DIR) / "projects" / "stewart_lift.json"));
+  const auto project = state.document.project();
+  const SimulationSettingsSource unloaded = simulationSettingsFor(*project, "test1_unloaded_up_V1");
+  EXPECT_EQ(unloaded.job, "paper002_study");
+  EXPECT_NE(unloaded.options, nullptr);
+  EXPECT_FALSE(unloaded.payload);
+  const SimulationSettingsSource loaded = simulationSettingsFor(*project, "test3_loaded_up_V1");
+  EXPECT_EQ(loaded.job, "paper002_study");
+  ASSERT_TRUE(loaded.payload);
+  EXPECT_NEAR(loaded.payload->mass, 40.3, 1e-9);  // paper 002's test payload
+  // Not a lift test: no study applies.
+  EXPECT_EQ(simulationSettingsFor(*project, "heave_and_tilt").job, "");
+}
+
+TEST(SimulationPanel, OptionsTakeThePanelsStepAndFeedForward) {
+  workbench::AppState state(freshDir("options"));
+  ASSERT_TRUE(state.openProject(example()));
+  const auto project = state.document.project();
+  const SimulationOptions a = simulationOptionsFor(*project, "heave_sine", 5e-4, false);
+  EXPECT_DOUBLE_EQ(a.physics.step_s, 5e-4);
+  EXPECT_FALSE(a.control.feedforward);
+  EXPECT_EQ(a.record_every, 2);  // one record per millisecond
+  const SimulationOptions b = simulationOptionsFor(*project, "roll_chirp", 1e-3, true);
+  EXPECT_TRUE(b.control.feedforward);
+  EXPECT_EQ(b.record_every, 1);
+  EXPECT_TRUE(b.control.gains.empty());  // no job: the model's default gains
+  EXPECT_EQ(simulationOptionsFor(*project, "roll_chirp", 1e-4, true).record_every, 10);
+}
+
+TEST(SimulationPanel, CropsToTheFirstSeconds) {
+  PoseTrajectory t;
+  for (int k = 0; k <= 10; ++k) {
+    t.times.push_back(1.0 + 0.1 * k);
+    t.poses.push_back(Pose::Constant(k));
+  }
+  const PoseTrajectory c = cropTrajectory(t, 0.3);
+  ASSERT_EQ(c.sampleCount(), 4);
+  EXPECT_DOUBLE_EQ(c.times.back(), 1.3);
+  EXPECT_DOUBLE_EQ(c.poses.back()[0], 3.0);
+  EXPECT_EQ(cropTrajectory(t, 0.0).sampleCount(), 11);
+  EXPECT_EQ(cropTrajectory(t, 5.0).sampleCount(), 11);
+  EXPECT_EQ(cropTrajectory(t, 1e-6).sampleCount(), 2);  // never fewer than the simulator needs
+}
+
+TEST(SimulationPanel, ARunStoresTheResultItsMotionAndMetrics) {
+  workbench::AppState state(freshDir("run"));
+  ASSERT_TRUE(state.openProject(example()));
+  SimulationPanelState panel;
+  simulateNow(state, panel, "heave_sine", 0.5);
+  ASSERT_TRUE(state.simulation);
+  const SimulationResult& r = state.simulation->result;
+  EXPECT_EQ(state.simulation->trajectory, "heave_sine");
+  EXPECT_EQ(state.simulation->revision, state.document.compiledRevision());
+  EXPECT_EQ(r.status, SimulationStatus::Completed);
+  EXPECT_NEAR(r.stop_time_s, 0.5, 1e-9);
+  EXPECT_EQ(r.samples(), 501);
+  ASSERT_NE(state.selectedMotion(), nullptr);
+  EXPECT_EQ(state.selectedMotion()->name, "simulation heave_sine");
+  EXPECT_EQ(state.selectedMotion()->reference_poses.size(), 501u);  // the commanded pose as a ghost
+  // The figures belong to this result.
+  EXPECT_EQ(panel.feedback->result_key, r.time.data());
+  ASSERT_EQ(panel.feedback->metrics.position_error.size(), 6u);
+  ASSERT_EQ(panel.feedback->error_display.rows(), 501);
+  ASSERT_EQ(panel.feedback->error_display.cols(), 6);
+  // Displayed in mm: 1000 times commanded minus actual.
+  EXPECT_NEAR(panel.feedback->error_display(250, 2),
+              1000.0 * (r.commanded_position(250, 2) - r.actual_position(250, 2)), 1e-9);
+  // The default gains with feed-forward track the 0.5 Hz heave to well under a millimetre.
+  for (const ErrorStats& e : panel.feedback->metrics.position_error) EXPECT_LT(e.max_abs, 1e-3);
+  for (double peak : panel.feedback->metrics.peak_effort) EXPECT_GT(peak, 100.0);  // it carries the payload
+  EXPECT_EQ(panel.feedback->gains_source, "job heave_sine_simulation");
+  EXPECT_TRUE(state.log.contains("simulation heave_sine: completed at t = 0.500 s"));
+  EXPECT_EQ(state.log.count(workbench::LogLevel::Error), 0);
+}
+
+TEST(SimulationPanel, ACancelledRunKeepsWhatItSimulated) {
+  workbench::AppState state(freshDir("cancel"));
+  ASSERT_TRUE(state.openProject(example()));
+  SimulationPanelState panel;
+  const auto project = state.document.project();
+  const TrajectorySpec spec = specNamed(*project, "roll_chirp");
+  const SimulationOptions options = simulationOptionsFor(*project, spec.name, 1e-3, true);
+  const int id = state.jobs.start(simulationJobName(spec.name),
+                                  [project, spec, options, feedback = panel.feedback](workbench::JobControl& c) {
+                                    return simulationJob(project, spec, options, 0.0, 0, feedback, c);
+                                  });
+  state.jobs.cancel(id);
+  state.jobs.waitAll();
+  EXPECT_EQ(state.jobs.poll(state), 1);
+  ASSERT_TRUE(state.simulation);
+  EXPECT_EQ(state.simulation->result.status, SimulationStatus::Cancelled);
+  EXPECT_LT(state.simulation->result.stop_time_s, 20.0);
+  EXPECT_TRUE(state.log.contains("simulation roll_chirp: cancelled"));
+}
+
+TEST(SimulationPanel, AFailureIsLoggedAndKeptForThePanel) {
+  workbench::AppState state(freshDir("failed"));
+  ASSERT_TRUE(state.openProject(example()));
+  SimulationPanelState panel;
+  TrajectorySpec spec;
+  spec.name = "broken";
+  spec.type = "pose_trace";
+  spec.source = PoseTraceSourceSpec{"/no/such/trace.csv", {}};
+  workbench::JobControl control;
+  simulationJob(state.document.project(), spec, {}, 0.0, 0, panel.feedback, control)(state);
+  EXPECT_FALSE(state.simulation);
+  EXPECT_EQ(panel.feedback->failed_name, "broken");
+  EXPECT_NE(panel.feedback->error.find("/no/such/trace.csv"), std::string::npos) << panel.feedback->error;
+  EXPECT_TRUE(state.log.contains("simulation broken: "));
+  EXPECT_EQ(state.log.count(workbench::LogLevel::Error), 1);
+}
+
+class SimulationPanelFrames : public ::testing::Test {
+ protected:
+  void frame(workbench::AppState& state, SimulationPanelState& panel) {
+    frames_.frame("Simulation", [&] { drawSimulationPanel(state, panel); });
+  }
+  void click(workbench::AppState& state, SimulationPanelState& panel, const std::string& name) {
+    widgetRegistry().beginFrame();
+    frames_.click("Simulation", name, [&] { drawSimulationPanel(state, panel); });
+    state.applyQueued();
+  }
+  ImGuiFrames frames_;
+};
+
+TEST_F(SimulationPanelFrames, LoadsTheJobsOptionsAndStepsThePlayback) {
+  workbench::AppState state(freshDir("frames"));
+  ASSERT_TRUE(state.openProject(example()));
+  SimulationPanelState panel;
+  panel.step_s = 0.01;  // replaced by the job's step when the trajectory is first shown
+  frame(state, panel);
+  EXPECT_EQ(panel.options_for, "heave_sine");
+  EXPECT_DOUBLE_EQ(panel.step_s, 1e-3);
+  EXPECT_TRUE(panel.feedforward);
+  simulateNow(state, panel, "heave_sine", 0.1);
+  frame(state, panel);
+  frame(state, panel);
+  widgetRegistry().beginFrame();
+  for (const char* name : {"Simulation/Run", "Simulation/Cancel", "Simulation/Play", "Simulation/Step",
+                           "Simulation/Reset", "Simulation/duration [s]", "Simulation/feed-forward"})
+    EXPECT_TRUE(widgetRegistry().find(name)) << name;
+  EXPECT_EQ(state.queuedCount(), 0u);
+  // Step: the next sample of the simulation's motion, paused.
+  frame(state, panel);
+  click(state, panel, "Simulation/Step");
+  EXPECT_FALSE(state.timeline.playing);
+  EXPECT_NEAR(state.timeline.time, 0.001, 1e-9);
+  // Play, then Reset: back at the start, paused.
+  frame(state, panel);
+  click(state, panel, "Simulation/Play");
+  EXPECT_TRUE(state.timeline.playing);
+  state.timeline.time = 0.05;
+  frame(state, panel);
+  click(state, panel, "Simulation/Reset");
+  EXPECT_FALSE(state.timeline.playing);
+  EXPECT_DOUBLE_EQ(state.timeline.time, 0.0);
+}
+
+TEST_F(SimulationPanelFrames, DerivesTheFiguresOfAResultItDidNotStart) {
+  workbench::AppState state(freshDir("foreign"));
+  ASSERT_TRUE(state.openProject(example()));
+  SimulationPanelState other, panel;
+  simulateNow(state, other, "heave_sine", 0.2);
+  frame(state, panel);
+  ASSERT_EQ(panel.feedback->result_key, state.simulation->result.time.data());
+  ASSERT_EQ(panel.feedback->error_display.rows(), 201);
+  ASSERT_EQ(panel.feedback->metrics.position_error.size(), 6u);
+  EXPECT_DOUBLE_EQ(panel.feedback->metrics.position_error[0].rms, other.feedback->metrics.position_error[0].rms);
+}
+
+}  // namespace
+}  // namespace stewart::panels
