@@ -21,18 +21,8 @@ constexpr double kDeg = kDegPerRad;
 void drawValue(workbench::AppState& state, const std::string& pointer, const std::string& key,
                const nlohmann::json& value, const nlohmann::json& trajectory, bool rotary) {
   if (key == "note") return drawNote(value);
-  if (value.is_number_integer()) {
-    // Integers (order, seed, test number) stay integers: the parser rejects 4.0 where it wants 4.
-    int v = value.get<int>();
-    ImGui::PushID(pointer.c_str());
-    ImGui::SetNextItemWidth(ImGui::GetFontSize() * 8.0f);
-    const bool changed = ImGui::InputInt(key.c_str(), &v, 0, 0);
-    trackItem(dottedPath(pointer));
-    const bool deactivated = ImGui::IsItemDeactivated();
-    ImGui::PopID();
-    if (changed) state.queueSetValue(pointer, v);
-    if (deactivated) state.queue("end edit", [](workbench::AppState& s) { s.document.endMerge(); });
-  } else if (value.is_number()) {
+  if (value.is_number()) {
+    // documentNumber keeps whole numbers (order, seed, test number) whole.
     documentNumber(state, key.c_str(), pointer, trajectoryParameterUnit(key, trajectory, rotary).c_str());
   } else if (value.is_boolean()) {
     bool b = value.get<bool>();

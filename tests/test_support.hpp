@@ -15,6 +15,20 @@
 
 namespace stewart::test {
 
+// An example project of the repository: exampleProject("dlr_8dof.json").
+inline std::filesystem::path exampleProject(const std::string& file) {
+  return std::filesystem::path(STEWART_SOURCE_DIR) / "projects" / file;
+}
+
+// An empty folder under the build's test output, one per test (group/name):
+// ctest runs tests in parallel processes, so no two tests share one.
+inline std::filesystem::path freshTestDir(const std::string& group, const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(STEWART_TEST_OUTPUT_DIR) / group / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 // The message of the InputError `f` throws; "" and a test failure if it throws none.
 inline std::string errorOf(const std::function<void()>& f) {
   try {

@@ -19,7 +19,7 @@ constexpr ImGuiWindowFlags kFixedWindow = ImGuiWindowFlags_NoMove | ImGuiWindowF
                                           ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings;
 
 // Key indices are GLFW key codes in both backends (the headless backend maps them the same way).
-constexpr int kKeyS = 83, kKeyZ = 90, kKeyY = 89, kKeyO = 79, kKeyN = 78, kKeySpace = 32;
+constexpr int kKeyS = 83, kKeyZ = 90, kKeyY = 89, kKeyO = 79, kKeyN = 78;
 }  // namespace
 
 GuiApp::GuiApp(const GuiOptions& options)
@@ -66,24 +66,32 @@ void GuiApp::setCameraPreset(const std::string& name) {
   if (auto project = state_->document.project()) camera_ = OrbitCamera::fromCamera(cameraPreset(project->model, name));
 }
 
+void GuiApp::showProjectPanel(bool focus_open, bool focus_save_as) {
+  panels_.selected_tab = "Project";
+  panels_.project.focus_open = focus_open;
+  panels_.project.focus_save_as = focus_save_as;
+}
+
+void GuiApp::requestNewProject() {
+  state_->queue("new", [](workbench::AppState& s) {
+    s.requestDiscarding("start a new project", [](workbench::AppState& a) { a.newProject(); });
+  });
+}
+
 void GuiApp::handleShortcuts() {
   const ImGuiIO& io = ImGui::GetIO();
-  if (!io.KeyCtrl) return;
-  // While a text field is being edited, Ctrl+Z belongs to the field.
-  if (io.WantTextInput) return;
+  // While a text field is being edited, Ctrl+Z and the others belong to the field.
+  if (!io.KeyCtrl || io.WantTextInput) return;
   if (ImGui::IsKeyPressed(kKeyZ, false)) io.KeyShift ? state_->queueRedo() : state_->queueUndo();
   if (ImGui::IsKeyPressed(kKeyY, false)) state_->queueRedo();
   if (ImGui::IsKeyPressed(kKeyS, false)) {
     if (state_->document.path().empty() || io.KeyShift)
-      panels_.selected_tab = "Project", panels_.project.focus_save_as = true;
+      showProjectPanel(false, true);
     else
       state_->queue("save", [](workbench::AppState& s) { s.save(); });
   }
-  if (ImGui::IsKeyPressed(kKeyO, false)) panels_.selected_tab = "Project", panels_.project.focus_open = true;
-  if (ImGui::IsKeyPressed(kKeyN, false))
-    state_->queue("new", [](workbench::AppState& s) {
-      s.requestDiscarding("start a new project", [](workbench::AppState& st) { st.newProject(); });
-    });
+  if (ImGui::IsKeyPressed(kKeyO, false)) showProjectPanel(true, false);
+  if (ImGui::IsKeyPressed(kKeyN, false)) requestNewProject();
 }
 
 void GuiApp::drawMenuBar() {
@@ -91,17 +99,13 @@ void GuiApp::drawMenuBar() {
   if (!ImGui::BeginMainMenuBar()) return;
   if (ImGui::BeginMenu("File")) {
     panels::trackItem("menu File");
-    if (ImGui::MenuItem("New", "Ctrl+N"))
-      s.queue("new", [](workbench::AppState& st) {
-        st.requestDiscarding("start a new project", [](workbench::AppState& a) { a.newProject(); });
-      });
+    if (ImGui::MenuItem("New", "Ctrl+N")) requestNewProject();
     panels::trackItem("menu File/New");
-    if (ImGui::MenuItem("Open...", "Ctrl+O")) panels_.selected_tab = "Project", panels_.project.focus_open = true;
+    if (ImGui::MenuItem("Open...", "Ctrl+O")) showProjectPanel(true, false);
     if (ImGui::MenuItem("Save", "Ctrl+S", false, !s.document.path().empty()))
       s.queue("save", [](workbench::AppState& st) { st.save(); });
     panels::trackItem("menu File/Save");
-    if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S"))
-      panels_.selected_tab = "Project", panels_.project.focus_save_as = true;
+    if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S")) showProjectPanel(false, true);
     if (ImGui::BeginMenu("Recent", !s.recent.paths().empty())) {
       for (const auto& path : s.recent.paths())
         if (ImGui::MenuItem(path.string().c_str())) {

@@ -69,6 +69,8 @@ class GuiApp {
   void drawStatusBar(float y, float w, float h);
   void drawPrompts();
   void handleShortcuts();
+  void showProjectPanel(bool focus_open, bool focus_save_as);
+  void requestNewProject();
   Scene currentScene() const;
   std::string viewportKey() const;
   void saveRequestedViewportImage();  // the Render panel's request, on the GL thread

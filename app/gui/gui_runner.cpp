@@ -614,7 +614,7 @@ int runGui(const GuiRunOptions& options) {
       if (script)
         driver.runScript(*script);
       else if (options.headless)
-        for (long i = 0; i < std::max(1L, options.max_frames); ++i) driver.frame(nullptr);
+        for (long i = 0; i < (options.max_frames > 0 ? options.max_frames : 3); ++i) driver.frame(nullptr);
       else
         driver.runInteractive();
       if (!options.screenshot.empty()) {

@@ -143,11 +143,9 @@ void AppState::acceptRecovery() {
   if (!recovery_offer) return;
   const Autosave offer = std::move(*recovery_offer);
   recovery_offer.reset();
-  const fs::path path = offer.project_path;
   // Recovery is an edit of the opened document, so it can be undone.
   document.edit("recover autosave of " + offer.saved_utc, [&](nlohmann::json& d) { d = offer.document; });
   log.info("recovered unsaved changes from " + offer.saved_utc + " (" + offer.file.string() + ")");
-  (void)path;
 }
 
 void AppState::declineRecovery() {

@@ -13,6 +13,7 @@
 #include "app/workbench/app_state.hpp"
 #include "panels/widgets.hpp"
 #include "tests/panels/imgui_frames.hpp"
+#include "tests/test_support.hpp"
 
 namespace stewart::panels {
 namespace {
@@ -20,20 +21,11 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path example() {
-  return fs::path(STEWART_SOURCE_DIR) / "projects" / "dlr_8dof.json";
+  return test::exampleProject("dlr_8dof.json");
 }
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(STEWART_TEST_OUTPUT_DIR) / "simulation_panel" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-const TrajectorySpec& specNamed(const Project& project, const std::string& name) {
-  for (const auto& spec : project.trajectories)
-    if (spec.name == name) return spec;
-  throw std::runtime_error("no trajectory " + name);
+  return test::freshTestDir("simulation_panel", name);
 }
 
 // Simulates the first `duration` seconds here and applies the finish like BackgroundJobs::poll.
@@ -41,7 +33,7 @@ void simulateNow(workbench::AppState& state, SimulationPanelState& panel, const 
   const auto project = state.document.project();
   workbench::JobControl control;
   const workbench::JobFinish finish =
-      simulationJob(project, specNamed(*project, name), simulationOptionsFor(*project, name, 1e-3, true), duration,
+      simulationJob(project, findTrajectory(*project, name), simulationOptionsFor(*project, name, 1e-3, true), duration,
                     state.document.compiledRevision(), panel.feedback, control);
   ASSERT_TRUE(finish);
   finish(state);
@@ -142,7 +134,7 @@ TEST(SimulationPanel, ACancelledRunKeepsWhatItSimulated) {
   ASSERT_TRUE(state.openProject(example()));
   SimulationPanelState panel;
   const auto project = state.document.project();
-  const TrajectorySpec spec = specNamed(*project, "roll_chirp");
+  const TrajectorySpec spec = findTrajectory(*project, "roll_chirp");
   const SimulationOptions options = simulationOptionsFor(*project, spec.name, 1e-3, true);
   const int id = state.jobs.start(simulationJobName(spec.name),
                                   [project, spec, options, feedback = panel.feedback](workbench::JobControl& c) {

@@ -12,6 +12,7 @@
 #include "app/workbench/app_state.hpp"
 #include "panels/widgets.hpp"
 #include "tests/panels/imgui_frames.hpp"
+#include "tests/test_support.hpp"
 
 namespace stewart::panels {
 namespace {
@@ -19,20 +20,11 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path example() {
-  return fs::path(STEWART_SOURCE_DIR) / "projects" / "dlr_8dof.json";
+  return test::exampleProject("dlr_8dof.json");
 }
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(STEWART_TEST_OUTPUT_DIR) / "trajectory_panel" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-const TrajectorySpec& specNamed(const Project& project, const std::string& name) {
-  for (const auto& spec : project.trajectories)
-    if (spec.name == name) return spec;
-  throw std::runtime_error("no trajectory " + name);
+  return test::freshTestDir("trajectory_panel", name);
 }
 
 // Runs the job's work here and applies its finish like BackgroundJobs::poll.
@@ -88,7 +80,7 @@ TEST(TrajectoryPanel, BuildStoresTheRunShowsItsMotionAndLogs) {
   ASSERT_TRUE(state.openProject(example()));
   TrajectoryPanelState panel;
   const auto project = state.document.project();
-  const TrajectorySpec& spec = specNamed(*project, "heave_sine");
+  const TrajectorySpec& spec = findTrajectory(*project, "heave_sine");
   EXPECT_EQ(describeTrajectorySource(spec), "test_signal sine on z, 10 s at 1000 Hz");
   buildNow(state, panel, spec);
   ASSERT_EQ(state.trajectory_runs.count("heave_sine"), 1u);
@@ -110,7 +102,7 @@ TEST(TrajectoryPanel, TheChirpReportsItsVelocityViolationsFromAbout13point8s) {
   workbench::AppState state(freshDir("chirp"));
   ASSERT_TRUE(state.openProject(example()));
   TrajectoryPanelState panel;
-  buildNow(state, panel, specNamed(*state.document.project(), "roll_chirp"));
+  buildNow(state, panel, findTrajectory(*state.document.project(), "roll_chirp"));
   const workbench::TrajectoryRun& run = state.trajectory_runs.at("roll_chirp");
   ASSERT_FALSE(run.analysis.violations.empty());
   const TrajectoryViolation& first = run.analysis.violations.front();
@@ -141,7 +133,7 @@ TEST(TrajectoryPanel, BuildRunsAsANamedBackgroundJob) {
   EXPECT_EQ(trajectoryJobName("leg1_step"), "trajectory leg1_step");
   TrajectoryPanelState panel;
   const auto project = state.document.project();
-  const TrajectorySpec spec = specNamed(*project, "leg1_step");
+  const TrajectorySpec spec = findTrajectory(*project, "leg1_step");
   state.jobs.start(trajectoryJobName(spec.name), [project, spec, feedback = panel.feedback](workbench::JobControl& c) {
     return buildTrajectoryJob(project, spec, 0, feedback, c);
   });
@@ -199,7 +191,7 @@ TEST_F(TrajectoryPanelFrames, AViolationOrAPlotClickMovesTheTimelineOnThisTrajec
   ASSERT_TRUE(state.openProject(example()));
   TrajectoryPanelState panel;
   panel.selected = 1;  // roll_chirp
-  buildNow(state, panel, specNamed(*state.document.project(), "roll_chirp"));
+  buildNow(state, panel, findTrajectory(*state.document.project(), "roll_chirp"));
   // Another motion in front: the clicks bring the chirp back.
   workbench::Motion other;
   other.name = "other";
@@ -226,7 +218,7 @@ TEST_F(TrajectoryPanelFrames, DrawsTheBuiltChirpWithItsViolationsAndPlots) {
   ASSERT_TRUE(state.openProject(example()));
   TrajectoryPanelState panel;
   panel.selected = 1;  // roll_chirp
-  buildNow(state, panel, specNamed(*state.document.project(), "roll_chirp"));
+  buildNow(state, panel, findTrajectory(*state.document.project(), "roll_chirp"));
   for (int i = 0; i < 3; ++i) frame(state, panel);
   widgetRegistry().beginFrame();  // the last frame becomes what find() reads
   EXPECT_TRUE(widgetRegistry().find("Trajectory/Build"));

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <thread>
 
+#include "tests/test_support.hpp"
+
 namespace stewart::workbench {
 namespace {
 
@@ -17,14 +19,11 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 fs::path example() {
-  return fs::path(STEWART_SOURCE_DIR) / "projects" / "dlr_8dof.json";
+  return test::exampleProject("dlr_8dof.json");
 }
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(STEWART_TEST_OUTPUT_DIR) / "workbench" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return test::freshTestDir("workbench", name);
 }
 
 TEST(AppState, QueuedEditsApplyOnlyWhenTheFrameAppliesThem) {

@@ -8,16 +8,15 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "tests/test_support.hpp"
+
 namespace stewart::workbench {
 namespace {
 
 namespace fs = std::filesystem;
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(STEWART_TEST_OUTPUT_DIR) / "workbench" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return test::freshTestDir("workbench", name);
 }
 
 Project dlr(double base_radius) {

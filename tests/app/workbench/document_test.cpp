@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "engine/core/error.hpp"
+#include "tests/test_support.hpp"
 
 namespace stewart::workbench {
 namespace {
@@ -15,14 +16,11 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path example() {
-  return fs::path(STEWART_SOURCE_DIR) / "projects" / "dlr_8dof.json";
+  return test::exampleProject("dlr_8dof.json");
 }
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(STEWART_TEST_OUTPUT_DIR) / "workbench" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return test::freshTestDir("workbench", name);
 }
 
 constexpr const char* kRadius = "/platform/geometry/base_radius";
