@@ -1,6 +1,7 @@
 #include "panels/trajectory_panel.hpp"
 
 #include <imgui.h>
+#include <imgui_stdlib.h>
 
 #include <algorithm>
 #include <cmath>
@@ -28,7 +29,20 @@ void drawValue(workbench::AppState& state, const std::string& pointer, const std
     bool b = value.get<bool>();
     if (checkbox((key + "##" + pointer).c_str(), &b)) state.queueSetValue(pointer, b);
   } else if (value.is_string()) {
-    if (key != "name") ImGui::Text("%s: %s", key.c_str(), value.get<std::string>().c_str());
+    if (key == "type" || key == "step") {
+      ImGui::Text("%s: %s", key.c_str(), value.get<std::string>().c_str());  // changing these changes the schema
+    } else {
+      // Names, file paths, axes, signals, units: edited in place like the numbers (one undo step per field).
+      std::string text = value.get<std::string>();
+      ImGui::PushID(pointer.c_str());
+      ImGui::SetNextItemWidth(ImGui::GetFontSize() * 16.0f);
+      const bool changed = ImGui::InputText(key.c_str(), &text);
+      trackItem(dottedPath(pointer));
+      const bool deactivated = ImGui::IsItemDeactivated();
+      ImGui::PopID();
+      if (changed) state.queueSetValue(pointer, text);
+      if (deactivated) state.queue("end edit", [](workbench::AppState& s) { s.document.endMerge(); });
+    }
   } else if (value.is_array() && !value.empty() && value.front().is_number()) {
     ImGui::TextUnformatted(key.c_str());
     ImGui::Indent();
@@ -285,6 +299,82 @@ void startBuild(workbench::AppState& state, TrajectoryPanelState& panel, const T
   });
 }
 
+// Sources a new trajectory can start from, with defaults that run on any platform (small motions about
+// home); file sources start with a file name to fill in (docs/PROJECT_FORMAT.md, "trajectories").
+const std::vector<std::pair<std::string, nlohmann::json>>& trajectoryTemplates() {
+  static const std::vector<std::pair<std::string, nlohmann::json>> templates = {
+      {"test signal: sine on z",
+       {{"type", "test_signal"},
+        {"signal", "sine"},
+        {"axis", "z"},
+        {"amplitude", 0.01},
+        {"frequency", 0.5},
+        {"duration", 10.0},
+        {"rate", 200.0}}},
+      {"test signal: chirp in roll",
+       {{"type", "test_signal"},
+        {"signal", "chirp"},
+        {"axis", "roll"},
+        {"amplitude_deg", 1.0},
+        {"f0", 0.1},
+        {"f1", 2.0},
+        {"sweep_time", 20.0},
+        {"duration", 20.0},
+        {"rate", 200.0}}},
+      {"breathing model",
+       {{"type", "breathing_model"},
+        {"amplitude", 0.01},
+        {"period", 4.0},
+        {"duration", 60.0},
+        {"rate", 100.0},
+        {"conditioning", nlohmann::json::array({{{"step", "scale_to_fit"}, {"margin", 0.1}}})}}},
+      {"pose trace file (CSV)", {{"type", "pose_trace"}, {"file", "motion.csv"}}},
+  };
+  return templates;
+}
+
+// "New trajectory" (from a source template) and "Remove trajectory", each one undoable document edit.
+void drawNewTrajectory(workbench::AppState& state, TrajectoryPanelState& panel) {
+  std::vector<std::string> names;
+  for (const auto& [name, json] : trajectoryTemplates()) names.push_back(name);
+  panel.new_source = std::clamp(panel.new_source, 0, static_cast<int>(names.size()) - 1);
+  ImGui::SetNextItemWidth(220);
+  combo("source", &panel.new_source, names);
+  ImGui::SameLine();
+  if (button("New trajectory")) {
+    nlohmann::json trajectory = trajectoryTemplates()[panel.new_source].second;
+    TrajectoryPanelState* target = &panel;  // the panel state outlives the frame's commands
+    state.queue("new trajectory", [trajectory, target](workbench::AppState& s) mutable {
+      const nlohmann::json& doc = s.document.json();
+      const nlohmann::json list = doc.value("trajectories", nlohmann::json::array());
+      std::string name;
+      for (int k = static_cast<int>(list.size()) + 1;; ++k) {
+        name = "trajectory_" + std::to_string(k);
+        if (std::none_of(list.begin(), list.end(), [&](const auto& t) { return t.value("name", "") == name; })) break;
+      }
+      trajectory["name"] = name;
+      s.document.edit("new trajectory " + name, [&](nlohmann::json& d) { d["trajectories"].push_back(trajectory); });
+      target->selected = static_cast<int>(s.document.json()["trajectories"].size()) - 1;
+      s.log.info("added trajectory " + name + " (" + trajectory["type"].get<std::string>() + ")");
+    });
+  }
+  const nlohmann::json& doc = state.document.json();
+  if (!doc.contains("trajectories") || !doc["trajectories"].is_array() || doc["trajectories"].empty()) return;
+  ImGui::SameLine();
+  if (button("Remove trajectory")) {
+    const int index = panel.selected;
+    state.queue("remove trajectory", [index](workbench::AppState& s) {
+      const nlohmann::json& list = s.document.json()["trajectories"];
+      if (index < 0 || index >= static_cast<int>(list.size())) return;
+      const std::string name = list[index].value("name", "?");
+      s.document.edit("remove trajectory " + name,
+                      [&](nlohmann::json& d) { d["trajectories"].erase(d["trajectories"].begin() + index); });
+      // Jobs that use it no longer validate: the message names them and Ctrl+Z brings it back.
+      s.log.info("removed trajectory " + name);
+    });
+  }
+}
+
 // The conditioning steps a trajectory can have, with the defaults a new one starts from
 // (docs/PROJECT_FORMAT.md, "conditioning").
 const std::vector<std::pair<std::string, nlohmann::json>>& conditioningTemplates() {
@@ -518,8 +608,9 @@ void updatePoseColumns(PoseColumns& columns, const std::vector<double>& times, c
 void drawTrajectoryPanel(workbench::AppState& state, TrajectoryPanelState& panel) {
   auto project = state.document.project();
   const nlohmann::json& doc = state.document.json();
+  drawNewTrajectory(state, panel);
   if (!doc.contains("trajectories") || !doc["trajectories"].is_array() || doc["trajectories"].empty()) {
-    ImGui::TextDisabled("The project has no trajectories (add them to the \"trajectories\" array of the file).");
+    ImGui::TextDisabled("The project has no trajectories yet: add one above.");
     return;
   }
   const nlohmann::json& list = doc["trajectories"];

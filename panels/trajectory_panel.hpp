@@ -43,8 +43,9 @@ struct PoseColumns {
 };
 
 struct TrajectoryPanelState {
-  int selected = 0;  // index into project->trajectories
-  int new_step = 0;  // the conditioning step "Add step" appends
+  int selected = 0;    // index into project->trajectories
+  int new_step = 0;    // the conditioning step "Add step" appends
+  int new_source = 0;  // the source template "New trajectory" starts from
   PlotView position_view, orientation_view, actuator_view, velocity_view;
   const void* plotted = nullptr;  // the run the views were fitted to (a new run fits them again)
   PoseColumns pose_columns;

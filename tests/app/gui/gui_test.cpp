@@ -163,6 +163,7 @@ TEST_P(PanelScript, PassesItsExpectations) {
 INSTANTIATE_TEST_SUITE_P(Scripts, PanelScript,
                          ::testing::Values(ScriptCase{"trajectory_build.txt", "dlr_8dof.json"},
                                            ScriptCase{"trajectory_pipeline.txt", "dlr_8dof.json"},
+                      ScriptCase{"trajectory_new.txt", "dlr_8dof.json"},
                                            ScriptCase{"simulation_run.txt", "dlr_8dof.json"},
                                            ScriptCase{"simulation_cancel.txt", "organ_breathing.json"},
                                            ScriptCase{"tuning_step.txt", "dlr_8dof.json"},
