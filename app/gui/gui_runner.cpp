@@ -75,14 +75,7 @@ void mapKeys(ImGuiIO& io) {
 }
 
 render::Image readBoundFramebuffer(const render::GlApi& gl, int width, int height) {
-  gl.Finish();
-  render::Image bottom_up(width, height);
-  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.rgba.data());
-  render::Image image(width, height);
-  const std::size_t row = static_cast<std::size_t>(width) * 4;
-  for (int y = 0; y < height; ++y)
-    std::copy_n(bottom_up.rgba.data() + (height - 1 - y) * row, row, image.rgba.data() + y * row);
+  render::Image image = render::readPixelsTopDown(gl, width, height);
   for (std::size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;  // the UI is opaque
   return image;
 }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 
 #include "app/render/scene_renderer.hpp"
@@ -133,20 +132,13 @@ void ViewportTarget::render(const Scene& scene, int width, int height, bool mult
 }
 
 render::Image ViewportTarget::read() {
-  render::Image image(width_, height_);
-  if (!texture_) return image;
+  if (!texture_) return render::Image(width_, height_);
   GLint previous = 0;
   gl_.GetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
-  gl_.Finish();
-  render::Image bottom_up(width_, height_);
   gl_.ReadBuffer(GL_COLOR_ATTACHMENT0);
-  gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.rgba.data());
+  render::Image image = render::readPixelsTopDown(gl_, width_, height_);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, static_cast<unsigned>(previous));
-  const std::size_t row = static_cast<std::size_t>(width_) * 4;
-  for (int y = 0; y < height_; ++y)
-    std::memcpy(image.rgba.data() + y * row, bottom_up.rgba.data() + (height_ - 1 - y) * row, row);
   return image;
 }
 

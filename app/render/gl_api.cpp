@@ -1,7 +1,10 @@
 #include "app/render/gl_api.hpp"
 
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
+
+#include "app/render/image.hpp"
 
 namespace stewart::render {
 
@@ -49,6 +52,19 @@ void checkGlError(const GlApi& gl, const char* what) {
   char code[16];
   std::snprintf(code, sizeof code, "0x%04x", static_cast<unsigned>(first));
   throw std::runtime_error(std::string(what) + ": GL error " + code + " (" + glErrorName(first) + ")");
+}
+
+Image readPixelsTopDown(const GlApi& gl, int width, int height) {
+  gl.Finish();
+  Image bottom_up(width, height);
+  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.rgba.data());
+  Image image(width, height);
+  const std::size_t row = static_cast<std::size_t>(width) * 4;
+  for (int y = 0; y < height; ++y)
+    std::memcpy(image.rgba.data() + static_cast<std::size_t>(y) * row,
+                bottom_up.rgba.data() + static_cast<std::size_t>(height - 1 - y) * row, row);
+  return image;
 }
 
 }  // namespace stewart::render

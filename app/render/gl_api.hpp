@@ -103,4 +103,10 @@ bool loadGlFunctions(GlApi& gl, GlGetProc getproc, std::string* missing = nullpt
 // glGetError reports an error; clears the whole error queue.
 void checkGlError(const GlApi& gl, const char* what);
 
+struct Image;
+// The colour of the bound read framebuffer's current read buffer, width x
+// height from the origin, as an RGBA8 image with top-down rows (GL rows are
+// bottom-up). Waits for the GPU (glFinish) first.
+Image readPixelsTopDown(const GlApi& gl, int width, int height);
+
 }  // namespace stewart::render

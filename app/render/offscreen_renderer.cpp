@@ -1,7 +1,6 @@
 #include "app/render/offscreen_renderer.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -129,20 +128,10 @@ Image OffscreenRenderer::readFrame() {
     gl.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
   gl.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
-  gl.Finish();
-  Image bottom_up(width_, height_);
   gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
-  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  gl.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.rgba.data());
+  Image image = readPixelsTopDown(gl, width_, height_);
   gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
   checkGlError(gl, "OffscreenRenderer::render");
-
-  Image image(width_, height_);
-  const std::size_t row = static_cast<std::size_t>(width_) * 4;
-  for (int y = 0; y < height_; ++y) {
-    std::memcpy(image.rgba.data() + static_cast<std::size_t>(y) * row,
-                bottom_up.rgba.data() + static_cast<std::size_t>(height_ - 1 - y) * row, row);
-  }
   return image;
 }
 
