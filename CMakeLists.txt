@@ -32,8 +32,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 
 add_subdirectory(engine)
+add_subdirectory(app)  # in the fuzz build only the GUI script reader (app/CMakeLists.txt)
 if(NOT STEWART_BUILD_FUZZERS)
-  add_subdirectory(app)
   add_subdirectory(panels)
 endif()
 

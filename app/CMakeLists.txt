@@ -6,6 +6,12 @@
 #   gui/     the GUI shell: ImGui frame, viewport, window and headless backends, scripts.
 # The CLI needs no display: offscreen rendering goes through OSMesa (llvmpipe),
 # never through libGL, GLFW or a window system.
+if(STEWART_BUILD_FUZZERS)
+  # The fuzz build has no graphics: of app/ it needs only the GUI's script reader.
+  add_subdirectory(gui)
+  return()
+endif()
+
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
 

@@ -142,10 +142,48 @@ if(STEWART_BUILD_BENCHMARKS)
   endif()
 endif()
 
+# Fuzz targets (tests/fuzz/fuzz_targets.hpp): one function per reader, built
+# into a libFuzzer binary each in the fuzz build, and replayed over the
+# regression corpus tests/fuzz/corpus/ by a normal test in the test build.
+set(STEWART_FUZZ_TARGETS
+  project_loader:projectLoader
+  c3d_reader:c3dReader
+  marker_csv_reader:markerCsvReader
+  pose_trace_reader:poseTraceReader
+  surrogate_reader:surrogateReader
+  gui_script_reader:guiScriptReader)
+set(STEWART_FUZZ_TARGET_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/project_loader_fuzz.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/c3d_fuzz.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/marker_csv_fuzz.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/pose_trace_fuzz.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/surrogate_fuzz.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/gui_script_fuzz.cpp)
+
+if(STEWART_BUILD_TESTS AND TARGET stewart_gui_script)
+  add_executable(stewart_fuzz_corpus_tests ${STEWART_FUZZ_TARGET_SOURCES}
+                                           ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus_replay_test.cpp)
+  target_link_libraries(stewart_fuzz_corpus_tests PRIVATE stewart_gui_script stewart_engine GTest::gtest
+                                                          GTest::gtest_main)
+  target_compile_definitions(stewart_fuzz_corpus_tests PRIVATE ${_test_definitions})
+  gtest_discover_tests(stewart_fuzz_corpus_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endif()
+
 if(STEWART_BUILD_FUZZERS)
   # The sanitizer flags for the engine come from the top-level CMakeLists.txt.
-  add_executable(fuzz_project_loader ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/project_loader_fuzz.cpp)
-  target_link_libraries(fuzz_project_loader PRIVATE stewart_engine)
-  target_compile_options(fuzz_project_loader PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(fuzz_project_loader PRIVATE -fsanitize=fuzzer,address,undefined)
+  # One library of all targets, one small binary per target (fuzz_<name>).
+  add_library(stewart_fuzz_targets STATIC ${STEWART_FUZZ_TARGET_SOURCES})
+  target_link_libraries(stewart_fuzz_targets PUBLIC stewart_gui_script stewart_engine)
+  add_custom_target(fuzzers)
+  foreach(_entry IN LISTS STEWART_FUZZ_TARGETS)
+    string(REPLACE ":" ";" _pair ${_entry})
+    list(GET _pair 0 _name)
+    list(GET _pair 1 _function)
+    add_executable(fuzz_${_name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/libfuzzer_main.cpp)
+    target_compile_definitions(fuzz_${_name} PRIVATE STEWART_FUZZ_TARGET=${_function})
+    target_link_libraries(fuzz_${_name} PRIVATE stewart_fuzz_targets)
+    target_compile_options(fuzz_${_name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(fuzz_${_name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    add_dependencies(fuzzers fuzz_${_name})
+  endforeach()
 endif()

@@ -1,13 +1,17 @@
 // `stewart`: the command-line front end of Stewart Workbench. Subcommands are
 // registered from one file each; this file parses, dispatches and maps errors
 // to exit codes (0 ok, 1 a job failed or FK did not converge, 2 bad usage or input).
+// An allocation failure is exit 1 with a message naming the command and the
+// memory limit; any other exception that gets here is an internal error (a bug).
 
 #include <cstdio>
 #include <exception>
+#include <new>
 
 #include "app/cli/cli_common.hpp"
 #include "app/media/render_job.hpp"
 #include "engine/core/error.hpp"
+#include "engine/core/out_of_memory.hpp"
 
 namespace {
 
@@ -37,7 +41,15 @@ int runCli(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitBadInput;
   }
   for (const Command& command : commands) {
-    if (command.app->parsed()) return command.run();
+    if (!command.app->parsed()) continue;
+    try {
+      return command.run();
+    } catch (const std::bad_alloc&) {
+      // A resource failure of the command, not a bug: exit 1 like a failed job.
+      std::fprintf(stderr, "error: %s\n",
+                   stewart::outOfMemoryMessage("`stewart " + command.app->get_name() + "`").c_str());
+      return kExitFailed;
+    }
   }
   return kExitBadInput;
 }

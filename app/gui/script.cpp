@@ -1,11 +1,11 @@
 #include "app/gui/script.hpp"
 
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <utility>
 
 #include "engine/core/error.hpp"
+#include "engine/core/input_file.hpp"
 
 namespace stewart::gui {
 
@@ -93,11 +93,7 @@ Script parseScript(const std::string& text, const std::string& source) {
 }
 
 Script readScript(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot read the script");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseScript(text.str(), path.string());
+  return parseScript(readInputFile(path, "GUI script", kMaxDocumentFileBytes), path.string());
 }
 
 }  // namespace stewart::gui

@@ -1,7 +1,6 @@
 #include "app/workbench/session_files.hpp"
 
 #include <cstdlib>
-#include <fstream>
 #include <functional>
 #include <system_error>
 
@@ -20,11 +19,11 @@ fs::path stateDirectory() {
 }
 
 namespace {
+// The session's own files are a convenience: a missing or damaged one (even
+// one replaced by a device or a huge file) reads as absent.
 std::optional<nlohmann::json> readJsonQuietly(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) return std::nullopt;
   try {
-    return nlohmann::json::parse(in);
+    return readJsonFile(file);
   } catch (const std::exception&) {
     return std::nullopt;
   }

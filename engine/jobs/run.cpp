@@ -4,9 +4,11 @@
 #include <ctime>
 #include <fstream>
 #include <map>
+#include <new>
 #include <system_error>
 
 #include "engine/core/error.hpp"
+#include "engine/core/out_of_memory.hpp"
 #include "engine/jobs/kinematic_jobs.hpp"
 #include "engine/jobs/optimize_job.hpp"
 #include "engine/jobs/simulation_jobs.hpp"
@@ -55,6 +57,9 @@ JobOutcome runJob(const Project& project, const JobSpec& job, const std::filesys
     }
   } catch (const InputError&) {
     throw;
+  } catch (const std::bad_alloc&) {
+    outcome.status = "failed";
+    outcome.message = "error: " + outOfMemoryMessage("job '" + job.name + "'");
   } catch (const std::exception& e) {
     // A solver bug or resource failure: report it as this job's failure so the
     // other jobs of the run still produce their results.

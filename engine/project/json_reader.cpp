@@ -56,9 +56,39 @@ void failWithout(const Location& at, const std::string& what, const std::string&
   throw InputError(at.source + ": " + at.where() + ": " + what + ", expected " + expected);
 }
 
+namespace {
+
+// Appends the compact JSON text of `value` to `out`, stopping once `out` is
+// longer than `limit`: dumping a whole huge array (or a deep one: dump
+// recurses per level) for an 80-character message would cost its whole size.
+// Recursion stays within `limit` levels, as each level adds a character.
+void appendBounded(const json& value, std::string& out, std::size_t limit) {
+  if (value.is_string()) {
+    const std::string& text = value.get_ref<const std::string&>();
+    // A cut multi-byte character is shown as U+FFFD rather than thrown on.
+    out += json(text.substr(0, limit)).dump(-1, ' ', false, json::error_handler_t::replace);
+    return;
+  }
+  if (!value.is_structured()) {
+    out += value.dump();
+    return;
+  }
+  out += value.is_array() ? '[' : '{';
+  bool first = true;
+  for (auto it = value.begin(); it != value.end() && out.size() <= limit; ++it, first = false) {
+    if (!first) out += ',';
+    if (value.is_object()) out += json(it.key()).dump(-1, ' ', false, json::error_handler_t::replace) + ':';
+    appendBounded(*it, out, limit);
+  }
+  out += value.is_array() ? ']' : '}';
+}
+
+}  // namespace
+
 std::string describeValue(const json& value) {
   constexpr std::size_t kMaxLength = 80;
-  std::string text = value.dump();
+  std::string text;
+  appendBounded(value, text, kMaxLength);
   if (text.size() > kMaxLength) text = text.substr(0, kMaxLength - 3) + "...";
   return text;
 }

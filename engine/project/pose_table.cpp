@@ -1,15 +1,14 @@
 #include "engine/project/pose_table.hpp"
 
 #include <array>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <numbers>
 #include <optional>
+#include <sstream>
 #include <string_view>
 
+#include "engine/core/input_file.hpp"
 #include "engine/core/text_number.hpp"
 
 namespace stewart {
@@ -179,8 +178,7 @@ PoseTable parsePoseTable(std::istream& in, const std::string& source_name) {
 }
 
 PoseTable readPoseTable(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot open pose table: " + std::strerror(errno));
+  std::istringstream in(readInputFile(path, "pose table", kMaxRecordingFileBytes));
   return parsePoseTable(in, path.string());
 }
 

@@ -7,16 +7,15 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <iterator>
-#include <memory>
-#include <set>
+#include <new>
 #include <string>
 #include <system_error>
 #include <vector>
 
+#include "engine/core/input_file.hpp"
 #include "engine/project/camera_parser.hpp"
 #include "engine/project/job_parser.hpp"
+#include "engine/project/json_document.hpp"
 #include "engine/project/json_reader.hpp"
 #include "engine/project/load_case_parser.hpp"
 #include "engine/project/platform_parser.hpp"
@@ -29,23 +28,6 @@ using project_detail::Location;
 using project_detail::ObjectReader;
 
 namespace {
-
-// 1-based line and column of the byte at 0-based offset `index` in `text`.
-std::pair<std::size_t, std::size_t> lineAndColumn(const std::string& text, std::size_t index) {
-  index = std::min(index, text.size());
-  const auto begin = text.begin(), at = text.begin() + static_cast<std::ptrdiff_t>(index);
-  const std::size_t line = 1 + static_cast<std::size_t>(std::count(begin, at, '\n'));
-  const std::size_t line_start = text.rfind('\n', index == 0 ? std::string::npos : index - 1);
-  const std::size_t column = line_start == std::string::npos || index == 0 ? index + 1 : index - line_start;
-  return {line, column};
-}
-
-// nlohmann's message without its "[json.exception...] parse error at line L, column C: " prefix.
-std::string parseErrorDetail(const std::string& what) {
-  const auto column = what.find("column ");
-  const auto colon = column == std::string::npos ? std::string::npos : what.find(": ", column);
-  return colon == std::string::npos ? what : what.substr(colon + 2);
-}
 
 std::string errnoText() {
   return std::strerror(errno);
@@ -112,73 +94,8 @@ bool writeAll(int fd, const std::string& text) {
 
 }  // namespace
 
-namespace {
-
-// nlohmann keeps the last of repeated keys silently; a project file with the
-// same key twice is almost always an editing mistake, so it is an error that
-// names the key's JSON pointer.
-nlohmann::json::parser_callback_t rejectDuplicateKeys(const std::filesystem::path& path) {
-  struct Frame {
-    bool object;
-    std::set<std::string> keys;
-    std::string key;
-    long index = -1;
-  };
-  auto stack = std::make_shared<std::vector<Frame>>();
-  auto pointer = [stack](std::size_t depth) {
-    std::string p;
-    for (std::size_t i = 0; i < depth; ++i) {
-      const Frame& f = (*stack)[i];
-      p += "/" + (f.object ? f.key : std::to_string(f.index));
-    }
-    return p;
-  };
-  return [stack, pointer, path](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
-    using Event = nlohmann::json::parse_event_t;
-    auto next_in_array = [&] {
-      if (!stack->empty() && !stack->back().object) ++stack->back().index;
-    };
-    switch (event) {
-      case Event::object_start:
-      case Event::array_start:
-        next_in_array();
-        stack->push_back({event == Event::object_start, {}, {}, -1});
-        break;
-      case Event::object_end:
-      case Event::array_end:
-        if (!stack->empty()) stack->pop_back();
-        break;
-      case Event::key: {
-        Frame& f = stack->back();
-        f.key = parsed.get<std::string>();
-        if (!f.keys.insert(f.key).second)
-          throw InputError(path.string() + ": " + pointer(stack->size()) + ": duplicate key \"" + f.key +
-                           "\": got it twice in one object, expected each key once");
-        break;
-      }
-      case Event::value:
-        next_in_array();
-        break;
-    }
-    return true;
-  };
-}
-
-}  // namespace
-
 nlohmann::json readJsonFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open JSON file: " + errnoText());
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(path.string() + ": cannot read JSON file: " + errnoText());
-  try {
-    return nlohmann::json::parse(text, rejectDuplicateKeys(path));
-  } catch (const nlohmann::json::parse_error& e) {
-    // e.byte counts the characters read, so the offending one is at e.byte - 1.
-    const auto [line, column] = lineAndColumn(text, e.byte == 0 ? 0 : e.byte - 1);
-    throw InputError(path.string() + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                     ": JSON syntax error: " + parseErrorDetail(e.what()));
-  }
+  return parseJsonDocument(readInputFile(path, "JSON file", kMaxDocumentFileBytes), path.string());
 }
 
 void applyOverride(nlohmann::json& document, const std::string& assignment) {
@@ -187,6 +104,9 @@ void applyOverride(nlohmann::json& document, const std::string& assignment) {
     throw InputError("override \"" + assignment + "\": expected PATH=VALUE, e.g. platform.actuators.max=2.5");
   const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
   // VALUE is JSON if it parses as JSON, else a plain string (so name=My Lift works).
+  if (offsetBeyondNesting(text, kMaxJsonNesting))
+    throw InputError("override \"" + assignment.substr(0, eq) + "=...\": the value is nested deeper than " +
+                     std::to_string(kMaxJsonNesting) + " levels, expected at most " + std::to_string(kMaxJsonNesting));
   nlohmann::json value = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (value.is_discarded()) value = text;
   try {
@@ -232,11 +152,20 @@ Project parseProject(const nlohmann::json& document, const std::string& source, 
 }
 
 Project loadProject(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
-  nlohmann::json document = readJsonFile(path);
-  for (const std::string& assignment : overrides) applyOverride(document, assignment);
-  Project project = parseProject(document, path.string(), path.parent_path());
-  project.path = path;
-  return project;
+  try {
+    nlohmann::json document = readJsonFile(path);
+    for (const std::string& assignment : overrides) applyOverride(document, assignment);
+    Project project = parseProject(document, path.string(), path.parent_path());
+    project.path = path;
+    return project;
+  } catch (const nlohmann::json::exception& e) {
+    // A check missing in a parser (the fuzz harness reports these as findings):
+    // still the file's value at fault, so the user gets exit 2 naming the file.
+    throw InputError(path.string() + ": invalid project: " + e.what());
+  } catch (const std::bad_alloc&) {
+    throw InputError(path.string() + ": out of memory while loading the project: a size or count in it is " +
+                     "too large for this machine");
+  }
 }
 
 const TrajectorySpec& findTrajectory(const Project& project, const std::string& name) {

@@ -43,7 +43,10 @@ Camera findCamera(const Project& project, const std::string& name);
 // The trajectory of that name, or InputError listing the project's trajectories.
 const TrajectorySpec& findTrajectory(const Project& project, const std::string& name);
 
-// Reads and parses JSON; a syntax error names the file, line and column.
+// Reads and parses a JSON file (readInputFile with kMaxDocumentFileBytes, then
+// parseJsonDocument): a syntax error or an out-of-range number names the file,
+// line and column; a repeated key or nesting deeper than kMaxJsonNesting is an
+// InputError too.
 nlohmann::json readJsonFile(const std::filesystem::path& path);
 
 // Applies "PATH=VALUE": PATH is a JSON pointer ("/platform/stroke/max") or a
@@ -56,7 +59,9 @@ void applyOverride(nlohmann::json& document, const std::string& assignment);
 // file path); relative file paths in jobs resolve against `base_dir`.
 Project parseProject(const nlohmann::json& document, const std::string& source, const std::filesystem::path& base_dir);
 
-// readJsonFile + applyOverride for each override + parseProject.
+// readJsonFile + applyOverride for each override + parseProject. Whatever goes
+// wrong with the file's content, including a nlohmann::json exception or an
+// allocation failure while validating, is an InputError naming the file.
 Project loadProject(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
 
 // Canonical text of a document: keys sorted, two-space indent, trailing newline,

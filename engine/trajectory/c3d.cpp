@@ -3,15 +3,13 @@
 #include <algorithm>
 #include <bit>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <utility>
 
 #include "engine/core/error.hpp"
+#include "engine/core/input_file.hpp"
 
 namespace stewart {
 
@@ -488,16 +486,8 @@ C3dFile parseC3d(std::span<const std::uint8_t> bytes, const std::string& source_
 }
 
 C3dFile readC3d(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) throw InputError(name + ": cannot open C3D file: " + std::strerror(errno));
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) throw InputError(name + ": cannot read file size: " + ec.message());
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
-  if (size > 0 && !stream.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size)))
-    throw InputError(name + ": byte " + std::to_string(stream.gcount()) + ": read failed");
-  return parseC3d(bytes, name);
+  const std::string bytes = readInputFile(path, "C3D file", kMaxRecordingFileBytes);
+  return parseC3d({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}, path.string());
 }
 
 }  // namespace stewart

@@ -3,16 +3,16 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <optional>
 #include <set>
 #include <sstream>
+
+#include "engine/core/input_file.hpp"
 
 namespace stewart {
 
@@ -552,17 +552,8 @@ MarkerRecording parseMarkerCsv(std::string_view text, const std::string& source_
 
 MarkerRecording readMarkerCsv(const std::filesystem::path& path, const MarkerCsvOptions& options,
                               MarkerCsvDetails* details) {
-  const std::string source = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(source + ": cannot open the marker CSV file: " + std::strerror(errno));
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw InputError(source + ": cannot read the marker CSV file");
-  std::string buffer(static_cast<std::size_t>(size), '\0');
-  in.seekg(0, std::ios::beg);
-  in.read(buffer.data(), size);
-  if (!in) throw InputError(source + ": failed reading the marker CSV file");
-  return parseMarkerCsv(buffer, source, options, details);
+  const std::string text = readInputFile(path, "marker CSV file", kMaxRecordingFileBytes);
+  return parseMarkerCsv(text, path.string(), options, details);
 }
 
 }  // namespace stewart

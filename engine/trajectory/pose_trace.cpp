@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <numbers>
+#include <sstream>
 #include <utility>
 
+#include "engine/core/input_file.hpp"
 #include "engine/core/text_number.hpp"
 
 namespace stewart {
@@ -240,8 +239,7 @@ PoseTrajectory parsePoseTrace(std::istream& in, const std::string& source_name, 
 }
 
 PoseTrajectory readPoseTrace(const std::filesystem::path& path, const PoseTraceOptions& options) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot open pose trace: " + std::strerror(errno));
+  std::istringstream in(readInputFile(path, "pose trace", kMaxRecordingFileBytes));
   return parsePoseTrace(in, path.string(), options);
 }
 

@@ -1,11 +1,10 @@
 #include "engine/trajectory/surrogate.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
+#include <sstream>
 #include <string_view>
 
+#include "engine/core/input_file.hpp"
 #include "engine/core/text_number.hpp"
 #include "engine/trajectory/pose_trace.hpp"
 
@@ -107,8 +106,7 @@ PoseTrajectory surrogateTrajectory(const SurrogateSignal& signal, const Surrogat
 }
 
 PoseTrajectory readSurrogate(const std::filesystem::path& path, const SurrogateOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open surrogate trace: " + std::strerror(errno));
+  std::istringstream in(readInputFile(path, "surrogate trace", kMaxRecordingFileBytes));
   const SurrogateSignal signal = parseSurrogateSignal(in, path.string(), options.time_unit);
   return surrogateTrajectory(signal, options, path.string() + " surrogate");
 }

@@ -4,9 +4,11 @@
 // STEWART_TEST_OUTPUT_DIR/cli/<test>.
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -105,5 +107,25 @@ inline std::size_t lineCount(const fs::path& path) {
   while (std::getline(in, line)) lines += line.empty() ? 0 : 1;
   return lines;
 }
+
+// Caps the address space of this test process and so of every `stewart` it
+// starts while the object lives: a program that allocates without bound (a
+// reader taking /dev/zero for a file) fails at the cap within seconds instead
+// of filling the machine's memory.
+class ScopedAddressSpaceLimit {
+ public:
+  explicit ScopedAddressSpaceLimit(rlim_t bytes) {
+    ::getrlimit(RLIMIT_AS, &saved_);
+    struct rlimit limited = saved_;
+    limited.rlim_cur = saved_.rlim_max == RLIM_INFINITY ? bytes : std::min(bytes, saved_.rlim_max);
+    ::setrlimit(RLIMIT_AS, &limited);
+  }
+  ~ScopedAddressSpaceLimit() { ::setrlimit(RLIMIT_AS, &saved_); }
+  ScopedAddressSpaceLimit(const ScopedAddressSpaceLimit&) = delete;
+  ScopedAddressSpaceLimit& operator=(const ScopedAddressSpaceLimit&) = delete;
+
+ private:
+  struct rlimit saved_ {};
+};
 
 }  // namespace stewart::test::cli

@@ -126,7 +126,7 @@ TEST(PoseTable, ReadsFilesAndNamesMissingOnes) {
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr(path.string()));
-    EXPECT_THAT(e.what(), HasSubstr("cannot open pose table"));
+    EXPECT_THAT(e.what(), HasSubstr("cannot open the pose table"));
   }
 }
 

@@ -392,6 +392,33 @@ TEST(Project, JsonSyntaxErrorNamesLineAndColumn) {
   EXPECT_THAT(errorOf([&] { readJsonFile(dir.path() / "absent.json"); }), HasSubstr("absent.json: cannot open"));
 }
 
+TEST(Project, Issue14Case07_NumbersBeyondADoubleNameFileLineAndColumn) {
+  // Before: nlohmann's out_of_range "number overflow" escaped as an internal error naming no file.
+  TempDir dir;
+  const auto top = dir.write("version.json", "{\"format_version\": 1e400}\n");
+  EXPECT_THAT(errorOf([&] { loadProject(top); }), HasSubstr(top.string() + ":1:20: number out of range: got 1e400"));
+  std::string text = readText(projectsDir() / "organ_breathing.json");
+  const std::string field = "\"crank_length\": 0.030";
+  ASSERT_NE(text.find(field), std::string::npos);
+  text.replace(text.find(field), field.size(), "\"crank_length\": 1e309");
+  const auto organ = dir.write("organ.json", text);
+  EXPECT_THAT(errorOf([&] { loadProject(organ); }),
+              HasSubstr(organ.string() + ":19:23: number out of range: got 1e309"));
+}
+
+TEST(Project, Issue14Case07_DeepNestingIsRefusedBeforeAnythingRecursesOverIt) {
+  // Before: 100000 nested arrays parsed, and the "wrong type" message dumped the
+  // value recursively: a stack overflow (SIGSEGV) instead of an error.
+  TempDir dir;
+  const auto deep = dir.write("deep.json", std::string(100000, '[') + std::string(100000, ']'));
+  EXPECT_THAT(errorOf([&] { loadProject(deep); }),
+              HasSubstr(deep.string() + ":1:257: JSON nested too deeply: got more than 256 levels"));
+  const auto deep_field = dir.write("deep_field.json", "{\"format_version\": 1, \"name\": " + std::string(100000, '[') +
+                                                           std::string(100000, ']') + "}");
+  EXPECT_THAT(errorOf([&] { loadProject(deep_field); }),
+              HasSubstr(deep_field.string() + ":1:286: JSON nested too deeply"));
+}
+
 TEST(Project, DuplicateKeyNamesItsPointer) {
   TempDir dir;
   const auto path = dir.path() / "twice.json";

@@ -266,6 +266,15 @@ TEST(MarkerCsvErrors, MissingFile) {
   EXPECT_EQ(readError(path, at100Hz()), path.string() + ": cannot open the marker CSV file: No such file or directory");
 }
 
+TEST(MarkerCsvErrors, Issue14Case07_ADirectoryAsTheFileIsAnInputErrorNamingIt) {
+  // Before: the size of a directory (seek to its end) was taken for the file's and
+  // allocated, so reading threw std::bad_alloc (an internal error, exit 1).
+  const auto dir = std::filesystem::path(STEWART_TEST_OUTPUT_DIR) / "marker_csv" / "a_directory.csv";
+  std::filesystem::create_directories(dir);
+  EXPECT_EQ(readError(dir, at100Hz()),
+            dir.string() + ": is a directory, expected a regular file (the marker CSV file)");
+}
+
 // A Vicon Nexus export: a Devices section first, then Trajectories with blank cells where markers dropped out.
 const char* const kViconExport =
     "Devices\r\n"

@@ -1,0 +1,31 @@
+// Fuzz target of the pose-trace reader: text -> parsePoseTrace in SI units,
+// and in mm/deg/ms with an axis mapping, then the trajectory's checks.
+//
+//   build-fuzz/tests/fuzz_pose_trace_reader -max_total_time=30 CORPUS_DIR
+
+#include <sstream>
+#include <string>
+
+#include "engine/trajectory/pose_trace.hpp"
+#include "tests/fuzz/fuzz_targets.hpp"
+#include "tests/fuzz/recording_checks.hpp"
+
+namespace stewart::fuzz {
+
+void poseTraceReader(Input data) {
+  PoseTraceOptions si;
+  PoseTraceOptions mapped;
+  mapped.length_unit = "mm";
+  mapped.angle_unit = "deg";
+  mapped.time_unit = "ms";
+  mapped.axis_mapping = "x=-y, y=x, z=z";
+  for (const PoseTraceOptions& options : {si, mapped}) {
+    std::istringstream in{std::string(asText(data))};
+    try {
+      checkTrajectory(parsePoseTrace(in, "fuzz.txt", options), "pose trace");
+    } catch (const InputError&) {
+    }
+  }
+}
+
+}  // namespace stewart::fuzz
