@@ -45,7 +45,7 @@ TEST(JsonDocument, OffsetBeyondNestingSkipsStrings) {
 
 TEST(JsonDocument, NumbersBeyondADoubleNameLineAndColumn) {
   EXPECT_EQ(errorOf([] { parseJsonDocument("{\n  \"x\": [1, -1e400]}", "p.json"); }),
-            "p.json:2:13: number out of range: got -1e400, expected a number within the range of a double "
+            "p.json:2:12: number out of range: got -1e400, expected a number within the range of a double "
             "(magnitude below 1.8e308)");
   const std::string long_literal = "1" + std::string(400, '0');
   EXPECT_THAT(errorOf([&] { parseJsonDocument(long_literal, "p.json"); }),
