@@ -4,6 +4,7 @@
 #include <bit>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <utility>
@@ -326,13 +327,17 @@ C3dFile parseC3d(std::span<const std::uint8_t> bytes, const std::string& source_
   file.parameters = parseParameters(in, parameter_start + 4);
 
   if (const C3dParameter* used = file.parameter("POINT", "USED"); used != nullptr && !used->numbers().empty()) {
-    const auto raw = used->numbers().front();
-    const int value =
-        used->type == 2 ? static_cast<std::uint16_t>(static_cast<std::int16_t>(raw)) : static_cast<int>(raw);
-    if (value != file.point_count)
+    const double raw = used->numbers().front();
+    // An int16 count above 32767 reads as negative. A float is compared as it
+    // is: converting one outside int's range to int would be undefined.
+    const double value = used->type == 2 && raw < 0.0 ? raw + 65536.0 : raw;
+    if (value != static_cast<double>(file.point_count)) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.10g", value);
       in.fail(static_cast<std::uint64_t>(used->data_offset), "point count mismatch: POINT:USED is " +
-                                                                 std::to_string(value) + ", header word 2 is " +
+                                                                 std::string(text) + ", header word 2 is " +
                                                                  std::to_string(file.point_count));
+    }
   }
 
   file.scale_factor = firstNumber(file.parameter("POINT", "SCALE"), header_scale);
