@@ -44,7 +44,10 @@ seed_corpus() {
     gui_script_reader) cp tests/gui/scripts/*.txt "$corpus"/ ;;
     c3d_reader) if [[ -d $data/c3d ]]; then cp "$data"/c3d/*.c3d "$corpus"/; fi ;;
     # The chest recording is 1.6 MB: its first 64 KiB (header and ~80 frames) make the seed.
-    marker_csv_reader) if [[ -d $data/chest ]]; then head -c 65536 "$data"/chest/*.csv >"$corpus"/chest_head.csv; fi ;;
+    marker_csv_reader)
+      for csv in "$data"/chest/*.csv; do
+        if [[ -f $csv ]]; then head -c 65536 "$csv" >"$corpus/head_$(basename "$csv")"; fi
+      done ;;
   esac
 }
 
