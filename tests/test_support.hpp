@@ -2,6 +2,7 @@
 // Small helpers shared by the test suites.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "engine/core/error.hpp"
+#include "engine/core/output_file.hpp"
 
 namespace stewart::test {
 
@@ -38,6 +40,29 @@ inline std::string errorOf(const std::function<void()>& f) {
   }
   ADD_FAILURE() << "no InputError thrown";
   return {};
+}
+
+// Names of the temporary files of atomic writes (engine/core/output_file.hpp)
+// in `folder`: none may outlive a write.
+inline std::vector<std::string> temporaryFilesIn(const std::filesystem::path& folder) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    long pid = 0;
+    if (isTemporaryFileName(entry.path().filename().string(), pid)) names.push_back(entry.path().filename().string());
+  }
+  return names;
+}
+
+// The pid of a process that has ended (a child that exited at once): what a
+// killed process's leftover files carry. -1 if fork failed.
+inline long deadPid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  if (child < 0) return -1;
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return child;
 }
 
 // A fresh directory for the running test, removed with everything in it when
