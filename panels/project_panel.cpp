@@ -65,12 +65,34 @@ void drawBrowser(workbench::AppState& state, ProjectPanelState& panel) {
   ImGui::EndChild();
 }
 
+// The last failed save, until a save succeeds: a read-only file is replaced
+// only when the user says so here (or saved elsewhere with Save As).
+void drawSaveFailure(workbench::AppState& state) {
+  if (!state.save_failure) return;
+  const workbench::AppState::SaveFailure& failure = *state.save_failure;
+  ImGui::PushTextWrapPos(0.0f);
+  ImGui::TextColored(toVec4(kErrorColour), "Not saved: %s", failure.message.c_str());
+  ImGui::PopTextWrapPos();
+  if (!failure.read_only) return;
+  if (button("Replace the read-only file")) {
+    const std::filesystem::path path = failure.path;
+    state.queue("save over a read-only file", [path](workbench::AppState& s) {
+      if (path == s.document.path())
+        s.save(true);
+      else
+        s.saveAs(path, true);
+    });
+  }
+  ImGui::SameLine();
+  ImGui::TextDisabled("or choose another file with Save As");
+}
+
 }  // namespace
 
 void drawProjectPanel(workbench::AppState& state, ProjectPanelState& panel) {
   const auto& doc = state.document;
-  ImGui::Text("File: %s%s", doc.path().empty() ? "(not saved yet)" : displayPath(doc.path()).c_str(),
-              doc.dirty() ? "  * unsaved changes" : "");
+  ImGui::Text("File: %s%s%s", doc.path().empty() ? "(not saved yet)" : displayPath(doc.path()).c_str(),
+              state.document_read_only ? "  (read-only)" : "", doc.dirty() ? "  * unsaved changes" : "");
   if (button("New")) {
     state.queue("new", [](workbench::AppState& s) {
       s.requestDiscarding("start a new project", [](workbench::AppState& a) { a.newProject(); });
@@ -105,6 +127,7 @@ void drawProjectPanel(workbench::AppState& state, ProjectPanelState& panel) {
     const std::filesystem::path path = panel.save_as_path;
     state.queue("save as", [path](workbench::AppState& s) { s.saveAs(path); });
   }
+  drawSaveFailure(state);
   ImGui::TextDisabled("Type a path (absolute, or relative to the folder the GUI started in) or browse.");
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", std::filesystem::current_path().string().c_str());
   if (panel.browsing) drawBrowser(state, panel);

@@ -37,6 +37,23 @@ void drawJobFigures(JobOutcome& outcome, const std::filesystem::path& out_dir) {
   }
 }
 
+JobOutcome runRecordedJob(const Project& project, const JobSpec& job, const std::filesystem::path& out_dir,
+                          RunRecorder& recorder, ProgressLine& line) {
+  try {
+    return runJob(project, job, out_dir, [&line](const std::string&, double f) { line.update(f); });
+  } catch (const InputError& e) {
+    line.finish();
+    JobOutcome outcome;
+    outcome.name = job.name;
+    outcome.kind = job.kind;
+    outcome.status = "failed";
+    outcome.message = std::string("bad input: ") + e.what();
+    recorder.jobFinished(outcome);
+    recorder.finish();
+    throw;
+  }
+}
+
 void addOverrideOption(CLI::App& app, std::vector<std::string>& overrides) {
   app.add_option("--set", overrides,
                  "Override a project value for this run only: PATH=VALUE, PATH a JSON pointer (/a/b/0) or dotted "

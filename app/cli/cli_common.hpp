@@ -11,9 +11,12 @@
 #include <vector>
 
 #include "engine/jobs/run.hpp"
+#include "engine/jobs/run_record.hpp"
 #include "engine/project/project.hpp"
 
 namespace stewart::cli {
+
+class ProgressLine;
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailed = 1;
@@ -41,6 +44,14 @@ Command addGuiCommand(CLI::App& root);
 // out_dir and appends their names to its files. A figure that cannot be drawn
 // (no offscreen context, no font) fails the job with the reason.
 void drawJobFigures(JobOutcome& outcome, const std::filesystem::path& out_dir);
+
+// Runs one job of `run` or `optimize` (runJob) with its progress on `line`.
+// Bad input found while it runs (a malformed recording) is recorded as the
+// job's failure and the final results.json written before the InputError goes
+// on to exit 2, so the folder never keeps a "running" results.json of a run
+// that ended.
+JobOutcome runRecordedJob(const Project& project, const JobSpec& job, const std::filesystem::path& out_dir,
+                          RunRecorder& recorder, ProgressLine& line);
 
 // Adds the repeatable `--set PATH=VALUE` option.
 void addOverrideOption(CLI::App& app, std::vector<std::string>& overrides);

@@ -13,7 +13,9 @@
 
 #include "app/cli/cli_common.hpp"
 #include "engine/core/error.hpp"
-#include "engine/jobs/report_markdown.hpp"
+#include "engine/core/folder_lock.hpp"
+#include "engine/jobs/job_outputs.hpp"
+#include "engine/jobs/run_record.hpp"
 #include "engine/optimization/load_case.hpp"
 
 namespace stewart::cli {
@@ -103,6 +105,7 @@ JobSpec jobFromOptions(const Project& project, const OptimizeOptions& o) {
 void makeOutputFolder(const Project& project, const fs::path& dir) {
   if (isProjectInput(project, dir))
     throw InputError(fmt::format("--out {}: is an input of this run; choose a folder", dir.string()));
+  checkOutputFolder(dir, "--out");
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
@@ -184,16 +187,19 @@ int runOptimize(const OptimizeOptions& o) {
   run.project_file = fs::absolute(project.path).lexically_normal();
   run.started_utc = utcTimestampNow();
   run.overrides = o.overrides;
+  run.planned.push_back({job.name, job.kind, plannedOutputFiles(job, project.model, project.trajectories)});
+  // The same folder rules as `stewart run`: locked while written, results.json "running" until the end.
+  const FolderLock lock(out_dir, folderLockOwner("stewart optimize", run.started_utc), "--out");
+  RunRecorder recorder(out_dir, std::move(run));
   ProgressLine line(fmt::format("optimize '{}'", job.name));
-  JobOutcome outcome = runJob(project, job, out_dir, [&line](const std::string&, double f) { line.update(f); });
+  JobOutcome outcome = runRecordedJob(project, job, out_dir, recorder, line);
   line.finish();
   drawJobFigures(outcome, out_dir);
   fmt::print(stderr, "{} '{}' {} {:.3f} s{}\n", job.kind, job.name, outcome.status, outcome.wall_time_s,
              outcome.message.empty() ? "" : " -- " + outcome.message);
-  run.jobs.push_back(outcome);
+  recorder.jobFinished(outcome);
+  recorder.finish();
   const fs::path results = out_dir / "results.json";
-  writeJsonFileAtomically(resultsDocument(run), results);
-  writeTextFileAtomically(runReportMarkdown(run), out_dir / "report.md");
   if (o.json)
     printJson(outcomeToJson(outcome));
   else

@@ -85,8 +85,7 @@ int runRender(const RenderOptions& o) {
   settings.trail = o.trail;
   settings.video.preset = o.preset;
   settings.video.crf = o.crf;
-  if (isProjectInput(project, o.out))
-    throw InputError(fmt::format("--out {}: is an input of this run; choose another file", o.out));
+  media::checkRenderOutput(project, o.out, "--out");
   if (const auto missing = missingOptionalSource(spec))
     throw InputError(fmt::format("trajectory '{}': {}", spec.name, *missing));
   const BuiltTrajectory built = buildTrajectory(project.model, spec);

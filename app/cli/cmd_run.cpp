@@ -3,13 +3,17 @@
 // write DIR/<project-file-stem>/ each and an index DIR/results.json.
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <memory>
+#include <optional>
 #include <set>
 
 #include "app/cli/cli_common.hpp"
 #include "engine/core/error.hpp"
-#include "engine/jobs/report_markdown.hpp"
+#include "engine/core/folder_lock.hpp"
+#include "engine/jobs/job_outputs.hpp"
+#include "engine/jobs/run_record.hpp"
 
 namespace stewart::cli {
 namespace {
@@ -77,6 +81,7 @@ std::vector<std::string> folderNames(const std::vector<Project>& projects) {
 }
 
 void makeDirectory(const fs::path& dir) {
+  checkOutputFolder(dir, "--out");
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
@@ -103,68 +108,126 @@ std::vector<PlannedProject> plan(const RunOptions& o) {
   return planned;
 }
 
-void writeResults(const ProjectRun& run, const fs::path& out_dir) {
-  writeJsonFileAtomically(resultsDocument(run), out_dir / "results.json");
-  writeTextFileAtomically(runReportMarkdown(run), out_dir / "report.md");
-}
-
-ProjectRun runProject(const PlannedProject& p, const RunOptions& o, int& counter, int total) {
+ProjectRun newRun(const PlannedProject& p, const RunOptions& o, const std::string& started) {
   ProjectRun run;
   run.project_name = p.project.name;
   run.project_file = fs::absolute(p.project.path).lexically_normal();
-  run.started_utc = utcTimestampNow();
+  run.started_utc = started;
   run.overrides = o.overrides;
+  for (const JobSpec* job : p.jobs)
+    run.planned.push_back({job->name, job->kind, plannedOutputFiles(*job, p.project.model, p.project.trajectories)});
+  return run;
+}
+
+void printNote(const std::string& note) {
+  if (!note.empty()) fmt::print(stderr, "{}\n", note);
+}
+
+ProjectRun runProject(const PlannedProject& p, const RunOptions& o, const std::string& started, int& counter,
+                      int total) {
+  RunRecorder recorder(p.out_dir, newRun(p, o, started));
+  printNote(interruptedNote(recorder.earlier(), p.out_dir));
   for (const JobSpec* job : p.jobs) {
     ++counter;
     const std::string label = fmt::format("[{}/{}] {} '{}'", counter, total, job->kind, job->name);
     ProgressLine line(label);
-    JobOutcome outcome;
-    try {
-      outcome = runJob(p.project, *job, p.out_dir, [&line](const std::string&, double f) { line.update(f); });
-    } catch (const InputError& e) {
-      // Bad input found while running (a malformed recording): keep what the
-      // earlier jobs produced in results.json, then stop with exit code 2.
-      line.finish();
-      outcome.name = job->name;
-      outcome.kind = job->kind;
-      outcome.status = "failed";
-      outcome.message = std::string("bad input: ") + e.what();
-      run.jobs.push_back(outcome);
-      writeResults(run, p.out_dir);
-      throw;
-    }
+    // Bad input found while running (a malformed recording) keeps what the
+    // earlier jobs produced in results.json, then stops the run with exit code 2.
+    JobOutcome outcome = runRecordedJob(p.project, *job, p.out_dir, recorder, line);
     line.finish();
     if (o.figures) drawJobFigures(outcome, p.out_dir);
     const std::string prefix = p.folder.empty() ? "" : p.folder + ": ";
     fmt::print(stderr, "[{}/{}] {}{} '{}' {} {:.3f} s{}\n", counter, total, prefix, job->kind, job->name,
                outcome.status, outcome.wall_time_s, outcome.message.empty() ? "" : " -- " + outcome.message);
-    run.jobs.push_back(outcome);
+    recorder.jobFinished(outcome);
   }
-  writeResults(run, p.out_dir);
-  return run;
+  recorder.finish();
+  printNote(staleNote(recorder.run().stale_files, p.out_dir / "results.json"));
+  return recorder.run();
 }
 
-nlohmann::json indexDocument(const std::vector<PlannedProject>& planned, const std::vector<ProjectRun>& runs,
-                             const RunOptions& o, const std::string& started) {
-  nlohmann::json list = nlohmann::json::array();
-  bool ok = true;
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    int failed = 0;
-    for (const JobOutcome& j : runs[k].jobs) failed += j.ok() ? 0 : 1;
-    ok = ok && failed == 0;
-    list.push_back({{"project", runs[k].project_name},
-                    {"project_file", runs[k].project_file.string()},
-                    {"folder", planned[k].folder},
-                    {"results", planned[k].folder + "/results.json"},
-                    {"status", failed == 0 ? "ok" : "failed"},
-                    {"job_count", runs[k].jobs.size()},
-                    {"failed_jobs", failed}});
+// DIR/results.json of several projects, rewritten as they finish: status
+// "running" until the last one has, like a project's results.json.
+class IndexRecorder {
+ public:
+  IndexRecorder(const std::vector<PlannedProject>& planned, const RunOptions& o, std::string started)
+      : planned_(planned), options_(o), started_(std::move(started)), file_(fs::path(o.out) / "results.json") {
+    earlier_ = readEarlierRun(file_);
+    printNote(interruptedNote(earlier_, o.out));
+    write(false);
   }
-  return {{"software", softwareInfo()},
-          {"started_utc", started},
-          {"overrides", o.overrides},
-          {"status", ok ? "ok" : "failed"},
-          {"projects", list}};
+  void projectFinished(ProjectRun run) {
+    runs_.push_back(std::move(run));
+    write(false);
+  }
+  void finish() {
+    write(true);
+    printNote(staleNote(stale_, file_));
+  }
+
+ private:
+  void write(bool finished) {
+    nlohmann::json list = nlohmann::json::array();
+    bool ok = true;
+    std::vector<std::string> folders;
+    for (std::size_t k = 0; k < planned_.size(); ++k) {
+      folders.push_back(planned_[k].folder);
+      nlohmann::json entry{{"project", planned_[k].project.name},
+                           {"project_file", fs::absolute(planned_[k].project.path).lexically_normal().string()},
+                           {"folder", planned_[k].folder},
+                           {"results", planned_[k].folder + "/results.json"}};
+      if (k < runs_.size()) {
+        int failed = 0;
+        for (const JobOutcome& j : runs_[k].jobs) failed += j.ok() ? 0 : 1;
+        ok = ok && failed == 0;
+        entry["status"] = failed == 0 ? "ok" : "failed";
+        entry["job_count"] = runs_[k].jobs.size();
+        entry["failed_jobs"] = failed;
+      } else {
+        // Unfinished at the end: bad input stopped the run in the current project.
+        const bool current = k == runs_.size();
+        entry["status"] = finished ? (current ? "failed" : "not run") : (current ? "running" : "pending");
+        ok = ok && !finished;
+      }
+      list.push_back(std::move(entry));
+    }
+    stale_ = staleFiles(earlier_, folders, options_.out);
+    nlohmann::json stale = nlohmann::json::array();
+    for (const StaleFile& f : stale_)
+      stale.push_back({{"file", f.file}, {"job", f.job}, {"run_started_utc", f.run_started_utc}});
+    nlohmann::json doc{{"software", softwareInfo()},
+                       {"started_utc", started_},
+                       {"pid", static_cast<long>(::getpid())},
+                       {"overrides", options_.overrides},
+                       {"status", !finished ? "running"
+                                  : ok      ? "ok"
+                                            : "failed"},
+                       {"projects", list},
+                       {"stale_files", stale}};
+    if (finished) doc["finished_utc"] = utcTimestampNow();
+    if (const nlohmann::json previous = previousRunJson(earlier_); !previous.is_null()) doc["previous_run"] = previous;
+    writeJsonFileAtomically(doc, file_);
+  }
+
+  const std::vector<PlannedProject>& planned_;
+  const RunOptions& options_;
+  std::string started_;
+  fs::path file_;
+  EarlierRun earlier_;
+  std::vector<ProjectRun> runs_;
+  std::vector<StaleFile> stale_;
+};
+
+// One lock per folder written: --out, and each project's folder inside it
+// (which a single-project run may name as its own --out).
+std::vector<std::unique_ptr<FolderLock>> lockFolders(const std::vector<PlannedProject>& planned, const RunOptions& o,
+                                                     const std::string& started) {
+  const std::string owner = folderLockOwner("stewart run", started);
+  std::vector<std::unique_ptr<FolderLock>> locks;
+  locks.push_back(std::make_unique<FolderLock>(o.out, owner, "--out"));
+  if (planned.size() > 1)
+    for (const PlannedProject& p : planned) locks.push_back(std::make_unique<FolderLock>(p.out_dir, owner, "--out"));
+  return locks;
 }
 
 int runRun(const RunOptions& o) {
@@ -172,16 +235,26 @@ int runRun(const RunOptions& o) {
   const std::vector<PlannedProject> planned = plan(o);
   int total = 0;
   for (const PlannedProject& p : planned) total += static_cast<int>(p.jobs.size());
+  makeDirectory(o.out);
   for (const PlannedProject& p : planned) makeDirectory(p.out_dir);
-  std::vector<ProjectRun> runs;
+  const auto locks = lockFolders(planned, o, started);
+  std::optional<IndexRecorder> index;
+  if (planned.size() > 1) index.emplace(planned, o, started);
   int counter = 0;
   int failed = 0;
   for (const PlannedProject& p : planned) {
-    runs.push_back(runProject(p, o, counter, total));
-    for (const JobOutcome& j : runs.back().jobs) failed += j.ok() ? 0 : 1;
+    ProjectRun run;
+    try {
+      run = runProject(p, o, started, counter, total);
+    } catch (const InputError&) {
+      if (index) index->finish();
+      throw;
+    }
+    for (const JobOutcome& j : run.jobs) failed += j.ok() ? 0 : 1;
+    if (index) index->projectFinished(std::move(run));
   }
+  if (index) index->finish();
   const fs::path results = fs::path(o.out) / "results.json";
-  if (planned.size() > 1) writeJsonFileAtomically(indexDocument(planned, runs, o, started), results);
   fmt::print(stderr, "wrote {} ({} job{}, {} failed)\n", results.string(), total, total == 1 ? "" : "s", failed);
   return failed > 0 ? kExitFailed : kExitOk;
 }
@@ -202,8 +275,10 @@ Command addRunCommand(CLI::App& root) {
   addOverrideOption(*app, options->overrides);
   app->footer(
       "Layout: one project -> DIR/results.json, DIR/report.md (Markdown with the figures) and the jobs' CSV, PNG and "
-      "MP4 files; several -> DIR/<project-stem>/... and an "
-      "index DIR/results.json.\nExit codes: 0 all jobs ok, 1 a job failed, 2 bad usage or bad input.");
+      "MP4 files; several -> DIR/<project-stem>/... and an index DIR/results.json. results.json says \"running\" "
+      "until the run ends; files of an earlier run that this one does not write are listed as stale_files. While it "
+      "runs, DIR is locked (DIR/.stewart-run.lock): a second run into it exits 2 at once.\nExit codes: 0 all jobs "
+      "ok, 1 a job failed, 2 bad usage or bad input (also: DIR in use by another run).");
   return {app, [options] { return runRun(*options); }};
 }
 

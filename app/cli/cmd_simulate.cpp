@@ -101,8 +101,7 @@ std::string textSummary(const Model& model, const nlohmann::json& s) {
 int runSimulate(const SimulateOptions& o) {
   const Project project = loadProjectChecked(o.project, o.overrides);
   const TrajectorySpec& spec = chooseSource(project, o.source);
-  if (!o.out.empty() && isProjectInput(project, o.out))
-    throw InputError(fmt::format("--out {}: is an input of this run; choose another file", o.out));
+  if (!o.out.empty()) checkOutputPath(project, o.out, "--out");
   if (const auto missing = missingOptionalSource(spec))
     throw InputError(fmt::format("trajectory '{}': {}", spec.name, *missing));
   Model model = project.model;

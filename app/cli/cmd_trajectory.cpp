@@ -117,14 +117,6 @@ const TrajectorySpec& chooseSource(const Project& project, const std::string& na
                                project.trajectories.size(), names.empty() ? "(none)" : names));
 }
 
-void checkOutput(const std::filesystem::path& out, const Project& project) {
-  if (isProjectInput(project, out))
-    throw InputError(fmt::format("--out {}: is an input of this run; choose another file", out.string()));
-  std::error_code ec;
-  if (std::filesystem::is_directory(out, ec))
-    throw InputError(fmt::format("--out {}: is a directory, expected a CSV file name", out.string()));
-}
-
 int runTrajectory(const TrajectoryOptions& o) {
   const Project project = loadProjectChecked(o.project, o.overrides);
   if (o.list) {
@@ -132,7 +124,7 @@ int runTrajectory(const TrajectoryOptions& o) {
     return kExitOk;
   }
   const TrajectorySpec& spec = chooseSource(project, o.source);
-  if (!o.out.empty()) checkOutput(o.out, project);
+  if (!o.out.empty()) checkOutputPath(project, o.out, "--out");
   if (const auto missing = missingOptionalSource(spec))
     throw InputError(fmt::format("trajectory '{}': {}", spec.name, *missing));
   ProgressLine line("trajectory '" + spec.name + "'");

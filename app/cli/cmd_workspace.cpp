@@ -51,6 +51,7 @@ int runWorkspace(const WorkspaceOptions& o) {
   if (o.samples < 2 || o.samples > 1001)
     throw InputError(fmt::format("--samples: got {}, expected 2 ... 1001 samples per axis", o.samples));
   const Vec3 fixed = fixedCoordinates(model, o, position_mode);
+  if (!o.out.empty()) checkOutputPath(project, o.out, "--out");  // before the work, which may take a while
 
   const auto start = std::chrono::steady_clock::now();
   const WorkspaceGrid grid = position_mode ? automaticPositionGrid(model, fixed, o.samples)

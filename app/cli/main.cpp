@@ -8,6 +8,7 @@
 #include "app/cli/cli_common.hpp"
 #include "app/media/render_job.hpp"
 #include "engine/core/error.hpp"
+#include "engine/core/output_file.hpp"
 
 namespace {
 
@@ -45,6 +46,8 @@ int runCli(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Ctrl-C or kill during a write leaves no temporary file behind.
+  stewart::installTemporaryFileCleanupOnSignals();
   try {
     return runCli(argc, argv);
   } catch (const stewart::InputError& e) {

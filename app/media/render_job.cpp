@@ -7,7 +7,6 @@
 #include "engine/core/error.hpp"
 
 namespace stewart::media {
-namespace {}  // namespace
 
 void runRenderJob(const Project& project, const JobSpec& job, const std::filesystem::path& out_dir,
                   const ProgressFn& progress, JobOutcome& outcome) {
@@ -19,8 +18,7 @@ void runRenderJob(const Project& project, const JobSpec& job, const std::filesys
     return;
   }
   const std::filesystem::path out = out_dir / spec.file;
-  if (isProjectInput(project, out))
-    throw InputError("job '" + job.name + "': output '" + out.string() + "' is one of the project's inputs");
+  checkRenderOutput(project, out, "job '" + job.name + "'");
   const BuiltTrajectory built = buildTrajectory(project.model, trajectory);
   const TrajectoryAnalysis analysis = analyzeTrajectory(project.model, built);
   RenderSettings settings;

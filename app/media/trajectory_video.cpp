@@ -10,6 +10,7 @@
 #include "app/render/image.hpp"
 #include "app/render/offscreen_renderer.hpp"
 #include "engine/core/error.hpp"
+#include "engine/core/output_file.hpp"
 
 namespace stewart::media {
 namespace {
@@ -54,6 +55,16 @@ RenderTarget renderTargetOf(const std::filesystem::path& out) {
   if (ext == ".mp4") return RenderTarget::Mp4;
   if (ext == ".png") return RenderTarget::SinglePng;
   return RenderTarget::PngFrames;
+}
+
+void checkRenderOutput(const Project& project, const std::filesystem::path& out, const std::string& what) {
+  if (renderTargetOf(out) != RenderTarget::PngFrames) {
+    checkOutputPath(project, out, what);
+    return;
+  }
+  if (isProjectInput(project, out))
+    throw InputError(what + ": '" + out.string() + "' is an input of the project; choose another folder");
+  checkOutputFolder(out, what);
 }
 
 std::vector<double> frameTimes(const PoseTrajectory& trajectory, const RenderSettings& settings) {

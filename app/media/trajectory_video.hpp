@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/video/mp4_writer.hpp"
+#include "engine/project/project.hpp"
 #include "engine/scene/scene_builder.hpp"
 #include "engine/trajectory/trajectory_build.hpp"
 
@@ -21,6 +22,12 @@ namespace stewart::media {
 // of frames frame_00000.png, frame_00001.png, ...
 enum class RenderTarget { Mp4, SinglePng, PngFrames };
 RenderTarget renderTargetOf(const std::filesystem::path& out);
+
+// The check of a render output before anything is rendered: a video or a
+// single frame as every output file (checkOutputPath: never a project input,
+// never over a folder, device, FIFO or socket); a frames folder must not
+// exist as anything but a folder. `what` names the option or job.
+void checkRenderOutput(const Project& project, const std::filesystem::path& out, const std::string& what);
 
 struct RenderSettings {
   int width = 1280, height = 720;  // pixels (even for MP4)

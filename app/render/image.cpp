@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "engine/core/error.hpp"
+#include "engine/core/output_file.hpp"
 
 namespace stewart::render {
 
@@ -19,29 +20,19 @@ void writePng(const Image& image, const std::filesystem::path& path) {
                      std::to_string(image.height) + " with " + std::to_string(image.rgba.size()) +
                      " bytes, expected width * height * 4");
   }
-  std::filesystem::path temporary = path;
-  temporary += ".tmp";
+  AtomicFile file(path);
   png_image png;
   std::memset(&png, 0, sizeof png);
   png.version = PNG_IMAGE_VERSION;
   png.width = static_cast<png_uint_32>(image.width);
   png.height = static_cast<png_uint_32>(image.height);
   png.format = PNG_FORMAT_RGBA;
-  if (!png_image_write_to_file(&png, temporary.c_str(), 0, image.rgba.data(), image.width * 4, nullptr)) {
+  if (!png_image_write_to_file(&png, file.temporaryPath().c_str(), 0, image.rgba.data(), image.width * 4, nullptr)) {
     std::string message = png.message;
     png_image_free(&png);
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
     throw InputError("could not write PNG " + path.string() + ": " + message);
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw InputError("could not write PNG " + path.string() + ": rename from " + temporary.string() +
-                     " failed: " + error.message());
-  }
+  file.commit();
 }
 
 Image readPng(const std::filesystem::path& path) {

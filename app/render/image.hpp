@@ -19,7 +19,7 @@ struct Image {
   const std::uint8_t* pixel(int x, int y) const { return rgba.data() + (static_cast<std::size_t>(y) * width + x) * 4; }
 };
 
-// Writes an 8-bit RGBA PNG atomically (path + ".tmp", then rename). Throws
+// Writes an 8-bit RGBA PNG atomically (engine/core/output_file.hpp). Throws
 // stewart::InputError naming the file on failure, or if the image's buffer
 // does not hold width * height * 4 bytes.
 void writePng(const Image& image, const std::filesystem::path& path);

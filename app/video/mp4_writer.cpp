@@ -17,6 +17,7 @@ extern "C" {
 
 #include "app/video/av_util.hpp"
 #include "engine/core/error.hpp"
+#include "engine/core/output_file.hpp"
 
 namespace stewart {
 
@@ -25,6 +26,7 @@ using video_detail::avErrorString;
 
 struct Mp4Writer::Impl {
   fs::path final_path;
+  std::unique_ptr<AtomicFile> file;  // the temporary file the video streams into
   fs::path temp_path;
   int width = 0;
   int height = 0;
@@ -55,11 +57,8 @@ struct Mp4Writer::Impl {
       avformat_free_context(format);
       format = nullptr;
     }
-    if (file_open && !finished) {
-      std::error_code ec;
-      fs::remove(temp_path, ec);
-    }
     file_open = false;
+    file.reset();  // removes the temporary file unless finish() committed it
   }
 
   [[noreturn]] void fail(const std::string& what, int err) const {
@@ -130,8 +129,8 @@ Mp4Writer::Mp4Writer(const fs::path& path, int width, int height, const VideoOpt
         "AV_CODEC_ID_H264); install an FFmpeg with libx264 (Debian: libavcodec59 with libx264)");
   }
 
-  m.temp_path = path;
-  m.temp_path += ".part";
+  m.file = std::make_unique<AtomicFile>(path);  // checks the target; unique per process and write
+  m.temp_path = m.file->temporaryPath();
 
   int ret = avformat_alloc_output_context2(&m.format, nullptr, "mp4", m.temp_path.c_str());
   if (ret < 0 || m.format == nullptr) m.fail("cannot create the MP4 muxer", ret);
@@ -244,18 +243,8 @@ int Mp4Writer::finish() {
   if (ret < 0) m.fail("cannot write the MP4 trailer to '" + m.temp_path.string() + "'", ret);
   ret = avio_closep(&m.format->pb);
   m.file_open = false;
-  if (ret < 0) {
-    std::error_code ec;
-    fs::remove(m.temp_path, ec);
-    m.fail("cannot close '" + m.temp_path.string() + "'", ret);
-  }
-  std::error_code ec;
-  fs::rename(m.temp_path, m.final_path, ec);
-  if (ec) {
-    fs::remove(m.temp_path, ec);
-    throw InputError("video file '" + m.final_path.string() + "': cannot rename '" + m.temp_path.string() +
-                     "' to it: " + ec.message());
-  }
+  if (ret < 0) m.fail("cannot close '" + m.temp_path.string() + "'", ret);
+  m.file->commit();
   m.finished = true;
   const int frames = m.frames;
   m.discard();

@@ -18,9 +18,11 @@ struct VideoOptions {
 };
 
 // Writes an H.264 (yuv420p, BT.709 limited range) MP4 file. The file is written
-// to a temporary file beside `path` (`<name>.part`) and renamed over `path` by
+// to a temporary file beside `path`, unique per process and video
+// (engine/core/output_file.hpp AtomicFile), and renamed over `path` by
 // finish(), so an interrupted render never leaves a broken file under the final
-// name. Not copyable; movable.
+// name. `path` must be a new name or a regular file (InputError otherwise).
+// Not copyable; movable.
 class Mp4Writer {
  public:
   // width and height must be even and >= 16, else InputError naming them.

@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "engine/core/error.hpp"
+#include "engine/core/output_file.hpp"
 
 namespace stewart::workbench {
 
@@ -14,6 +15,9 @@ AppState::AppState(const fs::path& state_dir)
     : document(newProjectDocument()), recent(state_dir / "recent.json"), autosaves(state_dir / "autosave") {
   document.compile();
   document.markSaved();
+  // What a GUI that crashed (or was killed) while writing left behind.
+  removeStaleTemporaryFiles(state_dir);
+  removeStaleTemporaryFiles(state_dir / "autosave");
 }
 
 void AppState::queue(std::string label, Command command) {
@@ -77,6 +81,8 @@ void AppState::newProject() {
   document.compile();
   document.markSaved();
   autosaved_revision_ = document.revision();
+  save_failure.reset();
+  document_read_only = false;
   log.info("new project");
 }
 
@@ -87,7 +93,14 @@ bool AppState::openProject(const fs::path& path) {
     document = std::move(opened);
     autosaved_revision_ = document.revision();
     recent.add(path);
+    save_failure.reset();
+    removeStaleTemporaryFiles(path.parent_path().empty() ? fs::path(".") : path.parent_path());
     log.info("opened " + path.string());
+    document_read_only = isReadOnlyFile(path);
+    if (document_read_only)
+      log.warning(path.string() +
+                  " is read-only: Save will refuse to replace it unless you confirm; Save As writes "
+                  "another file");
     if (!document.validationError().empty()) log.warning(document.validationError());
     if (auto autosave = autosaves.find(path); autosave && autosave->document != document.json())
       recovery_offer = std::move(autosave);
@@ -98,37 +111,46 @@ bool AppState::openProject(const fs::path& path) {
   }
 }
 
-bool AppState::save() {
+bool AppState::save(bool overwrite_read_only) {
   if (document.path().empty()) {
     log.error("save: the project has no file yet: use Save As");
     return false;
   }
   try {
-    document.save();
+    document.save(overwrite_read_only);
     autosaves.remove(document.path());
     autosaves.remove({});
     recent.add(document.path());
+    save_failure.reset();
+    document_read_only = isReadOnlyFile(document.path());
     log.info("saved " + document.path().string());
     return true;
   } catch (const std::exception& e) {
-    log.error(e.what());
+    saveFailed(document.path(), e);
     return false;
   }
 }
 
-bool AppState::saveAs(const fs::path& path) {
+bool AppState::saveAs(const fs::path& path, bool overwrite_read_only) {
   const fs::path old_path = document.path();
   try {
-    document.saveAs(path);
+    document.saveAs(path, overwrite_read_only);
     autosaves.remove(old_path);
     autosaves.remove(path);
     recent.add(path);
+    save_failure.reset();
+    document_read_only = isReadOnlyFile(path);
     log.info("saved as " + path.string());
     return true;
   } catch (const std::exception& e) {
-    log.error(e.what());
+    saveFailed(path, e);
     return false;
   }
+}
+
+void AppState::saveFailed(const fs::path& path, const std::exception& error) {
+  save_failure = SaveFailure{path, error.what(), isReadOnlyFile(path)};
+  log.error(error.what());
 }
 
 void AppState::requestDiscarding(const std::string& what, std::function<void(AppState&)> action) {

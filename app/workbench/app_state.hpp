@@ -99,6 +99,18 @@ struct AppState {
   std::optional<PendingDiscard> pending_discard;
   bool quit_requested = false;  // set once the user confirmed quitting
 
+  // The last save that failed, shown by the Project panel until a save
+  // succeeds or another document is opened. `read_only`: the file is
+  // read-only; the panel offers to replace it anyway (save(true)) or Save As.
+  struct SaveFailure {
+    std::filesystem::path path;
+    std::string message;
+    bool read_only = false;
+  };
+  std::optional<SaveFailure> save_failure;
+  // The document's file exists and is read-only (checked on open and save).
+  bool document_read_only = false;
+
   // --- commands (applied by applyQueued, once per frame) ---
   using Command = std::function<void(AppState&)>;
   void queue(std::string label, Command command);
@@ -115,8 +127,10 @@ struct AppState {
   // Opens a project; an unreadable file is logged and the current document kept.
   // Offers its autosave if one is newer than the last save.
   bool openProject(const std::filesystem::path& path);
-  bool save();  // false if it failed (logged) or the project has no path yet
-  bool saveAs(const std::filesystem::path& path);
+  // false if it failed (logged, and save_failure set) or the project has no
+  // path yet. A read-only file is refused unless overwrite_read_only.
+  bool save(bool overwrite_read_only = false);
+  bool saveAs(const std::filesystem::path& path, bool overwrite_read_only = false);
   // Runs `action` now if the document is clean, else asks first (pending_discard).
   void requestDiscarding(const std::string& what, std::function<void(AppState&)> action);
   // Replaces the document with the offered autosave (dirty, path kept).
@@ -140,6 +154,7 @@ struct AppState {
   long autosaved_revision_ = 0;
   std::chrono::steady_clock::time_point last_autosave_{};
   void resetDerived();  // results of another document are dropped
+  void saveFailed(const std::filesystem::path& path, const std::exception& error);
 };
 
 // Motions from results.

@@ -62,14 +62,14 @@ void ProjectDocument::redo() {
   compile();
 }
 
-void ProjectDocument::save() {
+void ProjectDocument::save(bool overwrite_read_only) {
   if (path_.empty()) throw InputError("the project has no file yet: use Save As");
-  saveProjectAtomically(document_, path_);
+  saveProjectAtomically(document_, path_, {.overwrite_read_only = overwrite_read_only});
   saved_revision_ = revision_;
 }
 
-void ProjectDocument::saveAs(const std::filesystem::path& path) {
-  saveProjectAtomically(document_, path);
+void ProjectDocument::saveAs(const std::filesystem::path& path, bool overwrite_read_only) {
+  saveProjectAtomically(document_, path, {.overwrite_read_only = overwrite_read_only});
   path_ = path;
   saved_revision_ = revision_;
   compile();  // relative file paths now resolve against the new folder

@@ -52,10 +52,12 @@ class ProjectDocument {
 
   // True when the document differs from what was last saved or opened.
   bool dirty() const { return revision_ != saved_revision_; }
-  // Atomic save (temporary file + fsync + rename). Save As sets the path.
-  // Throws InputError naming the file on failure; the document stays dirty.
-  void save();
-  void saveAs(const std::filesystem::path& path);
+  // Atomic save (saveProjectAtomically: temporary file + fsync + rename; a
+  // symbolic link stays a link and its target is replaced; the mode is kept).
+  // A read-only file is refused unless `overwrite_read_only`. Save As sets the
+  // path. Throws InputError naming the file on failure; the document stays dirty.
+  void save(bool overwrite_read_only = false);
+  void saveAs(const std::filesystem::path& path, bool overwrite_read_only = false);
   // Marks the current document as the saved one (after recovering from an autosave, it is not).
   void markSaved() { saved_revision_ = revision_; }
 

@@ -1,14 +1,18 @@
 #include "engine/jobs/kinematic_jobs.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <system_error>
 
 #include "engine/core/error.hpp"
+#include "engine/core/output_file.hpp"
+#include "engine/jobs/job_outputs.hpp"
 #include "engine/jobs/report.hpp"
 #include "engine/kinematics/kinematics.hpp"
 #include "engine/kinematics/workspace.hpp"
@@ -88,7 +92,8 @@ std::string violationsText(const IkResult& result) {
 }
 
 void writeIkCsv(const Model& model, const IkJobSpec& spec, const IkRun& run, const std::filesystem::path& path) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  AtomicFile file(path);
+  std::ofstream out(file.temporaryPath(), std::ios::binary | std::ios::trunc);
   if (!out) throw InputError("cannot write IK CSV '" + path.string() + "'");
   const int n = model.legCount();
   const bool timed = !spec.times.empty();
@@ -115,8 +120,9 @@ void writeIkCsv(const Model& model, const IkJobSpec& spec, const IkRun& run, con
     out << ',' << (r.reachable ? 1 : 0) << ',' << (r.withinLimits() ? 1 : 0) << ',' << csvCell(violationsText(r))
         << '\n';
   }
-  out.flush();
+  out.close();
   if (!out) throw InputError("failed writing IK CSV '" + path.string() + "'");
+  file.commit();
 }
 
 // Pose counts, the first violation and the actuator range. Returns the number of poses within limits.
@@ -225,10 +231,12 @@ void summarizeIk(const IkJobSpec& spec, std::size_t within, bool rates_ok, JobOu
 }  // namespace
 
 std::filesystem::path JobContext::outputFile(const std::string& file_name) const {
+  const std::vector<std::string> planned = plannedOutputFiles(job, project.model, project.trajectories);
+  if (std::find(planned.begin(), planned.end(), file_name) == planned.end())
+    throw std::logic_error("job '" + job.name + "' writes '" + file_name +
+                           "', a name plannedOutputFiles does not list (engine/jobs/job_outputs.cpp)");
   const std::filesystem::path path = out_dir / file_name;
-  if (isProjectInput(project, path))
-    throw InputError("job '" + job.name + "': output file '" + path.string() +
-                     "' is one of the project's inputs; choose another output folder");
+  checkOutputPath(project, path, "job '" + job.name + "'");
   return path;
 }
 

@@ -17,7 +17,10 @@ struct JobContext {
     if (progress) progress(job.name, fraction);
   }
   // Path of an output file in out_dir; throws InputError if it is one of the
-  // project's inputs, so a run can never overwrite what it reads.
+  // project's inputs or not a regular file (checkOutputPath), so a run can
+  // never overwrite what it reads, and std::logic_error if the job did not
+  // plan that name (plannedOutputFiles), so the load-time collision check
+  // covers everything a job writes.
   std::filesystem::path outputFile(const std::string& file_name) const;
   // The project's trajectory `name`, or nullptr after marking the outcome
   // "skipped" when its optional source file is absent ("if_missing": "skip").

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "engine/core/error.hpp"
+#include "engine/core/output_file.hpp"
 
 namespace stewart {
 namespace {
@@ -197,7 +198,8 @@ nlohmann::json workspaceGridToJson(const WorkspaceResult& r) {
 }
 
 void writeWorkspaceCsv(const WorkspaceResult& r, const std::filesystem::path& path) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  AtomicFile file(path);
+  std::ofstream out(file.temporaryPath(), std::ios::binary | std::ios::trunc);
   if (!out) throw InputError("cannot write workspace CSV '" + path.string() + "'");
   const auto names = workspaceAxisNames(r.mode);
   const char* unit = workspaceUnit(r);
@@ -211,8 +213,9 @@ void writeWorkspaceCsv(const WorkspaceResult& r, const std::filesystem::path& pa
       }
     }
   }
-  out.flush();
+  out.close();
   if (!out) throw InputError("failed writing workspace CSV '" + path.string() + "'");
+  file.commit();
 }
 
 std::string formatShortest(double value) {

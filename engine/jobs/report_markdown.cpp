@@ -49,13 +49,35 @@ void writeJob(const JobOutcome& job, std::ostringstream& md) {
   }
 }
 
+// Rows of the planned jobs that have not finished yet.
+void writeUnfinished(const ProjectRun& run, std::ostringstream& md) {
+  bool first = true;
+  for (const PlannedJob& planned : run.planned) {
+    bool done = false;
+    for (const JobOutcome& job : run.jobs) done = done || job.name == planned.name;
+    if (done) continue;
+    md << "| " << cell(planned.name) << " | " << planned.kind << " | " << (first ? "running" : "pending") << " | |\n";
+    first = false;
+  }
+}
+
+void writeStale(const ProjectRun& run, std::ostringstream& md) {
+  if (run.stale_files.empty()) return;
+  md << "## Files from an earlier run\n\nNot written by this run, kept as they were:\n\n";
+  md << "| file | job | run started |\n|---|---|---|\n";
+  for (const StaleFile& f : run.stale_files)
+    md << "| [" << cell(f.file) << "](" << f.file << ") | " << cell(f.job) << " | " << cell(f.run_started_utc)
+       << " |\n";
+  md << "\n";
+}
+
 }  // namespace
 
 std::string runReportMarkdown(const ProjectRun& run) {
   std::ostringstream md;
   md << "# " << run.project_name << "\n\n";
   md << "Project file `" << run.project_file.string() << "`, run " << run.started_utc << " with stewart "
-     << STEWART_VERSION << ": **" << (run.ok() ? "ok" : "failed") << "**";
+     << STEWART_VERSION << ": **" << run.status() << "**";
   if (!run.overrides.empty()) {
     md << ", overrides:";
     for (const std::string& o : run.overrides) md << " `" << o << "`";
@@ -65,8 +87,13 @@ std::string runReportMarkdown(const ProjectRun& run) {
   for (const JobOutcome& job : run.jobs)
     md << "| " << cell(job.name) << " | " << job.kind << " | " << job.status << " | " << valueText(job.wall_time_s)
        << " |\n";
+  if (!run.finished) writeUnfinished(run, md);
   md << "\n";
+  if (!run.finished)
+    md << "The run is still going, or it was interrupted if no stewart process (pid " << run.pid
+       << ") is working on it.\n\n";
   for (const JobOutcome& job : run.jobs) writeJob(job, md);
+  writeStale(run, md);
   return md.str();
 }
 

@@ -2,9 +2,7 @@
 
 #include <chrono>
 #include <ctime>
-#include <fstream>
 #include <map>
-#include <system_error>
 
 #include "engine/core/error.hpp"
 #include "engine/jobs/kinematic_jobs.hpp"
@@ -102,6 +100,11 @@ bool ProjectRun::ok() const {
   return true;
 }
 
+std::string ProjectRun::status() const {
+  if (!finished) return "running";
+  return ok() ? "ok" : "failed";
+}
+
 nlohmann::json outcomeToJson(const JobOutcome& o) {
   nlohmann::json entry{{"name", o.name},
                        {"kind", o.kind},
@@ -115,17 +118,45 @@ nlohmann::json outcomeToJson(const JobOutcome& o) {
   return entry;
 }
 
+namespace {
+
+// The planned jobs that have not finished: the first is running, the others wait.
+nlohmann::json unfinishedJobs(const ProjectRun& run) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const PlannedJob& planned : run.planned) {
+    bool done = false;
+    for (const JobOutcome& o : run.jobs) done = done || o.name == planned.name;
+    if (done) continue;
+    list.push_back({{"name", planned.name},
+                    {"kind", planned.kind},
+                    {"status", list.empty() ? "running" : "pending"},
+                    {"planned_files", planned.files}});
+  }
+  return list;
+}
+
+}  // namespace
+
 nlohmann::json resultsDocument(const ProjectRun& run) {
   nlohmann::json jobs = nlohmann::json::array();
   for (const JobOutcome& o : run.jobs) jobs.push_back(outcomeToJson(o));
+  if (!run.finished)
+    for (nlohmann::json& unfinished : unfinishedJobs(run)) jobs.push_back(std::move(unfinished));
+  nlohmann::json stale = nlohmann::json::array();
+  for (const StaleFile& f : run.stale_files)
+    stale.push_back({{"file", f.file}, {"job", f.job}, {"run_started_utc", f.run_started_utc}});
   nlohmann::json doc;
   doc["project"] = run.project_name;
   doc["project_file"] = run.project_file.string();
   doc["software"] = softwareInfo();
   doc["started_utc"] = run.started_utc;
+  if (run.finished && !run.finished_utc.empty()) doc["finished_utc"] = run.finished_utc;
+  if (run.pid > 0) doc["pid"] = run.pid;
   doc["overrides"] = run.overrides;
-  doc["status"] = run.ok() ? "ok" : "failed";
+  doc["status"] = run.status();
   doc["jobs"] = jobs;
+  doc["stale_files"] = stale;
+  if (!run.previous_run.is_null()) doc["previous_run"] = run.previous_run;
   return doc;
 }
 
@@ -140,25 +171,6 @@ std::string utcTimestampNow() {
   char text[32];
   std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
   return text;
-}
-
-void writeTextFileAtomically(const std::string& text, const std::filesystem::path& path) {
-  std::filesystem::path temporary = path;
-  temporary += ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError("cannot write '" + temporary.string() + "'");
-    out << text;
-    out.flush();
-    if (!out) throw InputError("failed writing '" + temporary.string() + "'");
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    const std::string why = ec.message();
-    std::filesystem::remove(temporary, ec);
-    throw InputError("cannot replace '" + path.string() + "': " + why);
-  }
 }
 
 void writeJsonFileAtomically(const nlohmann::json& document, const std::filesystem::path& path) {

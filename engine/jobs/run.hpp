@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/output_file.hpp"
 #include "engine/jobs/job_spec.hpp"
 #include "engine/plot/trajectory_charts.hpp"
 #include "engine/project/project.hpp"
@@ -68,19 +69,48 @@ std::vector<const JobSpec*> selectJobs(const Project& project, const std::vector
 // [A-Za-z0-9._-] replaced by '_'.
 std::string fileStemForJob(const std::string& job_name);
 
+// A job a run will run, with every file it may write (plannedOutputFiles).
+struct PlannedJob {
+  std::string name;
+  std::string kind;
+  std::vector<std::string> files;
+};
+
+// A file in a results folder that an earlier run wrote (or was writing) and
+// that this run has not written: listed, never deleted.
+struct StaleFile {
+  std::string file;             // relative to the results folder
+  std::string job;              // the earlier job that wrote or planned it ("" if unknown)
+  std::string run_started_utc;  // when that earlier run started
+};
+
 // Everything results.json records about one project's run.
 struct ProjectRun {
   std::string project_name;
   std::filesystem::path project_file;
   std::string started_utc;
   std::vector<std::string> overrides;
-  std::vector<JobOutcome> jobs;
+  std::vector<JobOutcome> jobs;  // finished jobs, in order
+  // While the run goes on (finished false), results.json says "running" and
+  // lists the planned jobs not in `jobs` as "running" (the first) or "pending".
+  std::vector<PlannedJob> planned;
+  bool finished = true;
+  std::string finished_utc;
+  long pid = 0;  // the process writing it (0: not recorded)
+  std::vector<StaleFile> stale_files;
+  // {started_utc, status} of the results.json this run replaced; status
+  // "interrupted" when that run never finished. Null if there was none.
+  nlohmann::json previous_run;
 
   bool ok() const;
+  std::string status() const;  // "running", "ok" or "failed"
 };
 
 // results.json of one project: {project, project_file, software, started_utc,
-// overrides, status, jobs: [{name, kind, status, message, wall_time_s, metrics, units, files}]}.
+// finished_utc, pid, overrides, status, jobs: [{name, kind, status, message,
+// wall_time_s, metrics, units, files} or, not finished yet, {name, kind,
+// status: "running"|"pending", planned_files}], stale_files: [{file, job,
+// run_started_utc}], previous_run}.
 nlohmann::json resultsDocument(const ProjectRun& run);
 
 // One job's entry in results.json.
@@ -92,11 +122,9 @@ nlohmann::json softwareInfo();
 // The current time as ISO 8601 UTC, e.g. "2024-05-01T12:34:56Z".
 std::string utcTimestampNow();
 
-// Writes JSON (indent 2, trailing newline) through a temporary file and a
-// rename, so a reader never sees half a file. Throws InputError on failure.
+// Writes JSON (indent 2, trailing newline) atomically (writeTextFileAtomically
+// of engine/core/output_file.hpp), so a reader never sees half a file. Throws
+// InputError on failure.
 void writeJsonFileAtomically(const nlohmann::json& document, const std::filesystem::path& path);
-
-// The same for any text (report.md).
-void writeTextFileAtomically(const std::string& text, const std::filesystem::path& path);
 
 }  // namespace stewart

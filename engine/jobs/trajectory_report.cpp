@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "engine/core/error.hpp"
+#include "engine/core/output_file.hpp"
 #include "engine/jobs/report.hpp"
 
 namespace stewart {
@@ -202,10 +203,9 @@ void writeTrajectoryCsv(const Model& model, const BuiltTrajectory& built, const 
   const PoseTrajectory& t = built.trajectory;
   const ActuatorTrajectory& q = analysis.actuators;
   const int n = model.legCount();
-  std::filesystem::path temporary = path;
-  temporary += ".tmp";
+  AtomicFile file(path);
   {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    std::ofstream out(file.temporaryPath(), std::ios::binary | std::ios::trunc);
     if (!out) throw InputError(path.string() + ": cannot write trajectory CSV");
     out << "t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad";
     for (int d = 0; d < 3; ++d)
@@ -219,16 +219,10 @@ void writeTrajectoryCsv(const Model& model, const BuiltTrajectory& built, const 
         for (int i = 0; i < n; ++i) out << ',' << formatShortest((*m)(k, i));
       out << '\n';
     }
-    out.flush();
+    out.close();
     if (!out) throw InputError(path.string() + ": failed writing trajectory CSV");
   }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    const std::string why = ec.message();
-    std::filesystem::remove(temporary, ec);
-    throw InputError(path.string() + ": cannot replace: " + why);
-  }
+  file.commit();
 }
 
 }  // namespace stewart

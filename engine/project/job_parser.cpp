@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "engine/jobs/job_outputs.hpp"
 #include "engine/jobs/run.hpp"
 #include "engine/project/platform_parser.hpp"
 #include "engine/project/pose_table.hpp"
@@ -437,6 +438,8 @@ std::vector<JobSpec> parseJobs(const json& jobs, const Location& at, const Model
     job.finish();
     specs.push_back(std::move(spec));
   }
+  // At load, so that a run never finds out halfway that two jobs overwrite each other.
+  checkOutputNames(specs, model, trajectories, at.source, at.pointer);
   return specs;
 }
 

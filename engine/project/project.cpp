@@ -1,9 +1,5 @@
 #include "engine/project/project.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -15,6 +11,7 @@
 #include <system_error>
 #include <vector>
 
+#include "engine/core/output_file.hpp"
 #include "engine/project/camera_parser.hpp"
 #include "engine/project/job_parser.hpp"
 #include "engine/project/json_reader.hpp"
@@ -94,20 +91,6 @@ void applyPointerAssignment(nlohmann::json& document, const std::string& path, c
     throw InputError("the parent " + parent_pointer.to_string() + " is a " + parent.type_name() +
                      ", not an object or array");
   }
-}
-
-// Writes all of `text` to `fd`, retrying short writes.
-bool writeAll(int fd, const std::string& text) {
-  const char* data = text.data();
-  std::size_t left = text.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, data, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    data += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  return true;
 }
 
 }  // namespace
@@ -279,39 +262,22 @@ std::string serializeProject(const nlohmann::json& document) {
   return document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-void saveProjectAtomically(const nlohmann::json& document, const std::filesystem::path& path) {
-  const std::string text = serializeProject(document);
-  const std::string temp = path.string() + ".tmp-" + std::to_string(::getpid());
-  const auto failWith = [&](const std::string& step, bool remove_temp) {
-    const std::string reason = errnoText();
-    if (remove_temp) ::unlink(temp.c_str());
-    throw InputError(path.string() + ": cannot save project: " + step + ": " + reason);
-  };
-  // Keep the permissions of the file being replaced.
-  struct stat original {};
-  const mode_t mode = ::stat(path.c_str(), &original) == 0 ? (original.st_mode & 07777) : 0644;
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode);
-  if (fd < 0) failWith("cannot create " + temp, false);
-  if (!writeAll(fd, text)) {
-    const int saved = errno;
-    ::close(fd);
-    errno = saved;
-    failWith("cannot write " + temp, true);
+void checkOutputPath(const Project& project, const std::filesystem::path& path, const std::string& what) {
+  if (isProjectInput(project, path)) {
+    const std::string file = project.path.empty() ? "project '" + project.name + "'" : project.path.string();
+    throw InputError(what + ": '" + path.string() + "' is an input of this run (read by " + file +
+                     "); an output never replaces what the run reads: choose another file");
   }
-  if (::fsync(fd) != 0) {
-    const int saved = errno;
-    ::close(fd);
-    errno = saved;
-    failWith("cannot flush " + temp, true);
-  }
-  if (::close(fd) != 0) failWith("cannot close " + temp, true);
-  if (::rename(temp.c_str(), path.c_str()) != 0) failWith("cannot rename " + temp + " over it", true);
-  // Make the rename itself durable; failing here loses nothing already written.
-  const std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
-  if (const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dir_fd >= 0) {
-    ::fsync(dir_fd);
-    ::close(dir_fd);
-  }
+  checkOutputTarget(path, what);
+}
+
+void saveProjectAtomically(const nlohmann::json& document, const std::filesystem::path& path,
+                           const ProjectSaveOptions& options) {
+  AtomicWriteOptions write;
+  write.durable = true;
+  write.allow_read_only = options.overwrite_read_only;
+  write.what = "cannot save project";
+  writeTextFileAtomically(serializeProject(document), path, write);
 }
 
 }  // namespace stewart

@@ -36,6 +36,12 @@ struct Project {
 // job's pose table, a trajectory's source file): outputs must never go there.
 bool isProjectInput(const Project& project, const std::filesystem::path& path);
 
+// The check of every output file of a command or job: InputError naming `what`
+// (the option or job) and the path if it is one of the project's inputs or
+// exists as anything but a regular file (checkOutputTarget: a folder, device,
+// FIFO or socket).
+void checkOutputPath(const Project& project, const std::filesystem::path& path, const std::string& what);
+
 // The camera of that name: a preset (cameraPreset) or one of the project's;
 // InputError listing both otherwise.
 Camera findCamera(const Project& project, const std::string& name);
@@ -64,8 +70,18 @@ Project loadProject(const std::filesystem::path& path, const std::vector<std::st
 // byte-identical files.
 std::string serializeProject(const nlohmann::json& document);
 
-// Writes the canonical text to a temporary file beside `path`, flushes it to
-// disk and renames it over `path`, so a crash never leaves a half-written file.
-void saveProjectAtomically(const nlohmann::json& document, const std::filesystem::path& path);
+struct ProjectSaveOptions {
+  bool overwrite_read_only = false;  // the user confirmed replacing a read-only file
+};
+
+// Writes the canonical text atomically (engine/core/output_file.hpp: a unique
+// temporary file beside the target, fsync, rename), so a crash never leaves a
+// half-written file. A symbolic link is followed: the file it points to is
+// replaced and the link stays a link; the file keeps its permissions. A
+// read-only file is refused (InputError "... is read-only ...") unless
+// `options` says otherwise. Temporary files of earlier saves whose process is
+// gone (a crash) are removed from the folder (once per process).
+void saveProjectAtomically(const nlohmann::json& document, const std::filesystem::path& path,
+                           const ProjectSaveOptions& options = {});
 
 }  // namespace stewart

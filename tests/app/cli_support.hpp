@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -56,6 +57,14 @@ inline fs::path scratchDir() {
   return dir;
 }
 
+// The binary under test: STEWART_CLI, or $STEWART_CLI_UNDER_TEST if set (to
+// run these tests against another build, e.g. to see a regression test fail
+// on the code before its fix).
+inline std::string cliBinary() {
+  const char* other = std::getenv("STEWART_CLI_UNDER_TEST");
+  return other != nullptr && *other != '\0' ? std::string(other) : std::string(STEWART_CLI);
+}
+
 // Runs the CLI with arguments through the shell, capturing stdout, stderr and the exit code.
 inline CliResult runCli(const std::vector<std::string>& args) {
   static int counter = 0;
@@ -68,7 +77,7 @@ inline CliResult runCli(const std::vector<std::string>& args) {
   err_name += ".txt";
   const fs::path err_file = fs::path(STEWART_TEST_OUTPUT_DIR) / "cli" / err_name;
   fs::create_directories(err_file.parent_path());
-  std::string command = shellQuote(STEWART_CLI);
+  std::string command = shellQuote(cliBinary());
   for (const std::string& a : args) {
     command += ' ';
     command += shellQuote(a);

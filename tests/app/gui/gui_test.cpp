@@ -18,6 +18,7 @@
 #include "app/workbench/session_files.hpp"
 #include "engine/core/error.hpp"
 #include "panels/panel_states.hpp"
+#include "tests/test_support.hpp"
 
 namespace stewart::gui {
 namespace {
@@ -163,7 +164,7 @@ TEST_P(PanelScript, PassesItsExpectations) {
 INSTANTIATE_TEST_SUITE_P(Scripts, PanelScript,
                          ::testing::Values(ScriptCase{"trajectory_build.txt", "dlr_8dof.json"},
                                            ScriptCase{"trajectory_pipeline.txt", "dlr_8dof.json"},
-                      ScriptCase{"trajectory_new.txt", "dlr_8dof.json"},
+                                           ScriptCase{"trajectory_new.txt", "dlr_8dof.json"},
                                            ScriptCase{"simulation_run.txt", "dlr_8dof.json"},
                                            ScriptCase{"simulation_cancel.txt", "organ_breathing.json"},
                                            ScriptCase{"tuning_step.txt", "dlr_8dof.json"},
@@ -257,7 +258,7 @@ TEST_F(GuiRun, SaveAsWritesTheEditedProjectAtomically) {
   ASSERT_EQ(run(script), 0);
   const nlohmann::json saved = readJsonFile(copy);
   EXPECT_DOUBLE_EQ(saved["platform"]["geometry"]["platform_radius"].get<double>(), 0.8);
-  EXPECT_FALSE(fs::exists(copy.string() + ".tmp"));
+  EXPECT_TRUE(stewart::test::temporaryFilesIn(copy.parent_path()).empty());
   // The original is untouched.
   EXPECT_DOUBLE_EQ(
       readJsonFile(source("projects/dlr_8dof.json"))["platform"]["geometry"]["platform_radius"].get<double>(), 0.9);

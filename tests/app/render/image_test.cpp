@@ -6,6 +6,7 @@
 
 #include "engine/core/error.hpp"
 #include "render_test_support.hpp"
+#include "tests/test_support.hpp"
 
 namespace stewart::render {
 namespace {
@@ -28,7 +29,7 @@ TEST(ImageTest, PngRoundTripIsExact) {
   const Image image = gradient(37, 21);
   const auto path = test::outputDir() / "round_trip.png";
   writePng(image, path);
-  EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+  EXPECT_TRUE(stewart::test::temporaryFilesIn(path.parent_path()).empty());
   const Image back = readPng(path);
   EXPECT_EQ(back.width, 37);
   EXPECT_EQ(back.height, 21);

@@ -6,6 +6,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -25,6 +26,16 @@ using stewart::InputError;
 using stewart::Mp4Writer;
 using stewart::VideoOptions;
 using ::testing::HasSubstr;
+
+// This process's temporary files of `path` (engine/core/output_file.hpp names them ".<name>.stewart-tmp-<pid>-<n>").
+std::vector<fs::path> temporaryFilesOf(const fs::path& path) {
+  std::vector<fs::path> found;
+  const std::string prefix = "." + path.filename().string() + ".stewart-tmp-" + std::to_string(::getpid()) + "-";
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(path.parent_path(), ec))
+    if (entry.path().filename().string().rfind(prefix, 0) == 0) found.push_back(entry.path());
+  return found;
+}
 
 fs::path outputDir() {
   const fs::path dir = fs::path(STEWART_TEST_OUTPUT_DIR) / "video";
@@ -98,7 +109,7 @@ TEST(Mp4Writer, RampVideoProbesAndDecodesToTheSourceColours) {
     EXPECT_EQ(writer.finish(), kFrames) << "a second finish() is a no-op";
   }
   ASSERT_TRUE(fs::exists(path));
-  EXPECT_FALSE(fs::exists(fs::path(path.string() + ".part")));
+  EXPECT_TRUE(temporaryFilesOf(path).empty());
 
   const stewart::VideoInfo info = stewart::probeVideo(path);
   EXPECT_EQ(info.codec_name, "h264");
@@ -201,7 +212,7 @@ TEST(Mp4Writer, RejectsOddAndTooSmallSizesNamingThem) {
   EXPECT_THAT(messageOf(321, 240), HasSubstr("even and >= 16"));
   EXPECT_NO_THROW(Mp4Writer(path, 16, 16));
   EXPECT_FALSE(fs::exists(path));
-  EXPECT_FALSE(fs::exists(fs::path(path.string() + ".part")));
+  EXPECT_TRUE(temporaryFilesOf(path).empty());
 }
 
 TEST(Mp4Writer, RejectsBadOptions) {
@@ -215,7 +226,7 @@ TEST(Mp4Writer, RejectsBadOptions) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("warp-speed"));
   }
-  EXPECT_FALSE(fs::exists(fs::path(path.string() + ".part")));
+  EXPECT_TRUE(temporaryFilesOf(path).empty());
 }
 
 TEST(Mp4Writer, UnwritablePathThrowsNamingIt) {
@@ -231,16 +242,17 @@ TEST(Mp4Writer, UnwritablePathThrowsNamingIt) {
 
 TEST(Mp4Writer, DestroyedWithoutFinishLeavesNoFile) {
   const fs::path path = outputDir() / "abandoned.mp4";
-  const fs::path part = fs::path(path.string() + ".part");
   fs::remove(path);
   {
     Mp4Writer writer(path, 64, 64);
     for (int k = 0; k < 40; ++k) writer.addFrame(solidFrame(64, 64, {k, k, k}).data());
-    EXPECT_TRUE(fs::exists(part)) << "frames go to the temporary file";
+    const std::vector<fs::path> parts = temporaryFilesOf(path);
+    ASSERT_EQ(parts.size(), 1u) << "frames go to one temporary file";
+    EXPECT_GT(fs::file_size(parts[0]), 0u);
     EXPECT_FALSE(fs::exists(path));
   }
   EXPECT_FALSE(fs::exists(path));
-  EXPECT_FALSE(fs::exists(part));
+  EXPECT_TRUE(temporaryFilesOf(path).empty());
 }
 
 TEST(Mp4Writer, FinishReplacesAnExistingFileAndAddFrameAfterFinishIsAnError) {

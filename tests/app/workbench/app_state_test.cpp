@@ -8,6 +8,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <thread>
 
 #include "tests/test_support.hpp"
@@ -188,6 +190,75 @@ TEST(Motion, InterpolatesPosesAndAnglesAndLoopsTheTimeline) {
   t.advance(m, 0.2);
   EXPECT_DOUBLE_EQ(t.time, 2.0);
   EXPECT_FALSE(t.playing);
+}
+
+// A copy of the example in a fresh folder (saves must not touch the repository's file).
+fs::path copyOfExample(const fs::path& dir) {
+  const fs::path copy = dir / "p.json";
+  fs::copy_file(example(), copy, fs::copy_options::overwrite_existing);
+  return copy;
+}
+
+std::string textOf(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(AppState, AReadOnlyProjectIsReplacedOnlyWhenTheUserSaysSo) {
+  const fs::path dir = freshDir("read_only");
+  const fs::path file = copyOfExample(dir);
+  const fs::perms read_only = fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read;
+  fs::permissions(file, read_only);
+  AppState s(dir / "state");
+  ASSERT_TRUE(s.openProject(file));
+  EXPECT_TRUE(s.document_read_only);
+  EXPECT_TRUE(s.log.contains("is read-only"));
+  const std::string before = textOf(file);
+  s.document.setValue("/platform/geometry/base_radius", 1.3);
+
+  EXPECT_FALSE(s.save());
+  ASSERT_TRUE(s.save_failure.has_value());
+  EXPECT_TRUE(s.save_failure->read_only);
+  EXPECT_EQ(s.save_failure->path, file);
+  EXPECT_NE(s.save_failure->message.find("read-only"), std::string::npos) << s.save_failure->message;
+  EXPECT_EQ(textOf(file), before) << "a read-only project was overwritten without a word";
+  EXPECT_TRUE(s.document.dirty());
+
+  ASSERT_TRUE(s.save(/*overwrite_read_only=*/true));
+  EXPECT_FALSE(s.save_failure.has_value());
+  EXPECT_FALSE(s.document.dirty());
+  EXPECT_NE(textOf(file), before);
+  EXPECT_EQ(fs::status(file).permissions() & fs::perms::all, read_only) << "the file keeps its mode";
+}
+
+TEST(AppState, SavingThroughALinkUpdatesTheLinkedProjectAndTheLinkStays) {
+  const fs::path dir = freshDir("link");
+  fs::create_directories(dir / "real");
+  const fs::path real = copyOfExample(dir / "real");
+  fs::create_symlink("real/p.json", dir / "link.json");
+  AppState s(dir / "state");
+  ASSERT_TRUE(s.openProject(dir / "link.json"));
+  s.document.setValue("/platform/geometry/base_radius", 1.3);
+  ASSERT_TRUE(s.save());
+  EXPECT_TRUE(fs::is_symlink(dir / "link.json"));
+  EXPECT_DOUBLE_EQ(readJsonFile(real)["platform"]["geometry"]["base_radius"].get<double>(), 1.3);
+}
+
+TEST(AppState, TemporaryFilesOfACrashedGuiAreRemovedAtStartAndOnOpen) {
+  const fs::path dir = freshDir("crashed");
+  const fs::path file = copyOfExample(dir);
+  const long dead = test::deadPid();
+  ASSERT_GT(dead, 0);
+  const std::string suffix = ".stewart-tmp-" + std::to_string(dead) + "-1";
+  fs::create_directories(dir / "state" / "autosave");
+  const fs::path leftovers[] = {dir / ("p.json.tmp-" + std::to_string(dead)), dir / (".p.json" + suffix),
+                                dir / "state" / (".recent.json" + suffix),
+                                dir / "state" / "autosave" / (".p-0123.json" + suffix)};
+  for (const fs::path& f : leftovers) std::ofstream(f) << "{";
+  AppState s(dir / "state");
+  ASSERT_TRUE(s.openProject(file));
+  for (const fs::path& f : leftovers) EXPECT_FALSE(fs::exists(f)) << f;
+  EXPECT_TRUE(fs::exists(file));
 }
 
 }  // namespace

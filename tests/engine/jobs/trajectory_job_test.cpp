@@ -59,7 +59,7 @@ TEST(TrajectoryJob, WritesACsvThatReadsBackAsThePosesAndReportsMetrics) {
   std::getline(in, header);
   EXPECT_THAT(header, HasSubstr("t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,q1_rad,"));
   EXPECT_THAT(header, HasSubstr(",qd6_rad_per_s,qdd1_rad_per_s2,"));
-  EXPECT_FALSE(std::filesystem::exists(dir.path() / "breathing_model_trajectory.csv.tmp"));
+  EXPECT_TRUE(test::temporaryFilesIn(dir.path()).empty());
 }
 
 TEST(TrajectoryJob, AbsentOptionalRecordingIsSkippedNotFailed) {
@@ -100,7 +100,7 @@ TEST(TrajectoryJob, RefusesToOverwriteItsOwnSourceFile) {
     std::ifstream in(trace);
     return std::string(std::istreambuf_iterator<char>(in), {});
   }();
-  EXPECT_THAT(errorOf([&] { runJob(p, p.jobs[0], dir.path()); }), HasSubstr("is one of the project's inputs"));
+  EXPECT_THAT(errorOf([&] { runJob(p, p.jobs[0], dir.path()); }), HasSubstr("is an input of this run"));
   std::ifstream in(trace);
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), before);
 }

@@ -230,22 +230,86 @@ TEST(Project, FailedSaveLeavesTheOriginalIntact) {
   EXPECT_THAT(errorOf([&] { saveProjectAtomically(changed, missing); }), HasSubstr(missing.string()));
   EXPECT_FALSE(std::filesystem::exists(missing.parent_path()));
 
-  // The temporary file cannot be created (its name is taken by a directory).
+  // A file named like the temporary file of a live process (this one) is left
+  // alone: temporary names are unique per write, so the save goes through.
   const auto target = dir.path() / "lift.json";
   saveProjectAtomically(p.document, target);
-  const std::string original = readText(target);
-  const auto blocker = std::filesystem::path(target.string() + ".tmp-" + std::to_string(::getpid()));
-  std::filesystem::create_directory(blocker);
-  EXPECT_THAT(errorOf([&] { saveProjectAtomically(changed, target); }), HasSubstr(target.string()));
-  EXPECT_EQ(readText(target), original);
-  std::filesystem::remove(blocker);
+  const auto lookalike = dir.path() / (".lift.json.stewart-tmp-" + std::to_string(::getpid()) + "-1");
+  std::ofstream(lookalike) << "someone else's";
+  saveProjectAtomically(changed, target);
+  EXPECT_EQ(readText(target), serializeProject(changed));
+  EXPECT_EQ(readText(lookalike), "someone else's");
 
-  // The target is a directory: the rename fails and the temporary file is removed.
+  // The target is a folder: refused before anything is written.
   const auto dir_target = dir.path() / "a_directory";
   std::filesystem::create_directories(dir_target / "inside");
-  EXPECT_THAT(errorOf([&] { saveProjectAtomically(changed, dir_target); }), HasSubstr("cannot rename"));
+  EXPECT_THAT(errorOf([&] { saveProjectAtomically(changed, dir_target); }), HasSubstr("is a folder"));
   EXPECT_TRUE(std::filesystem::is_directory(dir_target / "inside"));
-  EXPECT_FALSE(std::filesystem::exists(dir_target.string() + ".tmp-" + std::to_string(::getpid())));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 3) << "lift.json, lookalike, folder";
+}
+
+// Issue 14, case 6: saves through a symbolic link replaced the link with a
+// file (the real project was never updated), a read-only project was
+// overwritten without a word, and killed saves left p.json.tmp-PID forever.
+TEST(Project, Issue14Case06_SavesFollowLinksRefuseReadOnlyFilesAndCleanUpAfterCrashes) {
+  TempDir dir;
+  const Project p = loadProject(projectsDir() / "stewart_lift.json");
+  json changed = p.document;
+  changed["name"] = "changed";
+  namespace fs = std::filesystem;
+
+  // Through a relative symbolic link: the link stays, its target gets the new text.
+  fs::create_directories(dir.path() / "real");
+  const fs::path real = dir.path() / "real" / "lift.json";
+  saveProjectAtomically(p.document, real);
+  fs::create_symlink("real/lift.json", dir.path() / "link.json");
+  saveProjectAtomically(changed, dir.path() / "link.json");
+  EXPECT_TRUE(fs::is_symlink(dir.path() / "link.json"));
+  EXPECT_EQ(readText(real), serializeProject(changed));
+
+  // The mode of the replaced file is kept.
+  fs::permissions(real, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  saveProjectAtomically(p.document, real);
+  EXPECT_EQ(fs::status(real).permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+
+  // A read-only file is refused (even for root: the mode bits count).
+  fs::permissions(real, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  const std::string before = readText(real);
+  const std::string message = errorOf([&] { saveProjectAtomically(changed, real); });
+  EXPECT_THAT(message, HasSubstr(real.string()));
+  EXPECT_THAT(message, HasSubstr("read-only"));
+  EXPECT_EQ(readText(real), before);
+
+  // Temporary files of killed saves (in this and the old naming) go with the
+  // next save into their folder; those of a live process stay.
+  const long dead = test::deadPid();
+  ASSERT_GT(dead, 0);
+  const fs::path folder = dir.path() / "crashes";
+  fs::create_directories(folder);
+  const fs::path old_style = folder / ("p.json.tmp-" + std::to_string(dead));
+  const fs::path new_style = folder / (".p.json.stewart-tmp-" + std::to_string(dead) + "-3");
+  const fs::path live = folder / (".p.json.stewart-tmp-" + std::to_string(::getppid()) + "-1");
+  for (const fs::path& f : {old_style, new_style, live}) std::ofstream(f) << "{";
+  saveProjectAtomically(p.document, folder / "p.json");
+  EXPECT_FALSE(fs::exists(old_style));
+  EXPECT_FALSE(fs::exists(new_style));
+  EXPECT_TRUE(fs::exists(live)) << "a live process's temporary file is never removed";
+}
+
+TEST(Project, ReadOnlyFileIsReplacedWhenTheCallerSaysSoAndKeepsItsMode) {
+  TempDir dir;
+  namespace fs = std::filesystem;
+  const Project p = loadProject(projectsDir() / "stewart_lift.json");
+  json changed = p.document;
+  changed["name"] = "changed";
+  const fs::path target = dir.path() / "lift.json";
+  saveProjectAtomically(p.document, target);
+  const fs::perms read_only = fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read;
+  fs::permissions(target, read_only);
+  saveProjectAtomically(changed, target, {.overwrite_read_only = true});
+  EXPECT_EQ(readText(target), serializeProject(changed));
+  EXPECT_EQ(fs::status(target).permissions() & fs::perms::all, read_only);
 }
 
 // --- Validation ----------------------------------------------------------------
