@@ -96,6 +96,7 @@ void drawVideoSection(workbench::AppState& state, RenderPanelState& panel,
     const TrajectorySpec spec = project->trajectories[panel.trajectory];
     const fs::path out = panel.output;
     state.jobs.start(job_name, [project, spec, settings, out](workbench::JobControl& control) -> workbench::JobFinish {
+      media::checkRenderOutput(*project, out, "render output");  // never over the project or a device
       const BuiltTrajectory built = buildTrajectory(project->model, spec);
       const TrajectoryAnalysis analysis = analyzeTrajectory(project->model, built);
       if (!out.parent_path().empty()) fs::create_directories(out.parent_path());
