@@ -1,8 +1,6 @@
 #include "engine/project/project.hpp"
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <new>
 #include <string>
 #include <system_error>
@@ -25,10 +23,6 @@ using project_detail::Location;
 using project_detail::ObjectReader;
 
 namespace {
-
-std::string errnoText() {
-  return std::strerror(errno);
-}
 
 // A dotted path ("platform.actuators.max", "jobs.0.name") or a JSON pointer.
 nlohmann::json::json_pointer overridePointer(const std::string& path) {
