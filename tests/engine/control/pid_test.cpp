@@ -64,6 +64,40 @@ TEST(Pid, RateFormStartsTheFilterAtTheGivenRate) {
   EXPECT_NEAR(pidUpdateWithRate(g, s, 0.0, 0.25, 1e-3, 0.0, -kInf, kInf).output, 1.0, 1e-15);
 }
 
+// The derivative filter's step response: the error rate steps from 0 to 1 and
+// the filtered derivative follows 1 - exp(-t / tau) with tau = 1 / (2 pi fc),
+// exactly at every sample (the filter is the exact discretisation), so a
+// filter of another time constant (twice as slow: 0.393 instead of 0.632 at
+// t = tau) cannot pass.
+TEST(Pid, Issue14Case12_DerivativeFilterStepResponseHasTheDocumentedTimeConstant) {
+  PidGains g;
+  g.kd = 1.0;
+  g.derivative_cutoff_hz = 10.0;
+  const double tau = 1.0 / (2.0 * std::numbers::pi * g.derivative_cutoff_hz);  // 15.9 ms
+  const double dt = tau / 40.0;
+  // Rate form: the filter starts at rate 0, then the rate is 1 from the second update on.
+  PidState rate_state;
+  pidUpdateWithRate(g, rate_state, 0.0, 0.0, dt, 0.0, -kInf, kInf);
+  // Difference form: a ramp of slope 1 starting after the first update is a rate step too.
+  PidState ramp_state;
+  pidUpdate(g, ramp_state, 0.0, dt, 0.0, -kInf, kInf);
+  for (int k = 1; k <= 120; ++k) {
+    const double t = k * dt;
+    const double expected = 1.0 - std::exp(-t / tau);
+    EXPECT_NEAR(pidUpdateWithRate(g, rate_state, 0.0, 1.0, dt, 0.0, -kInf, kInf).output, expected, 1e-12) << t;
+    EXPECT_NEAR(pidUpdate(g, ramp_state, t, dt, 0.0, -kInf, kInf).output, expected, 1e-9) << t;
+  }
+  // At one time constant the response is at 1 - 1/e = 63.2 %.
+  PidState at_tau;
+  pidUpdateWithRate(g, at_tau, 0.0, 0.0, tau, 0.0, -kInf, kInf);
+  EXPECT_NEAR(pidUpdateWithRate(g, at_tau, 0.0, 1.0, tau, 0.0, -kInf, kInf).output, 1.0 - std::exp(-1.0), 1e-12);
+  // Without a cutoff the derivative is not filtered at all.
+  g.derivative_cutoff_hz = 0.0;
+  PidState unfiltered;
+  pidUpdateWithRate(g, unfiltered, 0.0, 0.0, dt, 0.0, -kInf, kInf);
+  EXPECT_EQ(pidUpdateWithRate(g, unfiltered, 0.0, 1.0, dt, 0.0, -kInf, kInf).output, 1.0);
+}
+
 // Saturated at +1 for 10 s with error +5, then the error turns to -0.5: how
 // long until the output leaves +1?
 double secondsToLeaveSaturation(const PidGains& g) {

@@ -19,11 +19,14 @@
 #include "engine/jobs/optimize_report.hpp"
 #include "engine/jobs/run.hpp"
 #include "engine/project/project.hpp"
+#include "tests/engine/jobs/job_test_support.hpp"
 #include "tests/test_data.hpp"
 #include "tests/test_support.hpp"
 
 namespace stewart {
 namespace {
+
+using test::jobNamed;
 
 using nlohmann::json;
 using ::testing::HasSubstr;
@@ -368,6 +371,47 @@ WorstCaseResult handMadeResult(double at_rest) {
   r.signs.push_back(sign);
   r.ok = true;
   return r;
+}
+
+// The sign whose best peak is the larger in magnitude: "positive" or "negative".
+std::string largerSign(const json& metrics) {
+  return std::abs(metrics["positive_peak_N_m"].get<double>()) >= std::abs(metrics["negative_peak_N_m"].get<double>())
+             ? "positive"
+             : "negative";
+}
+
+// The README's figures for the example's worst cases (`stewart run
+// projects/dlr_8dof.json --jobs worst_case_axis7,worst_case_axis8`, section
+// "Worst-case motor torque"), each to the precision it is printed with:
+// axis 7 35.2 kN m, 31 times alpha I = 1134 N m, at 3.52 s, its three starts
+// within 0.15 %; axis 8 5.37 kN m, 4.2 times alpha I + M_L = 1275 N m, its
+// starts from 4.97 kN m.
+TEST(OptimizeJobExample, Issue14Case12_WorstCasesOfTheExampleMatchTheReadmeFigures) {
+  const Project p = loadProject(test::sourceDir() / "projects" / "dlr_8dof.json");
+  test::TempDir dir;
+  const JobOutcome axis7 = runJob(p, jobNamed(p, "worst_case_axis7"), dir.path());
+  ASSERT_EQ(axis7.status, "ok") << axis7.message;
+  const json& m7 = axis7.metrics;
+  const std::string s7 = largerSign(m7);
+  EXPECT_NEAR(std::abs(m7[s7 + "_peak_N_m"].get<double>()), 35.2e3, 0.05e3) << m7.dump();
+  EXPECT_NEAR(m7[s7 + "_ratio_to_static"].get<double>(), 31.0, 0.5);
+  EXPECT_NEAR(m7["static_estimate_N_m"].get<double>(), 1134.0, 0.5);
+  EXPECT_NEAR(m7[s7 + "_peak_time_s"].get<double>(), 3.52, 0.005);
+  for (const char* sign : {"positive", "negative"}) {
+    SCOPED_TRACE(sign);
+    const double best = std::abs(m7[std::string(sign) + "_best_N_m"].get<double>());
+    const double worst = std::abs(m7[std::string(sign) + "_worst_N_m"].get<double>());
+    EXPECT_LE((best - worst) / best, 0.0015);
+  }
+
+  const JobOutcome axis8 = runJob(p, jobNamed(p, "worst_case_axis8"), dir.path());
+  ASSERT_EQ(axis8.status, "ok") << axis8.message;
+  const json& m8 = axis8.metrics;
+  const std::string s8 = largerSign(m8);
+  EXPECT_NEAR(std::abs(m8[s8 + "_peak_N_m"].get<double>()), 5.37e3, 0.005e3) << m8.dump();
+  EXPECT_NEAR(m8[s8 + "_ratio_to_static"].get<double>(), 4.2, 0.05);
+  EXPECT_NEAR(m8["static_estimate_N_m"].get<double>(), 1275.0, 0.5);
+  EXPECT_NEAR(std::abs(m8[s8 + "_worst_N_m"].get<double>()), 4.97e3, 0.005e3);
 }
 
 TEST(OptimizeJobReport, RoundOffAtRestGivesNoRatio) {

@@ -5,26 +5,24 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 
 #include "engine/jobs/run.hpp"
 #include "engine/project/project.hpp"
+#include "tests/engine/jobs/job_test_support.hpp"
 #include "tests/test_data.hpp"
 #include "tests/test_support.hpp"
 
 namespace stewart {
 namespace {
 
+using test::jobNamed;
+
 using ::testing::HasSubstr;
 
 nlohmann::json exampleDocument(const std::string& name) {
   return readJsonFile(test::sourceDir() / "projects" / name);
-}
-
-const JobSpec& jobNamed(const Project& p, const std::string& name) {
-  for (const JobSpec& job : p.jobs)
-    if (job.name == name) return job;
-  throw std::runtime_error("no job " + name);
 }
 
 std::vector<std::string> csvLines(const std::filesystem::path& path) {
@@ -92,6 +90,25 @@ TEST(SimulateJob, ChestRecordingIsTrackedAsWellAsTheGeneratedMotion) {
   EXPECT_LT(o.metrics["rms_error_z_m"].get<double>(), 1e-4);
 }
 
+// The README's figures for `stewart run projects/organ_breathing.json --jobs
+// breathing_study,chest_recording_study` (section "Dynamics, simulation and
+// control"), to their printed precision: the generated breathing tracked to
+// 0.6 um RMS in z, the chest recording to 0.3 um, R^2 = 1.000 in every
+// moving axis.
+TEST(SimulateJob, Issue14Case12_OrganStudiesMatchTheReadmeFigures) {
+  STEWART_REQUIRE_SHARED_DATA();
+  test::TempDir dir;
+  const Project p = loadProject(test::sourceDir() / "projects" / "organ_breathing.json");
+  const JobOutcome breathing = runJob(p, jobNamed(p, "breathing_study"), dir.path());
+  ASSERT_EQ(breathing.status, "ok") << breathing.message;
+  EXPECT_NEAR(breathing.metrics["rms_error_z_m"].get<double>(), 0.6e-6, 0.05e-6) << breathing.metrics.dump();
+  const JobOutcome chest = runJob(p, jobNamed(p, "chest_recording_study"), dir.path());
+  ASSERT_EQ(chest.status, "ok") << chest.message;
+  EXPECT_NEAR(chest.metrics["rms_error_z_m"].get<double>(), 0.3e-6, 0.05e-6) << chest.metrics.dump();
+  for (const char* axis : {"y", "z"}) EXPECT_GE(breathing.metrics[std::string("r2_") + axis].get<double>(), 0.9995);
+  for (const char* axis : {"x", "y", "z"}) EXPECT_GE(chest.metrics[std::string("r2_") + axis].get<double>(), 0.9995);
+}
+
 TEST(SimulateJob, DivergenceFailsTheJobWithTheTime) {
   test::TempDir dir;
   nlohmann::json doc = exampleDocument("dlr_8dof.json");
@@ -146,6 +163,22 @@ TEST(LiftStudyJob, LaysOutTheIndicesLikeThePaperTables) {
   EXPECT_THAT(lines[2], HasSubstr(",,"));  // the empty V2 cell
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "study_test3_loaded_up_V1.csv"));
   EXPECT_EQ(o.figures.size(), 9u);  // speed, torque and power for each of the three tests
+}
+
+// The README's figure for the lift's `paper002_study`: the load raises the
+// torque index 2.67 times at V1 and 2.57 times at V3 (the loaded lift, test 3,
+// against the unloaded one, test 1).
+TEST(LiftStudyJob, Issue14Case12_TheLoadRaisesTheTorqueIndexAsTheReadmeSays) {
+  test::TempDir dir;
+  const Project p = loadProject(test::sourceDir() / "projects" / "stewart_lift.json");
+  const JobOutcome o = runJob(p, jobNamed(p, "paper002_study"), dir.path());
+  ASSERT_EQ(o.status, "ok") << o.message;
+  const auto ratio = [&](const std::string& speed) {
+    return o.metrics["table4_" + speed + "_moe_torque_N2_m2_s"].get<double>() /
+           o.metrics["table2_" + speed + "_moe_torque_N2_m2_s"].get<double>();
+  };
+  EXPECT_NEAR(ratio("V1"), 2.67, 0.005);
+  EXPECT_NEAR(ratio("V3"), 2.57, 0.005);
 }
 
 TEST(TuneJob, ComparesTheStartingGainsWithTunedOnes) {

@@ -10,23 +10,20 @@
 #include "engine/project/pose_table.hpp"
 #include "engine/project/project.hpp"
 #include "engine/trajectory/trajectory_build.hpp"
+#include "tests/engine/jobs/job_test_support.hpp"
 #include "tests/test_data.hpp"
 #include "tests/test_support.hpp"
 
 namespace stewart {
 namespace {
 
+using test::jobNamed;
+
 using test::errorOf;
 using ::testing::HasSubstr;
 
 nlohmann::json organDocument() {
   return readJsonFile(test::sourceDir() / "projects" / "organ_breathing.json");
-}
-
-const JobSpec& jobNamed(const Project& p, const std::string& name) {
-  for (const JobSpec& job : p.jobs)
-    if (job.name == name) return job;
-  throw std::runtime_error("no job " + name);
 }
 
 TEST(TrajectoryJob, WritesACsvThatReadsBackAsThePosesAndReportsMetrics) {

@@ -6,7 +6,9 @@
 #include <random>
 
 #include "engine/kinematics/kinematics.hpp"
+#include "engine/project/project.hpp"
 #include "tests/engine/test_models.hpp"
+#include "tests/test_data.hpp"
 
 namespace stewart {
 namespace {
@@ -152,6 +154,43 @@ TEST_P(FkFamily, TrackingASmoothTrajectoryTakesFewIterations) {
   EXPECT_GE(mean, 1.0) << m.name;  // it does take Newton steps
 }
 
+// The residual after exactly `steps` Newton steps from `guess` (tolerance 0:
+// no early stop), so the solver's step history can be read from outside.
+double residualAfterSteps(const Model& m, const VecN& q, const Pose& guess, int steps) {
+  FkOptions options;
+  options.max_iterations = steps;
+  options.tolerance = 0.0;
+  return forwardKinematics(m, q, guess, options).residual;
+}
+
+// Near the solution Newton's method with the exact Jacobian squares the
+// relative residual every step: rho_{k+1} <= C rho_k^2. A wrong sign or term
+// in the Jacobian leaves a method that still converges, linearly (the mean
+// tracking count above barely moves), and breaks this bound by orders of
+// magnitude at small residuals.
+TEST_P(FkFamily, Issue14Case12_NewtonConvergesQuadraticallyNearTheSolution) {
+  const Model m = model();
+  const double L = m.characteristic_length;
+  const auto poses = reachablePoses(m, 40, 300 + GetParam(), 1.3);
+  std::mt19937_64 rng(11);
+  double worst = 0.0;
+  int pairs = 0;
+  for (const Pose& p : poses) {
+    const VecN q = ikOrDie(m, p);
+    const Pose guess = perturbed(m, p, rng);
+    std::vector<double> rho;
+    for (int k = 0; k <= 6; ++k) rho.push_back(residualAfterSteps(m, q, guess, k) / L);
+    for (int k = 0; k + 1 < static_cast<int>(rho.size()); ++k) {
+      // Only where rounding (1e-15 relative) does not bound the next residual.
+      if (rho[k] > 1e-3 || rho[k] < 1e-7) continue;
+      ++pairs;
+      worst = std::max(worst, rho[k + 1] / (rho[k] * rho[k]));
+    }
+  }
+  EXPECT_GT(pairs, 20) << "too few steps in the quadratic range";
+  EXPECT_LT(worst, 1e3) << m.name << ": rho_{k+1} / rho_k^2 reached " << worst;
+}
+
 INSTANTIATE_TEST_SUITE_P(AllFamilies, FkFamily, ::testing::Values(0, 1, 2, 3),
                          [](const auto& info) { return test::familyTestName(info.param); });
 
@@ -165,17 +204,99 @@ TEST(Fk, InconsistentLegLengthsDoNotConverge) {
     opt.seeds = 300;
     EXPECT_TRUE(allAssemblyModes(m, q, opt).empty()) << m.name;
   }
-  // Rotary: crank angles of the rss6 that put neighbouring rod ends too far apart.
+}
+
+// Leg lengths of a hexapod pose minus q: the closure residual, computed from
+// the IK alone.
+Vec6 hexapodResidual(const Model& m, const Pose& x, const VecN& q) {
+  return ikOrDie(m, x) - q;
+}
+
+// The Newton step at x, from a central-difference Jacobian of the IK: an
+// independent computation of what FK's first iteration tries.
+Vec6 newtonStep(const Model& m, const Pose& x, const VecN& q) {
+  Eigen::Matrix<double, 6, 6> J;
+  for (int c = 0; c < 6; ++c) {
+    Pose plus = x, minus = x;
+    plus[c] += 1e-6;
+    minus[c] -= 1e-6;
+    J.col(c) = (ikOrDie(m, plus) - ikOrDie(m, minus)) / 2e-6;
+  }
+  return -J.partialPivLu().solve(hexapodResidual(m, x, q));
+}
+
+// From a guess 60 or 80 degrees of yaw away the full Newton step makes the
+// closure worse; FK must then halve the step until the largest leg residual
+// decreases (1/2 for the first guess, 1/8 for the second), and still reach
+// the true pose. Removing the backtracking takes the full step; another
+// factor takes another fraction of it.
+TEST(Fk, Issue14Case12_AFarGuessBacktracksByHalvingTheStepAndConverges) {
+  const Model m = test::regularHexapod();
+  const Pose truth = makePose(0.05, -0.03, 2.0, deg(2), deg(-3), deg(4));
+  const VecN q = ikOrDie(m, truth);
+  struct Case {
+    double yaw_offset_deg, dz;
+    double expected_fraction;
+  };
+  for (const Case& c : {Case{60, -0.3, 0.5}, Case{80, 0.0, 0.125}}) {
+    SCOPED_TRACE("yaw offset " + std::to_string(c.yaw_offset_deg) + " deg");
+    Pose guess = truth;
+    guess[kYaw] += deg(c.yaw_offset_deg);
+    guess[kZ] += c.dz;
+    const Vec6 step = newtonStep(m, guess, q);
+    const double r0 = hexapodResidual(m, guess, q).cwiseAbs().maxCoeff();
+    // The scenario: every longer step of the halving sequence fails to decrease the residual.
+    for (double s = 1.0; s > 1.5 * c.expected_fraction; s *= 0.5)
+      ASSERT_GE(hexapodResidual(m, guess + s * step, q).cwiseAbs().maxCoeff(), r0) << "step " << s;
+    ASSERT_LT(hexapodResidual(m, guess + c.expected_fraction * step, q).cwiseAbs().maxCoeff(), r0);
+
+    FkOptions one_step;
+    one_step.max_iterations = 1;
+    one_step.tolerance = 0.0;
+    const Pose after = forwardKinematics(m, q, guess, one_step).pose;
+    const Vec6 moved = after - guess;
+    const double fraction = moved.dot(step) / step.squaredNorm();
+    EXPECT_NEAR(fraction, c.expected_fraction, 1e-6);
+    EXPECT_LT((moved - fraction * step).norm(), 1e-6 * step.norm()) << "not along the Newton direction";
+
+    const FkResult r = forwardKinematics(m, q, guess);
+    ASSERT_EQ(r.status, FkStatus::Converged) << fkStatusName(r.status);
+    EXPECT_LT(poseDistance(r.pose, truth), 1e-9);
+    // Every step decreased the largest residual.
+    double previous = r0;
+    for (int k = 1; k <= r.iterations; ++k) {
+      const double now = residualAfterSteps(m, q, guess, k);
+      EXPECT_LT(now, previous) << "step " << k;
+      previous = now;
+    }
+  }
+}
+
+// Rotary platforms too. The old form of this check tried the rss6 with crank
+// angles 90/-60 degrees alternating and asserted only if FK converged: those
+// angles do close (FK converges to a pose that closes every leg), so it never
+// tested a failure. Now both outcomes are asserted: the rss6's pose closes
+// every leg, and arm angles of the lift that no pose closes (the all-modes
+// search finds none) do not converge.
+TEST(Fk, Issue14Case12_RotaryPlatformsConvergeOnlyWhereTheLegsClose) {
   const Model s = test::rss6();
   VecN q(6);
   q << deg(90), deg(-60), deg(90), deg(-60), deg(90), deg(-60);
   const FkResult r = forwardKinematics(s, q, s.home);
-  if (r.status == FkStatus::Converged) {
-    // If it did converge, the pose must really close every leg.
-    VecN q2;
-    ASSERT_TRUE(actuatorCoordinates(s, r.pose, q2));
-    EXPECT_LT((q2 - q).cwiseAbs().maxCoeff(), 1e-9);
-  }
+  ASSERT_EQ(r.status, FkStatus::Converged) << fkStatusName(r.status) << " residual " << r.residual;
+  VecN q2;
+  ASSERT_TRUE(actuatorCoordinates(s, r.pose, q2));
+  EXPECT_LT((q2 - q).cwiseAbs().maxCoeff(), 1e-9);
+
+  const Model l = test::lift();
+  VecN ql(3);
+  ql << deg(90), deg(-30), deg(75);  // one arm low, two high: more than the rods can span
+  AssemblyModeOptions opt;
+  opt.seeds = 600;
+  ASSERT_TRUE(allAssemblyModes(l, ql, opt).empty()) << "the arm angles close after all: pick others";
+  const FkResult rl = forwardKinematics(l, ql, l.home);
+  EXPECT_NE(rl.status, FkStatus::Converged) << "residual " << rl.residual;
+  EXPECT_GT(rl.residual, 1e-3);
 }
 
 TEST(Fk, AllModesOfIrregularHexapodRecoverTheTruePose) {
@@ -208,6 +329,27 @@ TEST(Fk, AllModesOfIrregularHexapodRecoverTheTruePose) {
   const auto again = allAssemblyModes(m, q, opt);
   ASSERT_EQ(again.size(), modes.size());
   for (std::size_t i = 0; i < modes.size(); ++i) EXPECT_LT(frameDistance(again[i].pose, modes[i].pose), 1e-9);
+}
+
+// The README's figure (section Kinematics, and BM_AllAssemblyModesGeneral66):
+// the general 6-6 platform made from the 8-DOF example's hexapod by moving
+// every joint up to 3 cm (seed 2024) has 16 real assembly modes, 8 mirror
+// pairs through the base plane.
+TEST(Fk, Issue14Case12_TheReadmesGeneral66PlatformHas16ModesIn8MirrorPairs) {
+  Model m = loadProject(test::sourceDir() / "projects" / "dlr_8dof.json").model;
+  m.serial_axes.clear();
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> offset(-0.03, 0.03);
+  for (Leg& leg : m.legs) {
+    leg.base += Vec3(offset(rng), offset(rng), offset(rng));
+    leg.platform += Vec3(offset(rng), offset(rng), offset(rng));
+  }
+  const VecN q = ikOrDie(m, m.home);
+  const auto modes = allAssemblyModes(m, q);
+  EXPECT_EQ(modes.size(), 16u);
+  int above = 0;
+  for (const AssemblyMode& a : modes) above += a.pose[kZ] > 0.0;
+  EXPECT_EQ(above, 8);
 }
 
 TEST(Fk, MirrorModeOfRegularHexapod) {

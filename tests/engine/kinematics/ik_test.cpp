@@ -322,6 +322,68 @@ TEST(Ik, LiftFixedCoordinates) {
   EXPECT_TRUE(hr.withinLimits());
 }
 
+// A coordinate the lift cannot move must be zero to rounding, not to a
+// millimetre: a micron (or a microradian) off is reported, round-off is not.
+TEST(Ik, Issue14Case12_FixedCoordinatesAreCheckedToRoundingNotToAMillimetre) {
+  const Model m = test::lift();
+  for (const int coordinate : {kX, kY, kYaw}) {
+    for (const double value : {1e-6, -1e-6, 1e-9, 1e-4}) {
+      Pose pose = m.home;
+      pose[coordinate] = value;
+      const auto fixed = ofKind(inverseKinematics(m, pose), Kind::FixedCoordinate);
+      ASSERT_EQ(fixed.size(), 1u) << "coordinate " << coordinate << " = " << value;
+      EXPECT_EQ(fixed[0].index, coordinate);
+      EXPECT_EQ(fixed[0].value, value);
+    }
+    Pose rounding = m.home;
+    rounding[coordinate] = 1e-15;
+    EXPECT_TRUE(ofKind(inverseKinematics(m, rounding), Kind::FixedCoordinate).empty()) << coordinate;
+  }
+}
+
+// The value an unreachable rotary leg reports is the end of the range of
+// distances from its platform joint to the crank-tip circle that the rod
+// length misses: the nearest distance when the rod is too short, the farthest
+// when it is too long. Checked against the circle sampled finely.
+TEST(Ik, Issue14Case12_AnUnreachableLegReportsTheDistanceItsRodMisses) {
+  int too_short = 0, too_long = 0;
+  for (const Model& m : {test::rss6(), test::lift()}) {
+    for (const double dz : {0.6, 0.3, -0.8 * m.home[kZ], -0.95 * m.home[kZ]}) {
+      Pose pose = m.home;
+      pose[kZ] += dz;
+      const IkResult r = inverseKinematics(m, pose);
+      for (const auto& v : ofKind(r, Kind::Unreachable)) {
+        const Leg& leg = m.legs[v.index];
+        const Vec3 P = pose.head<3>() + rotationOf(pose) * leg.platform;
+        double nearest = 1e300, farthest = 0.0;
+        constexpr int kSamples = 200000;
+        for (int k = 0; k < kSamples; ++k) {
+          const double d = (P - crankTip(leg, 2.0 * std::numbers::pi * k / kSamples)).norm();
+          nearest = std::min(nearest, d);
+          farthest = std::max(farthest, d);
+        }
+        SCOPED_TRACE(m.name + " dz " + std::to_string(dz) + " leg " + std::to_string(v.index + 1));
+        EXPECT_DOUBLE_EQ(v.limit, leg.rod_length);
+        if (nearest > leg.rod_length) {
+          ++too_short;
+          EXPECT_NEAR(v.value, nearest, 1e-9);
+          EXPECT_NE(v.describe().find("from the nearest crank-tip position, more than"), std::string::npos)
+              << v.describe();
+        } else {
+          ASSERT_LT(farthest, leg.rod_length);
+          ++too_long;
+          EXPECT_NEAR(v.value, farthest, 1e-9);
+          EXPECT_NE(v.describe().find("from the farthest crank-tip position, less than"), std::string::npos)
+              << v.describe();
+        }
+      }
+    }
+  }
+  // Both ways of failing occurred.
+  EXPECT_GT(too_short, 0);
+  EXPECT_GT(too_long, 0);
+}
+
 TEST(Ik, ViolationKindNames) {
   EXPECT_STREQ(violationKindName(Kind::Stroke), "stroke");
   EXPECT_STREQ(violationKindName(Kind::LowerCone), "lower_cone");

@@ -166,6 +166,21 @@ TEST(Workspace, LiftPositionWorkspaceIsOneDimensionalAndLiftsMoreThanPaper) {
   EXPECT_EQ(og.counts[2], 1);
 }
 
+// The workspace's own fixed-coordinate check is as tight as the IK report's:
+// lift positions 2 um off its fixed x are not reachable.
+TEST(Workspace, Issue14Case12_FixedCoordinatesOffByMicronsAreNotReachable) {
+  const Model m = test::lift();
+  const WorkspaceGrid g = makeGrid({-2e-6, 0, m.home[kZ] - 0.01}, {2e-6, 0, m.home[kZ] + 0.01}, {3, 1, 5});
+  const WorkspaceResult w = positionWorkspace(m, Vec3::Zero(), g);
+  checkAgainstIk(m, w, true, Vec3::Zero());
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_EQ(w.reachable[w.index(0, 0, k)], 0) << k;
+    EXPECT_EQ(w.reachable[w.index(2, 0, k)], 0) << k;
+    EXPECT_NE(w.reachable[w.index(1, 0, k)], 0) << k;  // x = 0 exactly
+  }
+  EXPECT_EQ(w.violation_counts[static_cast<int>(LimitViolation::Kind::FixedCoordinate)], 10);
+}
+
 struct AutoCase {
   friend void PrintTo(const AutoCase& c, std::ostream* os) { *os << "family " << c.family; }
   int family;  // index into test::allFamilies()

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -62,6 +63,11 @@ struct SyntheticSpec {
   std::int64_t trial_first_one_based = -1;
   std::vector<std::string> labels{"HEAD", "TOE"};
   std::string units = "mm";
+  // The header's scale and rate words (4-5, 11-12) when they should disagree
+  // with POINT:SCALE and POINT:RATE (real files sometimes do; the parameters win).
+  std::optional<double> header_scale;
+  std::optional<double> header_rate;
+  bool write_point_scale = true;                    // false: no POINT:SCALE, the header's word is all there is
   std::vector<std::vector<SyntheticPoint>> frames;  // frames[f][point]
 };
 
@@ -166,10 +172,10 @@ std::vector<std::uint8_t> writeSynthetic(const SyntheticSpec& s) {
     w.i16(s.first_frame_one_based + frames - 1);
   }
   w.i16(10);
-  w.f32(static_cast<float>(signed_scale));
+  w.f32(static_cast<float>(s.header_scale.value_or(signed_scale)));
   w.i16(3);  // data start block
   w.i16(s.analog_samples_per_frame);
-  w.f32(static_cast<float>(s.rate));
+  w.f32(static_cast<float>(s.header_rate.value_or(s.rate)));
   w.padTo(512);
   // Parameter section.
   w.u8(1);
@@ -179,7 +185,7 @@ std::vector<std::uint8_t> writeSynthetic(const SyntheticSpec& s) {
   const C3dProcessor p = s.processor;
   w.parameter(-1, "POINT", {0}, false);
   w.parameter(1, "USED", payloadInt16(p, s.declared_point_used >= 0 ? s.declared_point_used : points), false);
-  w.parameter(1, "SCALE", payloadFloat(p, static_cast<float>(signed_scale)), false);
+  if (s.write_point_scale) w.parameter(1, "SCALE", payloadFloat(p, static_cast<float>(signed_scale)), false);
   w.parameter(1, "RATE", payloadFloat(p, static_cast<float>(s.rate)), false);
   w.parameter(1, "DATA_START", payloadInt16(p, 3), false);
   w.parameter(1, "FRAMES", payloadInt16(p, frames), false);
@@ -343,6 +349,32 @@ TEST(C3dSynthetic, LongTrialsUseTrialActualFields) {
     EXPECT_EQ(c3d.markers.first_frame, 100000);
     EXPECT_NEAR(c3d.markers.at(2, 1).x(), 0.5e-3 * 22, 1e-12);
   }
+}
+
+// POINT:SCALE and POINT:RATE take precedence over the header's words 4-5 and
+// 11-12 when both are present and disagree; the header's scale is the fallback
+// when the parameter is absent. A header of another magnitude and of the other
+// sign (float data) must change nothing.
+TEST(C3dSynthetic, Issue14Case12_PointScaleAndRateParametersTakePrecedenceOverTheHeader) {
+  for (const bool float_data : {false, true}) {
+    SCOPED_TRACE(float_data ? "float data" : "integer data");
+    for (const double header_scale : {2.0, -2.0, 0.125, -0.125}) {
+      SCOPED_TRACE(header_scale);
+      auto spec = smallSpec(C3dProcessor::Intel, float_data);
+      spec.header_scale = header_scale;
+      spec.header_rate = 200.0;
+      const C3dFile c3d = parseC3d(writeSynthetic(spec), "synthetic.c3d");
+      checkSmall(c3d, C3dProcessor::Intel, float_data);  // scale +-0.5, 50 Hz and every coordinate
+    }
+  }
+  // Without POINT:SCALE the header's scale applies: 0.25 mm per count instead of 0.5.
+  auto spec = smallSpec(C3dProcessor::Intel, false);
+  spec.write_point_scale = false;
+  spec.header_scale = 0.25;
+  const C3dFile c3d = parseC3d(writeSynthetic(spec), "synthetic.c3d");
+  EXPECT_DOUBLE_EQ(c3d.scale_factor, 0.25);
+  EXPECT_FALSE(c3d.float_data);
+  EXPECT_NEAR(c3d.markers.at(2, 1).x(), 0.25e-3 * 22, 1e-12);
 }
 
 TEST(C3dSynthetic, UnitsAreConvertedToMetres) {

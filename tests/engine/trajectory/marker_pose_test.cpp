@@ -318,5 +318,40 @@ TEST(MarkerPose, ChestRecordingGivesASmoothBreathingMotion) {
   EXPECT_LE(quiet_period, 420);
 }
 
+// The README's figures for this recording (section Trajectories), to the
+// precision they are printed with: the largest frame-to-frame step 0.31 mm,
+// a tilt below 5 degrees, a dominant period of 709 frames; quiet breathing of
+// 7.4 mm and about 357 frames over the first 1000 frames, then deep breaths
+// of 40 mm and about 698 frames.
+TEST(MarkerPose, Issue14Case12_ChestRecordingMatchesTheReadmeFiguresToTheirPrintedPrecision) {
+  STEWART_REQUIRE_SHARED_DATA();
+  MarkerCsvOptions csv;
+  csv.rate_hz = 100.0;
+  csv.length_unit = "mm";
+  const MarkerRecording r = readMarkerCsv(test::sharedDataDir() / "chest" / "ChestVolume_sample_data.csv", csv);
+  MarkerPoseOptions o;
+  o.markers = {"M02", "M29", "M03", "M30"};
+  o.centre = makePose(0.0, 0.0, 0.125, 0.0, 0.0, 0.0);
+  const PoseTrajectory t = markerPoseTrajectory(r, o);
+  ASSERT_EQ(t.sampleCount(), 2309);
+  double max_step = 0.0, max_tilt = 0.0;
+  const Mat3 R_centre = rotationOf(o.centre);
+  for (int f = 0; f < t.sampleCount(); ++f) {
+    if (f > 0) max_step = std::max(max_step, (t.poses[f].head<3>() - t.poses[f - 1].head<3>()).norm());
+    max_tilt = std::max(max_tilt, std::abs(Eigen::AngleAxisd(rotationOf(t.poses[f]) * R_centre.transpose()).angle()));
+  }
+  EXPECT_NEAR(max_step, 0.31e-3, 0.005e-3);
+  EXPECT_LT(max_tilt, 5.0 * std::numbers::pi / 180.0);
+  Vec3 direction;
+  const std::vector<double> breathing = dominantTranslation(t, &direction);
+  const std::vector<double> quiet(breathing.begin(), breathing.begin() + 1000);
+  const std::vector<double> deep(breathing.begin() + 1000, breathing.end());
+  EXPECT_EQ(dominantPeriod(breathing, 1200), 709);
+  EXPECT_NEAR(peakToPeak(breathing, 0, 1000), 7.4e-3, 0.05e-3);
+  EXPECT_EQ(dominantPeriod(quiet, 800), 357);
+  EXPECT_NEAR(peakToPeak(breathing, 1000, t.sampleCount()), 40e-3, 0.5e-3);
+  EXPECT_EQ(dominantPeriod(deep, 1200), 698);
+}
+
 }  // namespace
 }  // namespace stewart

@@ -8,6 +8,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -255,8 +256,6 @@ TEST(TrajectoryBuild, ChestRecordingOfTheOrganProjectBreathesWithTheRecordedPeri
   EXPECT_EQ(built.trajectory.sampleCount(), 23081);
   EXPECT_NEAR(built.trajectory.duration(), 23.08, 1e-9);
   ASSERT_TRUE(built.fit_scale.has_value());
-  EXPECT_GT(*built.fit_scale, 0.2);
-  EXPECT_LE(*built.fit_scale, 1.0);
   const TrajectoryAnalysis a = analyzeTrajectory(p.model, built);
   EXPECT_TRUE(a.summary.withinLimits()) << (a.violations.empty() ? "" : a.violations.front().describe());
   // The breathing period of the raw recording is 698-709 frames (marker_pose_test);
@@ -266,9 +265,28 @@ TEST(TrajectoryBuild, ChestRecordingOfTheOrganProjectBreathesWithTheRecordedPeri
   const int period = test::dominantPeriod(z, 12000);
   EXPECT_GE(period, 6800);
   EXPECT_LE(period, 7300);
-  // Breathing moves the plate by millimetres, not centimetres, after scaling.
-  EXPECT_GT(a.maximum[kZ] - a.minimum[kZ], 0.005);
-  EXPECT_LT(a.maximum[kZ] - a.minimum[kZ], 0.05);
+}
+
+// The README's figures for `stewart trajectory projects/organ_breathing.json
+// --source chest_recording` (section Trajectories), each to the precision it
+// is printed with: scale 0.564, limited by leg 1's 40 degree lower joint cone
+// at t = 12.26 s, 17.3 mm of heave and 2.4 degrees of roll (peak to peak).
+TEST(TrajectoryBuild, Issue14Case12_ChestRecordingMatchesTheReadmeFiguresToTheirPrintedPrecision) {
+  STEWART_REQUIRE_SHARED_DATA();
+  const Project p = example("organ_breathing.json");
+  const BuiltTrajectory built = buildTrajectory(p.model, findTrajectory(p, "chest_recording"));
+  ASSERT_TRUE(built.fit_scale.has_value());
+  EXPECT_NEAR(*built.fit_scale, 0.564, 0.0005);
+  // The note the CLI prints names the binding limit and its time.
+  const auto note = std::find_if(built.notes.begin(), built.notes.end(),
+                                 [](const std::string& n) { return n.rfind("scaled to fit", 0) == 0; });
+  ASSERT_NE(note, built.notes.end());
+  EXPECT_THAT(*note, HasSubstr("limited by leg 1 lower joint cone angle"));
+  EXPECT_THAT(*note, HasSubstr("above max 0.6981 rad (40.000 deg)"));
+  EXPECT_THAT(*note, HasSubstr("at t = 12.26 s")) << *note;
+  const TrajectoryAnalysis a = analyzeTrajectory(p.model, built);
+  EXPECT_NEAR(a.maximum[kZ] - a.minimum[kZ], 17.3e-3, 0.05e-3);
+  EXPECT_NEAR((a.maximum[kRoll] - a.minimum[kRoll]) / kDeg, 2.4, 0.05);
 }
 
 }  // namespace
