@@ -188,7 +188,7 @@ TEST_P(FkFamily, Issue14Case12_NewtonConvergesQuadraticallyNearTheSolution) {
     }
   }
   EXPECT_GT(pairs, 20) << "too few steps in the quadratic range";
-  EXPECT_LT(worst, 1e3) << m.name << ": rho_{k+1} / rho_k^2 reached " << worst;
+  EXPECT_LT(worst, 100.0) << m.name << ": rho_{k+1} / rho_k^2 reached " << worst;
 }
 
 INSTANTIATE_TEST_SUITE_P(AllFamilies, FkFamily, ::testing::Values(0, 1, 2, 3),
