@@ -27,6 +27,7 @@ GuiApp::GuiApp(const GuiOptions& options)
       state_(options.state_dir.empty() ? std::make_unique<workbench::AppState>()
                                        : std::make_unique<workbench::AppState>(options.state_dir)) {
   auto& s = *state_;
+  if (options.log_clock) s.log.setClock(options.log_clock);
   s.log.info("Stewart Workbench GUI started");
   if (!options.project.empty()) {
     s.openProject(options.project);

@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -28,6 +29,8 @@ struct GuiOptions {
   std::filesystem::path state_dir;  // empty = workbench::stateDirectory()
   bool offer_recovery = true;
   int viewport_msaa = 4;  // samples of the viewport's framebuffer (0 or 1 = none)
+  // The log's clock (Log::setClock), set before the first entry; empty = wall time.
+  std::function<double()> log_clock;
 };
 
 class GuiApp {

@@ -19,11 +19,17 @@ const char* logLevelName(LogLevel level) {
 
 Log::Log() : start_(std::chrono::steady_clock::now()) {}
 
+void Log::setClock(std::function<double()> seconds) {
+  std::lock_guard lock(mutex_);
+  clock_ = std::move(seconds);
+}
+
 void Log::add(LogLevel level, std::string text) {
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   // Warnings and errors also go to stderr, so a headless run shows them.
   if (level != LogLevel::Info) std::fprintf(stderr, "stewart gui: %s: %s\n", logLevelName(level), text.c_str());
   std::lock_guard lock(mutex_);
+  const double seconds =
+      clock_ ? clock_() : std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   entries_.push_back({seconds, level, std::move(text)});
 }
 

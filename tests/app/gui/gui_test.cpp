@@ -18,24 +18,18 @@
 #include "app/workbench/session_files.hpp"
 #include "engine/core/error.hpp"
 #include "panels/panel_states.hpp"
+#include "tests/app/golden_support.hpp"
 
 namespace stewart::gui {
 namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kChannelTolerance = 24;
-// The panels are text and flat colours; 0.5 % of the pixels leaves room for
-// llvmpipe's anti-aliasing of the viewport, not for a moved widget.
-constexpr double kMaxDifferingFraction = 0.005;
+// "The picture changed" for the edit checks below (goldens: golden_support.hpp).
+constexpr int kChannelTolerance = test::kGoldenChannelTolerance;
 
 fs::path source(const std::string& relative) {
   return fs::path(STEWART_SOURCE_DIR) / relative;
-}
-
-bool updatingGoldens() {
-  const char* v = std::getenv("STEWART_UPDATE_GOLDEN");
-  return v != nullptr && std::string(v) == "1";
 }
 
 // A folder of its own per test (ctest runs tests in parallel processes), with
@@ -79,21 +73,15 @@ class GuiRun : public ::testing::Test {
   fs::path dir_;
 };
 
-void expectMatchesGolden(const fs::path& actual_file, const std::string& name) {
-  const fs::path golden = source("tests/golden/gui") / (name + ".png");
-  const render::Image actual = render::readPng(actual_file);
-  if (updatingGoldens()) {
-    render::writePng(actual, golden);
-    GTEST_SKIP() << "golden written: " << golden << " (look at it before committing)";
-  }
-  ASSERT_TRUE(fs::exists(golden)) << "no golden " << golden << "; the actual image is " << actual_file
-                                  << " (run with STEWART_UPDATE_GOLDEN=1 to create it)";
-  const render::ImageDiff diff = render::compareImages(actual, render::readPng(golden), kChannelTolerance);
-  const fs::path diff_file = fs::path(actual_file).replace_extension("").string() + "_diff.png";
-  render::writePng(diff.diff_image, diff_file);
-  EXPECT_LE(diff.fraction_differing, kMaxDifferingFraction)
-      << name << ": " << diff.fraction_differing * 100 << " % of pixels differ by more than " << kChannelTolerance
-      << "; actual " << actual_file << ", golden " << golden << ", diff " << diff_file;
+fs::path panelGolden(const std::string& name) {
+  return source("tests/golden/gui") / (name + ".png");
+}
+
+// The golden's name of a panel: "panel_PID_tuning".
+std::string panelGoldenName(std::string panel) {
+  for (char& c : panel)
+    if (c == ' ') c = '_';
+  return "panel_" + panel;
 }
 
 // Every panel of the tab bar, with the 8-DOF example open.
@@ -102,11 +90,26 @@ class PanelGolden : public GuiRun, public ::testing::WithParamInterface<std::str
 TEST_P(PanelGolden, MatchesTheGoldenScreenshot) {
   const std::string panel = GetParam();
   const std::string file = out("panel.png");
-  ASSERT_EQ(run("tab \"" + panel + "\"\nframes 3\nscreenshot " + file + "\n"), 0);
-  std::string name = "panel_" + panel;
-  for (char& c : name)
-    if (c == ' ') c = '_';
-  expectMatchesGolden(file, name);
+  // The project by its path relative to the repository (where run() starts the
+  // GUI), so the Log panel's "opened ..." line is the same in every checkout.
+  ASSERT_EQ(run("tab \"" + panel + "\"\nframes 3\nscreenshot " + file + "\n", "projects/dlr_8dof.json"), 0);
+  const std::string name = panelGoldenName(panel);
+  test::expectMatchesGolden(render::readPng(file), panelGolden(name), dir_, name);
+}
+
+// Issue 14, case 11: a panel showing one changed limit value (the stroke's
+// maximum 2.45 m -> 2.46 m, drawn in the limit table and the parameter field)
+// must fail the panel's golden; the old 0.5 % allowance let it pass. The
+// project is a copy under the same file name, so only the value differs.
+TEST_F(GuiRun, Issue14Case11_APanelShowingAChangedLimitValueFailsTheGolden) {
+  nlohmann::json doc = readJsonFile(source("projects/dlr_8dof.json"));
+  ASSERT_DOUBLE_EQ(doc["platform"]["actuators"]["max"].get<double>(), 2.45);
+  doc["platform"]["actuators"]["max"] = 2.46;
+  const fs::path project = dir_ / "dlr_8dof.json";
+  std::ofstream(project) << doc.dump(2);
+  const std::string file = out("panel.png");
+  ASSERT_EQ(run("tab Geometry\nframes 3\nscreenshot " + file + "\n", project), 0);
+  test::expectDiffersFromGolden(render::readPng(file), panelGolden("panel_Geometry"), dir_, "panel_Geometry_max_2.46");
 }
 
 std::vector<std::string> panelNames() {
@@ -163,7 +166,7 @@ TEST_P(PanelScript, PassesItsExpectations) {
 INSTANTIATE_TEST_SUITE_P(Scripts, PanelScript,
                          ::testing::Values(ScriptCase{"trajectory_build.txt", "dlr_8dof.json"},
                                            ScriptCase{"trajectory_pipeline.txt", "dlr_8dof.json"},
-                      ScriptCase{"trajectory_new.txt", "dlr_8dof.json"},
+                                           ScriptCase{"trajectory_new.txt", "dlr_8dof.json"},
                                            ScriptCase{"simulation_run.txt", "dlr_8dof.json"},
                                            ScriptCase{"simulation_cancel.txt", "organ_breathing.json"},
                                            ScriptCase{"tuning_step.txt", "dlr_8dof.json"},
