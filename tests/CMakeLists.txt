@@ -54,25 +54,38 @@ if(STEWART_BUILD_TESTS)
       if(_lib STREQUAL "window")
         # Window tests need a display: one ctest test running the whole binary
         # under its own Xvfb server (-a picks a free display number; 24-bit
-        # screen, xvfb-run's default is 8-bit). Without xvfb-run the binary
-        # runs as is and its tests skip when there is no DISPLAY.
+        # screen, xvfb-run's default is 8-bit; -noreset: the server does not
+        # reset when its last client disconnects, so nothing depends on the
+        # timing of a test's last window and the next one's connection).
+        # Without xvfb-run the binary runs as is and its tests skip when there
+        # is no DISPLAY.
         find_program(XVFB_RUN xvfb-run)
         if(XVFB_RUN)
           add_test(NAME window_tests
-            COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24 -nolisten tcp" $<TARGET_FILE:stewart_window_tests>)
+            COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24 -nolisten tcp -noreset"
+                    $<TARGET_FILE:stewart_window_tests>)
         else()
           message(STATUS "tests/app/window: xvfb-run not found, window tests need a DISPLAY or skip")
           add_test(NAME window_tests COMMAND stewart_window_tests)
         endif()
         set_tests_properties(window_tests PROPERTIES
           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-          TIMEOUT 120
+          TIMEOUT 300
+          PROCESSORS 2
           RESOURCE_LOCK xvfb
           SKIP_REGULAR_EXPRESSION "SKIPPED: no display")
       else()
+        # Tests that draw with llvmpipe (two threads) and run background jobs
+        # beside it claim both cores, so ctest -j2 does not run two of them
+        # at once on a two-core machine; the others take one.
+        set(_processors 1)
+        if(_lib MATCHES "^(render|media|gui)$")
+          set(_processors 2)
+        endif()
         gtest_discover_tests(stewart_${_lib}_tests
           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-          DISCOVERY_TIMEOUT 60)
+          DISCOVERY_TIMEOUT 60
+          PROPERTIES PROCESSORS ${_processors})
       endif()
     endif()
   endforeach()
@@ -93,12 +106,22 @@ if(STEWART_BUILD_TESTS)
     set(_gui_window_dir ${STEWART_TEST_OUTPUT_DIR}/gui-window)
     file(MAKE_DIRECTORY ${_gui_window_dir})
     add_test(NAME gui_window_script
-      COMMAND ${XVFB_RUN_FOR_GUI} -a -s "-screen 0 1600x900x24 -nolisten tcp"
+      COMMAND ${XVFB_RUN_FOR_GUI} -a -s "-screen 0 1600x900x24 -nolisten tcp -noreset"
               $<TARGET_FILE:stewart> gui --script ${CMAKE_CURRENT_SOURCE_DIR}/gui/scripts/window_smoke.txt
               --state-dir ${_gui_window_dir}/state --no-recovery --fps --screenshot ${_gui_window_dir}/window.png
               ${PROJECT_SOURCE_DIR}/projects/dlr_8dof.json)
-    set_tests_properties(gui_window_script PROPERTIES WORKING_DIRECTORY ${_gui_window_dir} TIMEOUT 180
-                                                      RESOURCE_LOCK xvfb)
+    set_tests_properties(gui_window_script PROPERTIES WORKING_DIRECTORY ${_gui_window_dir} TIMEOUT 600
+                                                      PROCESSORS 2 RESOURCE_LOCK xvfb)
+  endif()
+
+  # The benchmark guard of .ci/run (scripts/check_bench_targets.py) on
+  # synthetic results: it parses every target of the README's Performance
+  # tables, passes figures at a target and fails them beyond 2x. Not timed.
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME bench_guard_self_test
+      COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_bench_targets.py --self-test
+              ${PROJECT_SOURCE_DIR}/README.md)
   endif()
 
   add_test(NAME engine_include_boundary

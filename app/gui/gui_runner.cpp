@@ -5,11 +5,13 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <memory>
 #include <thread>
 
 #include "app/gui/imgui_gl_backend.hpp"
@@ -27,6 +29,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kScriptFrameTime = 1.0 / 60.0;
+// Script waits: at most one frame per interval while jobs run, and the
+// default time without job progress after which a wait fails.
+constexpr double kWaitFrameInterval = 0.2;
+constexpr double kDefaultStallLimit = 120.0;
 
 // A script step failed: the message names the line; the exit code says why.
 struct ScriptFailure {
@@ -220,8 +226,8 @@ struct InputFrame {
 
 class Driver {
  public:
-  Driver(Backend& backend, GuiApp& app, const GuiRunOptions& options)
-      : backend_(backend), app_(app), options_(options) {}
+  Driver(Backend& backend, GuiApp& app, const GuiRunOptions& options, std::shared_ptr<std::atomic<long>> frames_drawn)
+      : backend_(backend), app_(app), options_(options), frames_drawn_(std::move(frames_drawn)) {}
 
   // One frame: input, UI, update, viewport, present. Returns the frame time.
   double frame(const InputFrame* input) {
@@ -240,6 +246,7 @@ class Driver {
     backend_.setTitle(app_.title());
     last_frame_ = Clock::now();
     frame_times_.push_back(std::chrono::duration<double>(last_frame_ - start).count());
+    ++*frames_drawn_;
     if (wants_screenshot_) {
       final_image_ = backend_.readScreen();
       wants_screenshot_ = false;
@@ -413,17 +420,78 @@ class Driver {
     fail("expected a number, got \"" + s + "\"", 2);
   }
 
-  void waitJobs(double limit_s) {
-    const auto deadline = Clock::now() + std::chrono::duration<double>(limit_s);
+  // Progress of every job (fraction and status line), to tell a slow job from a stalled one.
+  static std::string progressSignature(const std::vector<workbench::JobInfo>& jobs) {
+    std::string signature;
+    for (const auto& job : jobs)
+      signature += std::to_string(job.id) + ":" + std::to_string(job.progress) + ":" + job.status + "\n";
+    return signature;
+  }
+
+  static std::string describeJobs(const std::vector<workbench::JobInfo>& jobs) {
+    std::string text;
+    for (const auto& job : jobs) {
+      if (!text.empty()) text += ", ";
+      text += job.name + " at " + std::to_string(static_cast<int>(job.progress * 100)) + " %" +
+              (job.status.empty() ? "" : " (" + job.status + ")");
+    }
+    return text.empty() ? "none" : text;
+  }
+
+  // Runs frames until `done()` holds. A progress watchdog, not a deadline: it
+  // fails only when no job's progress or status changed for stall_limit_s, so
+  // a slow job on a busy machine still finishes. While waiting it draws at
+  // most one frame per kWaitFrameInterval (the GUI must not take the CPU from
+  // the job it waits for), and one at once when a job has finished (its
+  // result is applied in that frame).
+  template <class Done>
+  void waitWhileJobsProgress(double stall_limit_s, const std::string& what, Done done) {
+    const auto stall_limit = std::chrono::duration<double>(stall_limit_s);
+    const auto frame_interval = std::chrono::duration<double>(kWaitFrameInterval);
+    auto last_progress = Clock::now(), last_frame = Clock::now();
+    std::string signature = progressSignature(app_.state().jobs.running());
+    while (!done()) {
+      const std::vector<workbench::JobInfo> jobs = app_.state().jobs.running();
+      const bool any_finished = std::any_of(jobs.begin(), jobs.end(), [](const auto& j) { return j.finished; });
+      const auto now = Clock::now();
+      if (std::string current = progressSignature(jobs); current != signature) {
+        signature = std::move(current);
+        last_progress = now;
+      } else if (now - last_progress > stall_limit) {
+        fail(what + ": no background job progressed for " + std::to_string(static_cast<int>(stall_limit_s)) +
+             " s (jobs: " + describeJobs(jobs) + ")");
+      }
+      if (any_finished || now - last_frame >= frame_interval) {
+        frame(held_.get());
+        last_frame = Clock::now();
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    }
+  }
+
+  void waitJobs(double stall_limit_s) {
     // A job started by the last click is queued and started during that frame's update.
     frame(held_.get());
-    while (app_.state().jobs.anyRunning()) {
-      if (Clock::now() > deadline)
-        fail("background jobs still running after " + std::to_string(static_cast<int>(limit_s)) + " s");
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      frame(held_.get());
-    }
+    waitWhileJobsProgress(stall_limit_s, "wait_jobs", [&] { return !app_.state().jobs.anyRunning(); });
     frame(held_.get());  // the finished job's result is drawn
+  }
+
+  // Until every running job has reported at least `fraction` of its
+  // progress, so a following Cancel meets a job that runs (a fixed `wait`
+  // assumed the job would neither finish nor still be starting by then).
+  void waitProgress(double fraction, double stall_limit_s) {
+    frame(held_.get());
+    waitWhileJobsProgress(stall_limit_s, "wait_progress", [&] {
+      const auto jobs = app_.state().jobs.running();
+      if (jobs.empty()) fail("wait_progress: no background job is running (did the last click start one?)");
+      for (const auto& job : jobs)
+        if (job.finished)
+          fail("wait_progress: " + job.name + " finished before reaching " + std::to_string(fraction * 100) +
+               " % of its progress was seen");
+      return std::all_of(jobs.begin(), jobs.end(), [&](const auto& j) { return j.progress >= fraction; });
+    });
+    frame(held_.get());  // the progress is drawn
   }
 
   void execute(const ScriptCommand& c) {
@@ -471,7 +539,9 @@ class Driver {
     } else if (c.name == "tab") {
       click(point({"tabs/" + a[0]}, 0));
     } else if (c.name == "wait_jobs") {
-      waitJobs(a.empty() ? 120.0 : parseNumber(a[0]));
+      waitJobs(a.empty() ? kDefaultStallLimit : parseNumber(a[0]));
+    } else if (c.name == "wait_progress") {
+      waitProgress(parseNumber(a[0]), a.size() > 1 ? parseNumber(a[1]) : kDefaultStallLimit);
     } else if (c.name == "wait") {
       const auto until = Clock::now() + std::chrono::duration<double>(parseNumber(a[0]));
       while (Clock::now() < until) frame(held_.get());
@@ -561,6 +631,7 @@ class Driver {
   std::string where_;
   Clock::time_point last_frame_;
   std::vector<double> frame_times_;
+  std::shared_ptr<std::atomic<long>> frames_drawn_;  // the script clock of the log
   bool wants_screenshot_ = false;
   render::Image final_image_;
 };
@@ -597,9 +668,15 @@ int runGui(const GuiRunOptions& options) {
       throw InputError(std::string("cannot start the GUI: ") + e.what() +
                        (options.headless ? "" : " (no display? try --headless, or xvfb-run -a stewart gui ...)"));
     }
-    GuiApp app(options.app);
+    // Scripted and headless runs log in script time (frames x 1/60 s), so
+    // what they show does not depend on how fast the machine is.
+    GuiOptions app_options = options.app;
+    const auto frames_drawn = std::make_shared<std::atomic<long>>(0);
+    if (script || options.headless)
+      app_options.log_clock = [frames_drawn] { return static_cast<double>(frames_drawn->load()) * kScriptFrameTime; };
+    GuiApp app(app_options);
     app.initGraphics(backend->gl());
-    Driver driver(*backend, app, options);
+    Driver driver(*backend, app, options, frames_drawn);
     try {
       // A few frames first: windows that size themselves are hidden on their
       // first frame and tab bars lay out their tabs over the first two.

@@ -25,6 +25,7 @@ const std::map<std::string, std::pair<int, int>>& arity() {
       {"set", {2, 2}},
       {"tab", {1, 1}},
       {"wait_jobs", {0, 1}},
+      {"wait_progress", {1, 2}},
       {"wait", {1, 1}},
       {"screenshot", {1, 2}},
       {"expect_dirty", {1, 1}},

@@ -14,7 +14,10 @@
 //   type TEXT                 type characters into the focused field
 //   set NAME VALUE            click a field, replace its text with VALUE, press enter
 //   tab NAME                  bring a panel's tab to the front ("Geometry")
-//   wait_jobs [SECONDS]       run frames until no background job runs (default limit 120 s)
+//   wait_jobs [SECONDS]       run frames until no background job runs; fails when no job
+//                             progressed for SECONDS (default 120): a watchdog, not a deadline
+//   wait_progress FRACTION [SECONDS]   run frames until every running job has reported at least
+//                             FRACTION (0..1) of its progress; fails if none runs or one ends first
 //   wait SECONDS              run frames for that long in real time (jobs progress meanwhile)
 //   screenshot FILE [viewport]   the whole window, or the viewport image only
 //   expect_dirty true|false
@@ -28,7 +31,7 @@
 //   measure_fps N             run N frames and print their frame-time statistics
 //   quit                      stop the script (as if it ended)
 //
-// A failed expectation, an unknown widget or a wait that times out stops
+// A failed expectation, an unknown widget or a wait whose jobs stall stops
 // the run with a message naming the script line.
 
 #include <filesystem>

@@ -12,7 +12,12 @@ namespace stewart::window {
 
 namespace {
 
-int g_live_windows = 0;  // GLFW is terminated when the last window goes
+// GLFW is initialised once per process, with the first window, and
+// terminated at exit. Terminating it with the last window closed the display
+// connection; an X server started without -noreset resets when its last
+// client leaves, and the process's next window (a test binary's next test)
+// then failed with "Failed to open display".
+bool g_glfw_initialised = false;
 
 std::string lastGlfwError() {
   const char* description = nullptr;
@@ -36,14 +41,15 @@ WindowContext::WindowContext(int width, int height, const std::string& title, bo
     throw std::runtime_error("window size: got " + std::to_string(width) + "x" + std::to_string(height) +
                              ", expected positive width and height");
   }
-  if (g_live_windows == 0) {
-    if (!haveDisplay()) throw std::runtime_error("GLFW: no display: set DISPLAY or run under xvfb-run");
+  if (!haveDisplay()) throw std::runtime_error("GLFW: no display: set DISPLAY or run under xvfb-run");
+  if (!g_glfw_initialised) {
     if (glfwInit() != GLFW_TRUE) {
       throw std::runtime_error("GLFW: glfwInit failed (" + lastGlfwError() +
                                "); no display? set DISPLAY or run under xvfb-run");
     }
+    g_glfw_initialised = true;
+    std::atexit([] { glfwTerminate(); });
   }
-  ++g_live_windows;
 
   glfwDefaultWindowHints();
   glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_API);
@@ -64,7 +70,6 @@ WindowContext::WindowContext(int width, int height, const std::string& title, bo
   window_ = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
   if (window_ == nullptr) {
     const std::string error = lastGlfwError();
-    if (--g_live_windows == 0) glfwTerminate();
     throw std::runtime_error("GLFW: could not create a " + std::to_string(width) + "x" + std::to_string(height) +
                              " window with an OpenGL 3.3 core-profile context: " + error);
   }
@@ -82,7 +87,6 @@ WindowContext::~WindowContext() {
     if (glfwGetCurrentContext() == window_) glfwMakeContextCurrent(nullptr);
     glfwDestroyWindow(window_);
   }
-  if (--g_live_windows == 0) glfwTerminate();
 }
 
 void WindowContext::makeCurrent() {

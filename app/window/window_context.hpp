@@ -7,8 +7,9 @@
 //   WindowContext window(1280, 720, "Stewart Workbench");
 //   while (!window.shouldClose()) { ...draw...; window.swapBuffers(); window.pollEvents(); }
 //
-// GLFW is initialised with the first WindowContext and terminated after the
-// last one is destroyed. Use from the main thread only (a GLFW rule). This
+// GLFW is initialised once per process, with the first WindowContext, and
+// terminated at exit (not with the last window: that disconnected from the X
+// server between windows). Use from the main thread only (a GLFW rule). This
 // header does not include GLFW or GL headers.
 
 #include <string>

@@ -66,7 +66,7 @@ std::vector<JobInfo> BackgroundJobs::running() const {
   std::lock_guard lock(mutex_);
   std::vector<JobInfo> out;
   for (const auto& job : jobs_) {
-    JobInfo info{job->id, job->name, job->control.progress_.load(), {}, job->control.cancel_.load()};
+    JobInfo info{job->id, job->name, job->control.progress_.load(), {}, job->control.cancel_.load(), job->done.load()};
     {
       std::lock_guard status_lock(job->control.mutex_);
       info.status = job->control.status_;

@@ -46,6 +46,7 @@ struct JobInfo {
   double progress = 0.0;
   std::string status;
   bool cancel_requested = false;
+  bool finished = false;  // the work has returned; poll() applies its result
 };
 
 class BackgroundJobs {
@@ -59,7 +60,8 @@ class BackgroundJobs {
   int start(const std::string& name, JobWork work);
   void cancel(int id);
   void cancelAll();
-  // The running jobs, for the status bar and the panels.
+  // The running jobs (and finished ones poll() has not applied yet), for the
+  // status bar, the panels and the script player's waits.
   std::vector<JobInfo> running() const;
   bool isRunning(const std::string& name) const;
   bool anyRunning() const;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 #include <imgui.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include "engine/project/project.hpp"
 #include "panels/widgets.hpp"
 #include "tests/panels/imgui_frames.hpp"
+#include "tests/test_support.hpp"
 
 namespace stewart::panels {
 namespace {
@@ -107,17 +109,8 @@ TEST(OptimisationHelpers, RatioToTheStaticEstimate) {
 
 class OptimisationPanelTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    state_dir_ =
-        std::filesystem::temp_directory_path() /
-        ("stewart_optimisation_panel_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
-    std::filesystem::create_directories(state_dir_);
-    state_ = std::make_unique<workbench::AppState>(state_dir_);
-  }
-  void TearDown() override {
-    state_.reset();
-    std::filesystem::remove_all(state_dir_);
-  }
+  void SetUp() override { state_ = std::make_unique<workbench::AppState>(state_dir_.path()); }
+  void TearDown() override { state_.reset(); }
 
   void frame() {
     frames_.frame("Optimisation", [&] { drawOptimisationPanel(*state_, panel_); });
@@ -131,7 +124,10 @@ class OptimisationPanelTest : public ::testing::Test {
   }
 
   ImGuiFrames frames_{{700, 900}};
-  std::filesystem::path state_dir_;
+  // The state folder, one per test and process (it was named by gtest's
+  // random seed, the start time in milliseconds, which two parallel ctest
+  // processes can share); removed with everything in it after the test.
+  test::TempDir state_dir_;
   std::unique_ptr<workbench::AppState> state_;
   OptimisationPanelState panel_;
 };
@@ -186,6 +182,17 @@ TEST_F(OptimisationPanelTest, ShortRunStoresTheResultAndBothMotions) {
   EXPECT_TRUE(state_->timeline.playing);
   EXPECT_EQ(panel_.result_sign, 0);
   EXPECT_EQ(state_->log.count(workbench::LogLevel::Error), 0);
+}
+
+// Issue 14, case 13: the state folder belongs to this test in this process
+// (its name holds the pid and the test's name), not to whichever test started
+// in the same millisecond.
+TEST_F(OptimisationPanelTest, Issue14Case13_EachTestHasAStateFolderOfItsOwn) {
+  const std::string folder = state_dir_.path().filename().string();
+  EXPECT_NE(folder.find(std::to_string(::getpid())), std::string::npos) << folder;
+  EXPECT_NE(folder.find("OptimisationPanelTest_Issue14Case13_EachTestHasAStateFolderOfItsOwn"), std::string::npos)
+      << folder;
+  EXPECT_TRUE(std::filesystem::is_directory(state_dir_.path()));
 }
 
 }  // namespace

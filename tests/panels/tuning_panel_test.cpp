@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 #include <imgui.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "engine/project/project.hpp"
 #include "panels/widgets.hpp"
 #include "tests/panels/imgui_frames.hpp"
+#include "tests/test_support.hpp"
 
 namespace stewart::panels {
 namespace {
@@ -126,16 +128,10 @@ TEST(TuningHelpers, AutoTuneRetriesALargerRelayOnTheHeavyHexapod) {
 class TuningPanelTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    state_dir_ = std::filesystem::temp_directory_path() /
-                 ("stewart_tuning_panel_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
-    std::filesystem::create_directories(state_dir_);
-    state_ = std::make_unique<workbench::AppState>(state_dir_);
+    state_ = std::make_unique<workbench::AppState>(state_dir_.path());
     ASSERT_TRUE(state_->openProject(projectFile("dlr_8dof")));
   }
-  void TearDown() override {
-    state_.reset();
-    std::filesystem::remove_all(state_dir_);
-  }
+  void TearDown() override { state_.reset(); }
 
   void frame() {
     frames_.frame("PID tuning", [&] { drawTuningPanel(*state_, panel_); });
@@ -154,7 +150,10 @@ class TuningPanelTest : public ::testing::Test {
   }
 
   ImGuiFrames frames_{{700, 900}};
-  std::filesystem::path state_dir_;
+  // The state folder, one per test and process (it was named by gtest's
+  // random seed, the start time in milliseconds, which two parallel ctest
+  // processes can share); removed with everything in it after the test.
+  test::TempDir state_dir_;
   std::unique_ptr<workbench::AppState> state_;
   TuningPanelState panel_;
 };
@@ -237,6 +236,16 @@ TEST_F(TuningPanelTest, AnotherProjectStartsFromItsOwnGains) {
   ASSERT_EQ(panel_.data->gains.size(), 6u);
   EXPECT_DOUBLE_EQ(panel_.data->gains[0].kp, 500.0);
   EXPECT_NE(panel_.data->gains_source.find("tune job"), std::string::npos);
+}
+
+// Issue 14, case 13: the state folder belongs to this test in this process
+// (its name holds the pid and the test's name), not to whichever test started
+// in the same millisecond.
+TEST_F(TuningPanelTest, Issue14Case13_EachTestHasAStateFolderOfItsOwn) {
+  const std::string folder = state_dir_.path().filename().string();
+  EXPECT_NE(folder.find(std::to_string(::getpid())), std::string::npos) << folder;
+  EXPECT_NE(folder.find("TuningPanelTest_Issue14Case13_EachTestHasAStateFolderOfItsOwn"), std::string::npos) << folder;
+  EXPECT_TRUE(std::filesystem::is_directory(state_dir_.path()));
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -275,30 +274,24 @@ Scene fiftyShapeScene() {
   return scene;
 }
 
-TEST(OffscreenRendererTest, FiftyShapesAt720pTiming) {
+// Fifty shapes at 720p with and without MSAA draw the same picture up to the
+// edges. Not timed (tests never time: the frame time is BM_Render8DofFrame1280x720's,
+// in stewart_render_bench, with msaa 4 and 1).
+TEST(OffscreenRendererTest, FiftyShapesAt720pWithAndWithoutMsaa) {
   const Scene scene = fiftyShapeScene();
   OffscreenRenderer renderer(1280, 720);
-  Image image = renderer.render(scene);  // warm up
+  const Image image = renderer.render(scene);
   test::save(image, "fifty_shapes_1280x720");
-  constexpr int kFrames = 10;
-  const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < kFrames; ++i) image = renderer.render(scene);
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / kFrames;
-  std::printf("[ timing ] 1280x720, 50 shapes + 22 lines, 4x MSAA, %s: %.1f ms per frame (render + readback)\n",
-              renderer.glVersion().c_str(), ms);
-  RecordProperty("ms_per_frame", std::to_string(ms));
-  {
-    OffscreenRenderer single(1280, 720, 1);
-    single.render(scene);
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < kFrames; ++i) single.render(scene);
-    std::printf("[ timing ] same without MSAA: %.1f ms per frame\n",
-                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / kFrames);
-  }
+  const Image single = OffscreenRenderer(1280, 720, 1).render(scene);
+  test::save(single, "fifty_shapes_1280x720_no_msaa");
   // Something was drawn: not every pixel is background.
-  const ImageDiff diff = compareImages(image, OffscreenRenderer(1280, 720).render(Scene{}), 2);
-  EXPECT_GT(diff.fraction_differing, 0.05);
+  const Image empty = OffscreenRenderer(1280, 720).render(Scene{});
+  EXPECT_GT(compareImages(image, empty, 2).fraction_differing, 0.05);
+  EXPECT_GT(compareImages(single, empty, 2).fraction_differing, 0.05);
+  // Multisampling changes edges only: a few percent of the pixels, not the shapes.
+  const double edges = compareImages(single, image, 24).fraction_differing;
+  EXPECT_GT(edges, 0.0);
+  EXPECT_LT(edges, 0.05);
 }
 
 }  // namespace

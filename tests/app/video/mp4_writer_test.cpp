@@ -1,6 +1,6 @@
 // Mp4Writer, probeVideo and decodeFrameRgba: writes real H.264 MP4 files under
-// STEWART_TEST_OUTPUT_DIR/video/ (kept for a person to look at) and reads them
-// back with FFmpeg.
+// STEWART_TEST_OUTPUT_DIR/video/<suite>.<test>/ (kept for a person to look at)
+// and reads them back with FFmpeg.
 
 #include "app/video/mp4_writer.hpp"
 
@@ -26,8 +26,13 @@ using stewart::Mp4Writer;
 using stewart::VideoOptions;
 using ::testing::HasSubstr;
 
+// The running test's own folder, video/<suite>.<test>: ctest runs every test
+// in a process of its own, in parallel, and two tests writing
+// never_written.mp4 (and its temporary file) into one folder raced.
 fs::path outputDir() {
-  const fs::path dir = fs::path(STEWART_TEST_OUTPUT_DIR) / "video";
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir =
+      fs::path(STEWART_TEST_OUTPUT_DIR) / "video" / (std::string(info->test_suite_name()) + "." + info->name());
   fs::create_directories(dir);
   return dir;
 }
@@ -202,6 +207,16 @@ TEST(Mp4Writer, RejectsOddAndTooSmallSizesNamingThem) {
   EXPECT_NO_THROW(Mp4Writer(path, 16, 16));
   EXPECT_FALSE(fs::exists(path));
   EXPECT_FALSE(fs::exists(fs::path(path.string() + ".part")));
+}
+
+// Issue 14, case 13: RejectsOddAndTooSmallSizesNamingThem and
+// RejectsBadOptions both use never_written.mp4; in folders of their own they
+// cannot see each other's files.
+TEST(Mp4Writer, Issue14Case13_EachTestWritesIntoAFolderOfItsOwn) {
+  const fs::path dir = outputDir();
+  EXPECT_EQ(dir.filename(), "Mp4Writer.Issue14Case13_EachTestWritesIntoAFolderOfItsOwn");
+  EXPECT_EQ(dir.parent_path(), fs::path(STEWART_TEST_OUTPUT_DIR) / "video");
+  EXPECT_TRUE(fs::is_directory(dir));
 }
 
 TEST(Mp4Writer, RejectsBadOptions) {

@@ -1,5 +1,5 @@
 // Rendering speed: one 1280x720 frame of the 8-DOF scene (scene building,
-// drawing with 4x MSAA, read-back), the same plus H.264 encoding (the per-frame
+// drawing with 4x MSAA or without, read-back), the same plus H.264 encoding (the per-frame
 // cost of a video), and one 1200x600 chart. Targets (issue 4): a frame in at
 // most 25 ms with two llvmpipe threads; 3600 frames rendered and encoded in
 // under 3 minutes, i.e. under 50 ms per frame.
@@ -36,10 +36,12 @@ SceneState movingState(const Model& m, int frame) {
   return s;
 }
 
-void BM_Render8DofFrame1280x720(benchmark::State& state) {
+// msaa_samples: 4 for the still picture and videos, 1 for the frames of a
+// playing motion in the GUI.
+void renderFrames(benchmark::State& state, int msaa_samples) {
   bench::guarded(state, [&] {
     const Project p = dlrProject();
-    render::OffscreenRenderer renderer(1280, 720);
+    render::OffscreenRenderer renderer(1280, 720, msaa_samples);
     SceneOptions options;
     options.custom_camera = findCamera(p, "isometric");
     int frame = 0;
@@ -50,7 +52,16 @@ void BM_Render8DofFrame1280x720(benchmark::State& state) {
     state.counters["shapes"] = static_cast<double>(buildScene(p.model, movingState(p.model, 0), options).shapes.size());
   });
 }
+
+void BM_Render8DofFrame1280x720(benchmark::State& state) {
+  renderFrames(state, 4);
+}
 BENCHMARK(BM_Render8DofFrame1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Render8DofFrame1280x720NoMsaa(benchmark::State& state) {
+  renderFrames(state, 1);
+}
+BENCHMARK(BM_Render8DofFrame1280x720NoMsaa)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_RenderAndEncodeFrame1280x720(benchmark::State& state) {
   bench::guarded(state, [&] {
