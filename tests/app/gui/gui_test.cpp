@@ -201,6 +201,27 @@ expect_no_errors
   EXPECT_EQ(run(script), 0);
 }
 
+// Issue 14, case 13: wait_jobs is a progress watchdog, not a deadline. The
+// organ project's 120 s breathing simulation takes about ten seconds of wall
+// time (more on a busy machine) and reports progress every 1 % of its steps:
+// `wait_jobs 3` waits for all of it, where a 3 s deadline failed.
+TEST_F(GuiRun, Issue14Case13_WaitJobsWaitsForAJobThatKeepsProgressing) {
+  const std::string script = R"(tab Simulation
+frames 2
+click Simulation/Run
+wait_jobs 3
+expect_log "simulation breathing_model: completed at t = 120.000 s"
+expect_no_errors
+)";
+  EXPECT_EQ(run(script, source("projects/organ_breathing.json")), 0);
+}
+
+// wait_progress with nothing running names the script line and fails (exit 1)
+// instead of waiting: the script's assumption that a job runs was wrong.
+TEST_F(GuiRun, WaitProgressWithoutARunningJobFails) {
+  EXPECT_EQ(run("frames 1\nwait_progress 0.1\n"), 1);
+}
+
 TEST_F(GuiRun, AFailedExpectationNamesTheScriptLineAndExitsWithOne) {
   EXPECT_EQ(run("frames 1\nexpect_value /platform/geometry/base_radius 99\n"), 1);
 }
