@@ -17,7 +17,10 @@ Target cells, comma-separated parts:
 
 Times are the benchmark's cpu_time, or its real_time when the benchmark was
 registered with UseRealTime (its name ends in /real_time: llvmpipe draws on
-threads of its own).
+threads of its own); with MeasureProcessCPUTime as well (/process_time in the
+name) the smaller of the wall time and the CPU time of all threads, since
+either bounds the wall time on an idle machine and only the first grows when
+other processes load the machine.
 
 Usage:
   check_bench_targets.py README.md RESULTS.json... [--factor 2]
@@ -76,9 +79,15 @@ def measured(target, run):
     """The run's figure in the target's unit."""
     kind = target.kind()
     if kind == "time":
-        unit = run.get("time_unit", "ns")
-        field = "real_time" if run["name"].endswith("/real_time") else "cpu_time"
-        return run[field] * TIME_UNITS[unit] / TIME_UNITS[target.unit], f"{field} per iteration"
+        scale = TIME_UNITS[run.get("time_unit", "ns")] / TIME_UNITS[target.unit]
+        if not run["name"].endswith("/real_time"):
+            return run["cpu_time"] * scale, "cpu_time per iteration"
+        if "/process_time" in run["name"]:
+            # Wall time on an idle machine is at most both the wall time seen
+            # and the CPU time of all the process's threads: a busy machine
+            # inflates only the first.
+            return min(run["real_time"], run["cpu_time"]) * scale, "min(real_time, process cpu_time) per iteration"
+        return run["real_time"] * scale, "real_time per iteration"
     if kind == "throughput":
         if "items_per_second" not in run:
             raise KeyError(f"{run['name']} reports no items_per_second")

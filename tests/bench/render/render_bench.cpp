@@ -36,6 +36,14 @@ SceneState movingState(const Model& m, int frame) {
   return s;
 }
 
+// One frame before the timed ones: llvmpipe compiles its shaders on the first
+// draw (about 100 ms), which a short run (CI's --benchmark_min_time=0.01, one
+// iteration) would otherwise report as the time per frame.
+void warmUp(render::OffscreenRenderer& renderer, const Model& model, const SceneOptions& options) {
+  for (int frame = 0; frame < 3; ++frame)
+    benchmark::DoNotOptimize(renderer.render(buildScene(model, movingState(model, frame), options)).rgba.data());
+}
+
 // msaa_samples: 4 for the still picture and videos, 1 for the frames of a
 // playing motion in the GUI.
 void renderFrames(benchmark::State& state, int msaa_samples) {
@@ -44,6 +52,7 @@ void renderFrames(benchmark::State& state, int msaa_samples) {
     render::OffscreenRenderer renderer(1280, 720, msaa_samples);
     SceneOptions options;
     options.custom_camera = findCamera(p, "isometric");
+    warmUp(renderer, p.model, options);
     int frame = 0;
     for (auto _ : state) {
       const render::Image image = renderer.render(buildScene(p.model, movingState(p.model, frame++), options));
@@ -56,7 +65,15 @@ void renderFrames(benchmark::State& state, int msaa_samples) {
 void BM_Render8DofFrame1280x720(benchmark::State& state) {
   renderFrames(state, 4);
 }
-BENCHMARK(BM_Render8DofFrame1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
+// The README's target, which CI checks (scripts/check_bench_targets.py): half
+// a second of frames even in CI's short smoke run, whose single frame would
+// be mostly llvmpipe waking its threads, and the CPU time of every thread
+// beside the wall time, so a busy machine is not taken for a slow renderer.
+BENCHMARK(BM_Render8DofFrame1280x720)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(0.5)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_Render8DofFrame1280x720NoMsaa(benchmark::State& state) {
   renderFrames(state, 1);
@@ -74,6 +91,7 @@ void BM_RenderAndEncodeFrame1280x720(benchmark::State& state) {
     VideoOptions video;
     video.preset = "veryfast";  // what `stewart render` and render jobs use
     Mp4Writer writer(path, 1280, 720, video);
+    warmUp(renderer, p.model, options);
     int frame = 0;
     for (auto _ : state) {
       const render::Image image = renderer.render(buildScene(p.model, movingState(p.model, frame++), options));
