@@ -481,13 +481,15 @@ class Driver {
   // progress, so a following Cancel meets a job that runs (a fixed `wait`
   // assumed the job would neither finish nor still be starting by then).
   void waitProgress(double fraction, double stall_limit_s) {
+    if (!(fraction >= 0.0 && fraction <= 1.0))
+      fail("wait_progress: the fraction must be between 0 and 1, got " + std::to_string(fraction), 2);
     frame(held_.get());
     waitWhileJobsProgress(stall_limit_s, "wait_progress", [&] {
       const auto jobs = app_.state().jobs.running();
       if (jobs.empty()) fail("wait_progress: no background job is running (did the last click start one?)");
       for (const auto& job : jobs)
         if (job.finished)
-          fail("wait_progress: " + job.name + " finished before reaching " + std::to_string(fraction * 100) +
+          fail("wait_progress: " + job.name + " finished before " + std::to_string(static_cast<int>(fraction * 100)) +
                " % of its progress was seen");
       return std::all_of(jobs.begin(), jobs.end(), [&](const auto& j) { return j.progress >= fraction; });
     });
@@ -539,7 +541,9 @@ class Driver {
     } else if (c.name == "tab") {
       click(point({"tabs/" + a[0]}, 0));
     } else if (c.name == "wait_jobs") {
-      waitJobs(a.empty() ? kDefaultStallLimit : parseNumber(a[0]));
+      const double stall_limit = a.empty() ? kDefaultStallLimit : parseNumber(a[0]);
+      if (!(stall_limit > 0.0)) fail("wait_jobs: the limit must be a positive number of seconds", 2);
+      waitJobs(stall_limit);
     } else if (c.name == "wait_progress") {
       waitProgress(parseNumber(a[0]), a.size() > 1 ? parseNumber(a[1]) : kDefaultStallLimit);
     } else if (c.name == "wait") {
