@@ -20,14 +20,22 @@ constexpr ImGuiWindowFlags kFixedWindow = ImGuiWindowFlags_NoMove | ImGuiWindowF
 
 // Key indices are GLFW key codes in both backends (the headless backend maps them the same way).
 constexpr int kKeyS = 83, kKeyZ = 90, kKeyY = 89, kKeyO = 79, kKeyN = 78;
+
+// Wall-clock seconds since the call.
+std::function<double()> wallClock() {
+  return [start = std::chrono::steady_clock::now()] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+}
 }  // namespace
 
 GuiApp::GuiApp(const GuiOptions& options)
     : viewport_msaa_(options.viewport_msaa),
       state_(options.state_dir.empty() ? std::make_unique<workbench::AppState>()
-                                       : std::make_unique<workbench::AppState>(options.state_dir)) {
+                                       : std::make_unique<workbench::AppState>(options.state_dir)),
+      clock_(options.clock ? options.clock : wallClock()) {
   auto& s = *state_;
-  if (options.log_clock) s.log.setClock(options.log_clock);
+  if (options.clock) s.log.setClock(options.clock);
   s.log.info("Stewart Workbench GUI started");
   if (!options.project.empty()) {
     s.openProject(options.project);
@@ -351,10 +359,11 @@ void GuiApp::update(double dt_s) {
     framed_path_ = s.document.path();
   }
   ++frames_;
-  // Frames per wall-clock second (scripted runs step the timeline by 1/60 s, whatever the real rate).
-  const auto now = std::chrono::steady_clock::now();
+  // Frames per second of the app's clock: wall time, or a scripted run's
+  // script time (which steps the timeline by 1/60 s, whatever the real rate).
+  const double now = clock_();
   if (fps_frames_++ == 0) fps_since_ = now;
-  const double elapsed = std::chrono::duration<double>(now - fps_since_).count();
+  const double elapsed = now - fps_since_;
   if (elapsed >= 0.5) {
     fps_ = (fps_frames_ - 1) / elapsed;
     fps_frames_ = 0;

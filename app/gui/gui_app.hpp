@@ -29,8 +29,10 @@ struct GuiOptions {
   std::filesystem::path state_dir;  // empty = workbench::stateDirectory()
   bool offer_recovery = true;
   int viewport_msaa = 4;  // samples of the viewport's framebuffer (0 or 1 = none)
-  // The log's clock (Log::setClock), set before the first entry; empty = wall time.
-  std::function<double()> log_clock;
+  // The application's clock in seconds, for the log's times and the frames per
+  // second in the status bar; empty = wall time. Scripted runs pass their
+  // script time, so what they draw does not depend on the machine's speed.
+  std::function<double()> clock;
 };
 
 class GuiApp {
@@ -90,7 +92,8 @@ class GuiApp {
   int viewport_w_ = 640, viewport_h_ = 480;
   double fps_ = 0.0;
   int fps_frames_ = 0;
-  std::chrono::steady_clock::time_point fps_since_;
+  double fps_since_ = 0.0;         // s, by clock_
+  std::function<double()> clock_;  // GuiOptions::clock, or the wall clock
   long frames_ = 0;
 };
 

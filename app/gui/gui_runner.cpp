@@ -672,12 +672,13 @@ int runGui(const GuiRunOptions& options) {
       throw InputError(std::string("cannot start the GUI: ") + e.what() +
                        (options.headless ? "" : " (no display? try --headless, or xvfb-run -a stewart gui ...)"));
     }
-    // Scripted and headless runs log in script time (frames x 1/60 s), so
-    // what they show does not depend on how fast the machine is.
+    // Scripted and headless runs keep script time (frames x 1/60 s) for the
+    // log and the status bar's frame rate, so what they draw does not depend
+    // on how fast the machine is.
     GuiOptions app_options = options.app;
     const auto frames_drawn = std::make_shared<std::atomic<long>>(0);
     if (script || options.headless)
-      app_options.log_clock = [frames_drawn] { return static_cast<double>(frames_drawn->load()) * kScriptFrameTime; };
+      app_options.clock = [frames_drawn] { return static_cast<double>(frames_drawn->load()) * kScriptFrameTime; };
     GuiApp app(app_options);
     app.initGraphics(backend->gl());
     Driver driver(*backend, app, options, frames_drawn);

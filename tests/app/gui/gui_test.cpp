@@ -216,6 +216,19 @@ expect_no_errors
   EXPECT_EQ(run(script, source("projects/organ_breathing.json")), 0);
 }
 
+// Issue 14, case 13: a scripted run draws the same whatever the machine's
+// speed. The status bar's frame rate and the log's times follow script time
+// (frames x 1/60 s); in wall time a busy machine changed the "0 fps" of the
+// panel goldens. The second run spends extra real time (as a slow machine
+// would) and must still match the first exactly.
+TEST_F(GuiRun, Issue14Case13_AScriptedRunDrawsTheSameWhateverTheMachinesSpeed) {
+  ASSERT_EQ(run("tab Log\nframes 40\nscreenshot " + out("fast.png") + "\n", "projects/dlr_8dof.json"), 0);
+  ASSERT_EQ(run("tab Log\nwait 0.7\nframes 40\nscreenshot " + out("slow.png") + "\n", "projects/dlr_8dof.json"), 0);
+  const render::ImageDiff diff =
+      render::compareImages(render::readPng(out("slow.png")), render::readPng(out("fast.png")), 0);
+  EXPECT_EQ(diff.fraction_differing, 0.0) << "largest channel difference " << diff.max_channel_difference;
+}
+
 // wait_progress with nothing running names the script line and fails (exit 1)
 // instead of waiting: the script's assumption that a job runs was wrong.
 TEST_F(GuiRun, WaitProgressWithoutARunningJobFails) {
