@@ -1,5 +1,5 @@
 // Rendering speed: one 1280x720 frame of the 8-DOF scene (scene building,
-// drawing with 4x MSAA, read-back), the same plus H.264 encoding (the per-frame
+// drawing with 4x MSAA or without, read-back), the same plus H.264 encoding (the per-frame
 // cost of a video), and one 1200x600 chart. Targets (issue 4): a frame in at
 // most 25 ms with two llvmpipe threads; 3600 frames rendered and encoded in
 // under 3 minutes, i.e. under 50 ms per frame.
@@ -36,12 +36,23 @@ SceneState movingState(const Model& m, int frame) {
   return s;
 }
 
-void BM_Render8DofFrame1280x720(benchmark::State& state) {
+// One frame before the timed ones: llvmpipe compiles its shaders on the first
+// draw (about 100 ms), which a short run (CI's --benchmark_min_time=0.01, one
+// iteration) would otherwise report as the time per frame.
+void warmUp(render::OffscreenRenderer& renderer, const Model& model, const SceneOptions& options) {
+  for (int frame = 0; frame < 3; ++frame)
+    benchmark::DoNotOptimize(renderer.render(buildScene(model, movingState(model, frame), options)).rgba.data());
+}
+
+// msaa_samples: 4 for the still picture and videos, 1 for the frames of a
+// playing motion in the GUI.
+void renderFrames(benchmark::State& state, int msaa_samples) {
   bench::guarded(state, [&] {
     const Project p = dlrProject();
-    render::OffscreenRenderer renderer(1280, 720);
+    render::OffscreenRenderer renderer(1280, 720, msaa_samples);
     SceneOptions options;
     options.custom_camera = findCamera(p, "isometric");
+    warmUp(renderer, p.model, options);
     int frame = 0;
     for (auto _ : state) {
       const render::Image image = renderer.render(buildScene(p.model, movingState(p.model, frame++), options));
@@ -50,7 +61,24 @@ void BM_Render8DofFrame1280x720(benchmark::State& state) {
     state.counters["shapes"] = static_cast<double>(buildScene(p.model, movingState(p.model, 0), options).shapes.size());
   });
 }
-BENCHMARK(BM_Render8DofFrame1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Render8DofFrame1280x720(benchmark::State& state) {
+  renderFrames(state, 4);
+}
+// The README's target, which CI checks (scripts/check_bench_targets.py): half
+// a second of frames even in CI's short smoke run, whose single frame would
+// be mostly llvmpipe waking its threads, and the CPU time of every thread
+// beside the wall time, so a busy machine is not taken for a slow renderer.
+BENCHMARK(BM_Render8DofFrame1280x720)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(0.5)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+void BM_Render8DofFrame1280x720NoMsaa(benchmark::State& state) {
+  renderFrames(state, 1);
+}
+BENCHMARK(BM_Render8DofFrame1280x720NoMsaa)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_RenderAndEncodeFrame1280x720(benchmark::State& state) {
   bench::guarded(state, [&] {
@@ -63,6 +91,7 @@ void BM_RenderAndEncodeFrame1280x720(benchmark::State& state) {
     VideoOptions video;
     video.preset = "veryfast";  // what `stewart render` and render jobs use
     Mp4Writer writer(path, 1280, 720, video);
+    warmUp(renderer, p.model, options);
     int frame = 0;
     for (auto _ : state) {
       const render::Image image = renderer.render(buildScene(p.model, movingState(p.model, frame++), options));
