@@ -1,9 +1,12 @@
 #pragma once
-// Parsing one number from a text field, shared by the text-file readers.
+// Parsing one number from a text field, shared by the text-file readers and
+// the command line, and the short form numbers take in messages.
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace stewart {
@@ -18,6 +21,13 @@ inline std::optional<double> parseFiniteNumber(std::string_view text) {
   if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
     return std::nullopt;
   return value;
+}
+
+// A number as messages show it: up to 6 significant digits ("1e+06", "0.001", "120").
+inline std::string numberText(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
 }
 
 }  // namespace stewart
