@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -24,7 +25,7 @@ template <int N>
 struct Closure {
   Eigen::Matrix<double, N, 1> r;
   Eigen::Matrix<double, N, N> Jc;
-  double max_abs = 0.0;
+  double max_abs = 0.0;  // largest |r_i|; infinity when one is NaN, so a NaN step never looks like progress
 };
 
 template <int N>
@@ -49,7 +50,8 @@ void evaluate(const Model& model, const Pose& x, const VecN& q, Closure<N>& c) {
     const Vec3 s = t + rp - detail::lowerJoint(model, leg, q[i]);
     const double len = s.norm();
     c.r[i] = len - (model.isRotary() ? leg.rod_length : q[i]);
-    c.max_abs = std::max(c.max_abs, std::abs(c.r[i]));
+    const double error = std::abs(c.r[i]);
+    if (!(error <= c.max_abs)) c.max_abs = std::isnan(error) ? std::numeric_limits<double>::infinity() : error;
     const Vec3 n_hat = s / len;
     // d r / d(rpy) = (rp x n_hat)^T E
     const Vec3 m = E.transpose() * rp.cross(n_hat);
@@ -115,16 +117,35 @@ bool solveLinear(Eigen::Matrix<double, N, N> A, Eigen::Matrix<double, N, 1> b, E
   return true;
 }
 
+// Largest closure error accepted per leg (FkOptions::tolerance): relative to
+// the length the leg must reach, never below tolerance * 1 m.
+template <int N>
+Eigen::Matrix<double, N, 1> legTolerances(const Model& model, const VecN& q, double tolerance) {
+  Eigen::Matrix<double, N, 1> tol;
+  for (int i = 0; i < N; ++i)
+    tol[i] = tolerance * std::max(1.0, std::abs(model.isRotary() ? model.legs[i].rod_length : q[i]));
+  return tol;
+}
+
+// Every leg closed within its tolerance; false if an error is NaN.
+template <int N>
+bool allClosed(const Closure<N>& c, const Eigen::Matrix<double, N, 1>& tol) {
+  for (int i = 0; i < N; ++i)
+    if (!(std::abs(c.r[i]) <= tol[i])) return false;
+  return true;
+}
+
 // Newton's method with backtracking when a full step makes the closure worse.
 template <int N>
 FkResult newton(const Model& model, const VecN& q, const Pose& guess, const FkOptions& options) {
   FkResult result;
   Pose x = zeroFixed(model, guess);
   Closure<N> c, trial;
+  const Eigen::Matrix<double, N, 1> tol = legTolerances<N>(model, q, options.tolerance);
   evaluate(model, x, q, c);
   int it = 0;
   for (;; ++it) {
-    if (c.max_abs <= options.tolerance) {
+    if (allClosed<N>(c, tol)) {
       result.status = FkStatus::Converged;
       break;
     }

@@ -85,14 +85,18 @@ const char* fkStatusName(FkStatus s);  // "converged", ...
 
 struct FkOptions {
   int max_iterations = 30;
-  double tolerance = 1e-12;  // m: largest leg-closure error accepted
+  // Relative: leg i is closed when its closure error |r_i| <= tolerance *
+  // max(1 m, d_i), d_i the length it must reach (the commanded leg length, or
+  // the rod of a rotary leg). Converged means every leg is closed at the final
+  // iterate; a non-finite error never is.
+  double tolerance = 1e-12;
 };
 
 struct FkResult {
   Pose pose = Pose::Zero();
   FkStatus status = FkStatus::MaxIterations;
   int iterations = 0;
-  double residual = 0.0;  // m: largest leg-closure error at `pose`
+  double residual = 0.0;  // m: largest leg-closure error at `pose` (infinity if one is not finite)
 };
 
 // Actuator coordinates -> pose by Newton's method on the free pose coordinates,

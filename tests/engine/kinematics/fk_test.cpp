@@ -272,5 +272,35 @@ TEST(Fk, AllModesOfRotaryPlatformsContainTheTruePose) {
   }
 }
 
+// Leg lengths no pose can produce, so large that the closure errors lose every
+// digit: the old test (the largest |r_i|, NaNs dropped, against 1e-12 m)
+// reported such a solve as converged with residual 0.
+TEST(Fk, Issue14Case09_ImpossibleHugeLegLengthsDoNotConverge) {
+  for (const Model& m : {test::regularHexapod(), test::irregularHexapod()}) {
+    VecN q = VecN::Constant(6, 2.0);
+    q[0] = q[1] = 1e300;
+    const FkResult r = forwardKinematics(m, q, m.home);
+    EXPECT_NE(r.status, FkStatus::Converged) << m.name;
+    EXPECT_FALSE(r.residual <= 1.0) << m.name << ": residual " << r.residual;  // a NaN residual fails too
+  }
+}
+
+// Convergence is per leg and relative to the length it must reach: a platform
+// scaled up a million times converges as the original does.
+TEST(Fk, Issue14Case09_ConvergenceIsRelativeToTheLegLength) {
+  Model big = test::regularHexapod();
+  constexpr double kScale = 1e6;
+  for (Leg& leg : big.legs) leg.base *= kScale, leg.platform *= kScale;
+  big.home.head<3>() *= kScale;
+  big.characteristic_length *= kScale;
+  Pose truth = big.home;
+  truth[kZ] += 0.05 * kScale;
+  truth[kRoll] += deg(3);
+  const VecN q = ikOrDie(big, truth);
+  const FkResult r = forwardKinematics(big, q, big.home);
+  EXPECT_EQ(r.status, FkStatus::Converged) << "residual " << r.residual << " m after " << r.iterations;
+  EXPECT_LT(poseDistance(r.pose, truth) / kScale, 1e-9);
+}
+
 }  // namespace
 }  // namespace stewart
