@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "engine/core/error.hpp"
+#include "engine/core/text_number.hpp"
 
 namespace stewart {
 
@@ -340,9 +341,18 @@ C3dFile parseC3d(std::span<const std::uint8_t> bytes, const std::string& source_
   file.scale_factor = firstNumber(file.parameter("POINT", "SCALE"), header_scale);
   if (!std::isfinite(file.scale_factor)) in.fail(12, "point scale factor is not a finite number");
   file.float_data = file.scale_factor < 0.0;
-  file.point_rate_hz = firstNumber(file.parameter("POINT", "RATE"), header_rate);
-  if (!std::isfinite(file.point_rate_hz) || file.point_rate_hz < 0.0)
-    in.fail(20, "point frame rate " + std::to_string(file.point_rate_hz) + " Hz, expected a non-negative number");
+  const C3dParameter* rate_parameter = file.parameter("POINT", "RATE");
+  file.point_rate_hz = firstNumber(rate_parameter, header_rate);
+  // Points need a rate to be placed in time; a file of analog data alone may state none.
+  const bool rate_needed = file.point_count > 0;
+  if (!std::isfinite(file.point_rate_hz) || file.point_rate_hz > kMaxMarkerRateHz ||
+      (rate_needed ? !(file.point_rate_hz > 0.0) : file.point_rate_hz < 0.0)) {
+    const bool from_parameter = rate_parameter != nullptr && !rate_parameter->numbers().empty();
+    in.fail(from_parameter ? static_cast<std::uint64_t>(rate_parameter->data_offset) : 20,
+            std::string("point frame rate (") + (from_parameter ? "POINT:RATE" : "header word 11") + ") " +
+                numberText(file.point_rate_hz) + " Hz, expected a number in " + (rate_needed ? "(0" : "[0") + ", " +
+                numberText(kMaxMarkerRateHz) + "] Hz");
+  }
 
   // Analog layout: header word 3 is the number of analog values per point frame
   // (channels * samples per frame).

@@ -411,6 +411,10 @@ MarkerRecording parseVicon(std::string_view text, const std::string& source, con
   double file_rate = 0.0;
   if (parseSample(rate_text, file_rate) != Cell::kNumber || !(file_rate > 0.0))
     failLine(source, rate_line.number, "expected the Trajectories rate in Hz, got " + inQuotes(rate_text));
+  if (!(file_rate <= kMaxMarkerRateHz))
+    failLine(source, rate_line.number,
+             "the Trajectories rate is " + formatNumber(file_rate) + " Hz, expected a rate in (0, " +
+                 formatNumber(kMaxMarkerRateHz) + "] Hz");
   if (options.rate_hz > 0.0 && std::abs(options.rate_hz - file_rate) > 1e-9 * file_rate)
     failLine(source, rate_line.number,
              "the file's rate is " + formatNumber(file_rate) + " Hz but the rate given is " +
@@ -539,9 +543,9 @@ MarkerRecording parseMarkerCsv(std::string_view text, const std::string& source_
   if (!scale)
     throw InputError(source_name + ": unknown length unit " + inQuotes(options.length_unit) +
                      " (MarkerCsvOptions::length_unit); accepted: \"mm\", \"cm\", \"m\"");
-  if (std::isnan(options.rate_hz) || options.rate_hz < 0.0 || std::isinf(options.rate_hz))
-    throw InputError(source_name + ": rate " + formatNumber(options.rate_hz) +
-                     " Hz must be a positive number, or 0 where the file states it");
+  if (!(options.rate_hz >= 0.0 && options.rate_hz <= kMaxMarkerRateHz))
+    throw InputError(source_name + ": rate " + formatNumber(options.rate_hz) + " Hz must be a positive number up to " +
+                     formatNumber(kMaxMarkerRateHz) + " Hz, or 0 where the file states it");
   text = withoutBom(text);
   MarkerCsvDetails local;
   MarkerCsvDetails& d = details ? *details : local;

@@ -11,6 +11,11 @@
 
 namespace stewart {
 
+// The fastest marker rate accepted from a file or a project: motion-capture
+// systems sample at up to a few kHz; a larger rate is a corrupt header or a
+// typing slip (and 1e30 Hz would make every sample time zero).
+inline constexpr double kMaxMarkerRateHz = 1e5;
+
 struct MarkerRecording {
   std::string source;                     // file it was read from
   std::vector<std::string> marker_names;  // as in the file

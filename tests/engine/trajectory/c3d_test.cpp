@@ -387,6 +387,19 @@ TEST(C3dSynthetic, HugeDimensionsAreRejectedBeforeAllocating) {
   EXPECT_NE(message.find("dimension product too large"), std::string::npos) << message;
 }
 
+// POINT:RATE of 1e30 Hz (or none at all) put every frame at time zero.
+TEST(C3dSynthetic, Issue14Case09_ImplausiblePointRateIsRefused) {
+  for (const double rate : {1e30, 0.0, -50.0, 2e5}) {
+    SCOPED_TRACE(rate);
+    auto spec = smallSpec(C3dProcessor::Intel, false);
+    spec.rate = rate;
+    const std::string message = parseError(writeSynthetic(spec), "synthetic.c3d");
+    EXPECT_NE(message.find("synthetic.c3d: byte "), std::string::npos) << message;
+    EXPECT_NE(message.find("point frame rate (POINT:RATE)"), std::string::npos) << message;
+    EXPECT_NE(message.find("expected a number in (0, 100000] Hz"), std::string::npos) << message;
+  }
+}
+
 TEST(C3dSynthetic, BadProcessorAndParameterTypeAreErrors) {
   auto bytes = writeSynthetic(smallSpec(C3dProcessor::Intel, false));
   bytes[512 + 3] = 99;

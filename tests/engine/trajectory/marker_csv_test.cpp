@@ -338,6 +338,19 @@ TEST(MarkerCsvVicon, SameMarkerNameOnTwoSubjectsKeepsFullNamesAndUnitsComeFromTh
   EXPECT_NEAR(r.at(1, 1).z(), 0.30, 1e-15);
 }
 
+// A rate of 1e30 Hz put every sample at time zero; motion capture runs at up to a few kHz.
+TEST(MarkerCsvVicon, Issue14Case09_ImplausibleRatesAreRefused) {
+  const auto too_fast = writeTemp("_too_fast.csv", "Trajectories\n1e30\n,,S:A,,\n");
+  EXPECT_EQ(readError(too_fast, {}), too_fast.string() +
+                                         ": line 2: the Trajectories rate is 1e+30 Hz, expected a "
+                                         "rate in (0, 100000] Hz");
+  const auto plain = writeTemp(".csv", "M01 X,M01 Y,M01 Z\n1,2,3\n");
+  MarkerCsvOptions options;
+  options.rate_hz = 1e30;
+  EXPECT_THAT(readError(plain, options), HasSubstr(plain.string() + ": rate 1e+30 Hz must be a positive number up to "
+                                                                    "100000 Hz"));
+}
+
 TEST(MarkerCsvVicon, Errors) {
   const auto no_traj =
       writeTemp("_notraj.csv", "Devices\n1000\n,,FP,,\nFrame,Sub Frame,Fx,Fy,Fz\n,,N,N,N\n1,0,1,2,3\n");
