@@ -116,53 +116,80 @@ namespace {
 
 // nlohmann keeps the last of repeated keys silently; a project file with the
 // same key twice is almost always an editing mistake, so it is an error that
-// names the key's JSON pointer.
-nlohmann::json::parser_callback_t rejectDuplicateKeys(const std::filesystem::path& path) {
+// names the key's JSON pointer. A SAX handler around nlohmann's DOM builder
+// does the check: the callback parser (json::parse with a callback) scans the
+// enclosing array after every object, which makes a long array of objects
+// (an ik job's inline poses) quadratic to read.
+class DuplicateKeyRejectingParser {
+ public:
+  using Json = nlohmann::json;
+
+  DuplicateKeyRejectingParser(Json& result, const std::filesystem::path& path) : dom_(result, true), path_(path) {}
+
+  bool null() { return value() && dom_.null(); }
+  bool boolean(bool v) { return value() && dom_.boolean(v); }
+  bool number_integer(Json::number_integer_t v) { return value() && dom_.number_integer(v); }
+  bool number_unsigned(Json::number_unsigned_t v) { return value() && dom_.number_unsigned(v); }
+  bool number_float(Json::number_float_t v, const Json::string_t& text) {
+    return value() && dom_.number_float(v, text);
+  }
+  bool string(Json::string_t& v) { return value() && dom_.string(v); }
+  bool binary(Json::binary_t& v) { return value() && dom_.binary(v); }
+  bool start_object(std::size_t n) {
+    value();
+    stack_.push_back({true, {}, {}, -1});
+    return dom_.start_object(n);
+  }
+  bool key(Json::string_t& k) {
+    Frame& f = stack_.back();
+    f.key = k;
+    if (!f.keys.insert(f.key).second)
+      throw InputError(path_.string() + ": " + pointer() + ": duplicate key \"" + f.key +
+                       "\": got it twice in one object, expected each key once");
+    return dom_.key(k);
+  }
+  bool end_object() {
+    stack_.pop_back();
+    return dom_.end_object();
+  }
+  bool start_array(std::size_t n) {
+    value();
+    stack_.push_back({false, {}, {}, -1});
+    return dom_.start_array(n);
+  }
+  bool end_array() {
+    stack_.pop_back();
+    return dom_.end_array();
+  }
+  template <class Exception>
+  bool parse_error(std::size_t position, const std::string& token, const Exception& e) {
+    return dom_.parse_error(position, token, e);
+  }
+
+ private:
   struct Frame {
     bool object;
-    std::set<std::string> keys;
+    std::set<std::string, std::less<>> keys;
     std::string key;
     long index = -1;
   };
-  auto stack = std::make_shared<std::vector<Frame>>();
-  auto pointer = [stack](std::size_t depth) {
-    std::string p;
-    for (std::size_t i = 0; i < depth; ++i) {
-      const Frame& f = (*stack)[i];
-      p += "/" + (f.object ? f.key : std::to_string(f.index));
-    }
-    return p;
-  };
-  return [stack, pointer, path](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
-    using Event = nlohmann::json::parse_event_t;
-    auto next_in_array = [&] {
-      if (!stack->empty() && !stack->back().object) ++stack->back().index;
-    };
-    switch (event) {
-      case Event::object_start:
-      case Event::array_start:
-        next_in_array();
-        stack->push_back({event == Event::object_start, {}, {}, -1});
-        break;
-      case Event::object_end:
-      case Event::array_end:
-        if (!stack->empty()) stack->pop_back();
-        break;
-      case Event::key: {
-        Frame& f = stack->back();
-        f.key = parsed.get<std::string>();
-        if (!f.keys.insert(f.key).second)
-          throw InputError(path.string() + ": " + pointer(stack->size()) + ": duplicate key \"" + f.key +
-                           "\": got it twice in one object, expected each key once");
-        break;
-      }
-      case Event::value:
-        next_in_array();
-        break;
-    }
+
+  // Counts the elements of the enclosing array, for pointers into it.
+  bool value() {
+    if (!stack_.empty() && !stack_.back().object) ++stack_.back().index;
     return true;
-  };
-}
+  }
+
+  std::string pointer() const {
+    std::string p;
+    for (const Frame& f : stack_) p += "/" + (f.object ? f.key : std::to_string(f.index));
+    return p;
+  }
+
+  nlohmann::detail::json_sax_dom_parser<Json> dom_;
+  const std::filesystem::path& path_;
+  std::vector<Frame> stack_;
+};
 
 }  // namespace
 
@@ -172,7 +199,10 @@ nlohmann::json readJsonFile(const std::filesystem::path& path) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw InputError(path.string() + ": cannot read JSON file: " + errnoText());
   try {
-    return nlohmann::json::parse(text, rejectDuplicateKeys(path));
+    nlohmann::json document;
+    DuplicateKeyRejectingParser parser(document, path);
+    nlohmann::json::sax_parse(text, &parser);
+    return document;
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte counts the characters read, so the offending one is at e.byte - 1.
     const auto [line, column] = lineAndColumn(text, e.byte == 0 ? 0 : e.byte - 1);
