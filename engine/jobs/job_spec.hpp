@@ -40,6 +40,9 @@ struct TrajectoryJobSpec {
 
 // Renders one of the project's trajectories to an MP4 video or PNG frames
 // (run by the app layer: the engine has no renderer, see registerJobRunner).
+// Render jobs draw with this many samples per pixel (the frame size limit depends on it).
+inline constexpr int kRenderJobMsaa = 4;
+
 struct RenderJobSpec {
   std::string trajectory;          // name in the project's "trajectories"
   std::string file;                // output in the results folder: "<name>.mp4", "<name>.png" or a folder for frames
@@ -96,8 +99,8 @@ struct TuneJobSpec {
 // axis's torque or one load case (engine/optimization/worst_case.hpp), both
 // signs, K starts each.
 struct OptimizeJobSpec {
-  std::string objective;         // as written: "axis7", "axis8" or "load:NAME"
-  WorstCaseObjective resolved;   // the axis, or a copy of the project's load case
+  std::string objective;        // as written: "axis7", "axis8" or "load:NAME"
+  WorstCaseObjective resolved;  // the axis, or a copy of the project's load case
   WorstCaseOptions options;
 };
 

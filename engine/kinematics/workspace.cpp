@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/core/resource_limits.hpp"
 #include "engine/kinematics/leg_closure.hpp"
 
 namespace stewart {
@@ -271,6 +272,22 @@ double positionSearchDistance(const Model& model) {
 }
 
 }  // namespace
+
+double automaticGridPoints(const Model& model, WorkspaceResult::Mode mode, int samples_per_axis) {
+  const int first = mode == WorkspaceResult::Mode::Position ? 0 : 3;
+  double points = 1.0;
+  for (int a = 0; a < 3; ++a)
+    if (model.free_coordinates[first + a]) points *= std::max(samples_per_axis, 2);
+  return points;
+}
+
+double gridPoints(const WorkspaceGrid& grid) {
+  return static_cast<double>(grid.counts[0]) * grid.counts[1] * grid.counts[2];
+}
+
+void requireWorkspaceWithinLimit(double points, const std::string& where, const std::string& request) {
+  requireWithinLimit(workspacePoints(), points, where, request, "; use fewer samples per axis");
+}
 
 WorkspaceGrid automaticPositionGrid(const Model& model, const Vec3& rpy, int samples_per_axis) {
   Pose start = model.home;

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "engine/kinematics/kinematics.hpp"
@@ -55,6 +56,14 @@ WorkspaceResult orientationWorkspace(const Model& model, const Vec3& position, c
 // pose (position) or the zero orientation, the reach is found by bisection; the
 // box is the extremes padded by 10 %. Axes the family cannot move get 1 sample.
 WorkspaceGrid automaticPositionGrid(const Model& model, const Vec3& rpy, int samples_per_axis);
+// Points of the automatic grid: samples_per_axis to the power of the number of
+// the three coordinates the family can move (so the lift's z-only position
+// map of 1001 samples is 1001 points, a hexapod's 1001^3).
+double automaticGridPoints(const Model& model, WorkspaceResult::Mode mode, int samples_per_axis);
+// Points of a grid: the product of its counts.
+double gridPoints(const WorkspaceGrid& grid);
+// Refuses (InputError naming `where`) a grid of more points than workspacePoints() accepts.
+void requireWorkspaceWithinLimit(double points, const std::string& where, const std::string& request);
 WorkspaceGrid automaticOrientationGrid(const Model& model, const Vec3& position, int samples_per_axis);
 
 }  // namespace stewart

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "engine/core/resource_limits.hpp"
 #include "engine/jobs/run.hpp"
 #include "engine/project/platform_parser.hpp"
 #include "engine/project/pose_table.hpp"
@@ -33,6 +34,8 @@ struct JobContext {
 void parseInlinePoses(const json& poses, const Location& at, IkJobSpec& spec) {
   requireArray(poses, at, 1, std::numeric_limits<std::size_t>::max(),
                "pose objects {\"t\", \"position\", \"orientation_deg\"}");
+  requireWithinLimit(ikPoses(), static_cast<double>(poses.size()), at.place(), "the array",
+                     "; longer pose lists belong in a pose table (\"poses_file\")");
   bool timed = false;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     ObjectReader p(poses[i], at.child(i));
@@ -122,6 +125,15 @@ JobVariant parseWorkspaceJob(ObjectReader& job, const JobContext& context) {
   } else {
     spec.samples_per_axis = job.integer("samples_per_axis", 41, 2, 1001);
   }
+  const bool automatic = !spec.grid;
+  const double points =
+      automatic ? automaticGridPoints(context.model, spec.mode, spec.samples_per_axis) : gridPoints(*spec.grid);
+  const Location at = job.at(automatic ? "samples_per_axis" : "grid");
+  requireWorkspaceWithinLimit(points, at.source + ": " + at.where(),
+                              automatic ? "a grid of " + std::to_string(spec.samples_per_axis) + " samples per axis"
+                                        : "a grid of " + std::to_string(spec.grid->counts[0]) + " x " +
+                                              std::to_string(spec.grid->counts[1]) + " x " +
+                                              std::to_string(spec.grid->counts[2]) + " samples");
   return spec;
 }
 
@@ -163,8 +175,9 @@ JobVariant parseRenderJob(ObjectReader& job, const JobContext& context) {
   spec.file = renderFileName(job, job.string("name"));
   if (const json* size = job.optional("size")) {
     requireArray(*size, job.at("size"), 2, 2, "[width, height] in pixels");
-    spec.width = readInteger((*size)[0], job.at("size").child(0), 16, 8192);
-    spec.height = readInteger((*size)[1], job.at("size").child(1), 16, 8192);
+    spec.width = readInteger((*size)[0], job.at("size").child(0), kMinFrameSide, kMaxFrameSide);
+    spec.height = readInteger((*size)[1], job.at("size").child(1), kMinFrameSide, kMaxFrameSide);
+    requireFrameSize(spec.width, spec.height, kRenderJobMsaa, job.at("size").place());
   }
   spec.fps = job.integer("fps", spec.fps, 1, 240);
   spec.camera = job.string("camera", spec.camera);
@@ -225,7 +238,8 @@ SimulationOptions parseSimulationOptions(ObjectReader& job, const Model& model) 
   SimulationOptions o;
   o.physics.step_s = job.number("step", o.physics.step_s, closedRange(1e-5, 0.01, "s"));
   o.physics.solver_iterations = job.integer("solver_iterations", o.physics.solver_iterations, 1, 1000);
-  o.loop_drift_tolerance_m = job.number("drift_tolerance", o.loop_drift_tolerance_m, positive("m"));
+  o.loop_drift_tolerance_m =
+      job.number("drift_tolerance", o.loop_drift_tolerance_m, halfOpenRange(0.0, kMaxLoopDriftToleranceM, "m"));
   if (auto control = job.optionalObject("control")) {
     if (const json* gains = control->optional("gains"))
       o.control.gains = parseGainList(*gains, control->at("gains"), model.legCount());
@@ -245,7 +259,8 @@ JobVariant parseSimulateJob(ObjectReader& job, const JobContext& context) {
   SimulateJobSpec spec;
   spec.trajectory = trajectoryName(job, context);
   spec.options = parseSimulationOptions(job, context.model);
-  if (auto payload = job.optionalObject("payload")) spec.payload = parseRigidBody(*payload);
+  if (auto payload = job.optionalObject("payload"))
+    spec.payload = parseRigidBody(*payload, context.model.characteristic_length);
   spec.metrics_from = job.number("metrics_from", 0.0, nonNegative("s"));
   spec.csv_rate_hz = job.number("csv_rate", spec.csv_rate_hz, nonNegative("Hz"));
   if (const json* r2 = job.optional("reference_r2")) {
@@ -286,7 +301,8 @@ JobVariant parseLiftStudyJob(ObjectReader& job, const JobContext& context) {
   }
   spec.test_payload = context.model.payload;
   spec.test_payload.mass = 40.3;  // paper 002's test load
-  if (auto payload = job.optionalObject("test_payload")) spec.test_payload = parseRigidBody(*payload);
+  if (auto payload = job.optionalObject("test_payload"))
+    spec.test_payload = parseRigidBody(*payload, context.model.characteristic_length);
   spec.options = parseSimulationOptions(job, context.model);
   spec.csv_rate_hz = job.number("csv_rate", spec.csv_rate_hz, nonNegative("Hz"));
   return spec;
@@ -392,7 +408,7 @@ JobVariant parseOptimizeJob(ObjectReader& job, const JobContext& context) {
                                           objective_at.source + ": " + objective_at.where());
   WorstCaseOptions& o = spec.options;
   o.control_points = job.integer("control_points", o.control_points, 7, 200);
-  o.t_end = job.number("t_end", o.t_end, positive("s"));
+  o.t_end = job.number("t_end", o.t_end, halfOpenRange(0.0, 1e6, "s"));
   o.starts = job.integer("starts", o.starts, 1, 100);
   o.seed = readSeed(job, o.seed);
   o.signs = parseSigns(job);

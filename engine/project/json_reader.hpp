@@ -31,6 +31,8 @@ struct Location {
   Location child(std::string_view key) const;
   Location child(std::size_t index) const;
   std::string where() const { return pointer.empty() ? "/" : pointer; }
+  // "<source>: <pointer>", the start of a message about the value here.
+  std::string place() const { return source + ": " + where(); }
 };
 
 // Throws InputError "<source>: <pointer>: <what>: got <got>, expected <expected>".

@@ -39,6 +39,7 @@ Vec3 readUnitVector(const json& v, const Location& at) {
 struct ParsedGeometry {
   std::vector<Leg> legs;
   std::optional<Pose> implied_home;
+  bool explicit_legs = false;  // "legs" given joint by joint (else generated from a layout)
 };
 
 ParsedGeometry parseHexapodGeometry(ObjectReader g) {
@@ -54,6 +55,7 @@ ParsedGeometry parseHexapodGeometry(ObjectReader g) {
       leg.finish();
     }
     g.finish();
+    out.explicit_legs = true;
     return out;
   }
   HexapodLayout layout;
@@ -107,6 +109,7 @@ ParsedGeometry parseRss6Explicit(ObjectReader& g) {
     leg.finish();
   }
   g.finish();
+  out.explicit_legs = true;
   return out;
 }
 
@@ -150,6 +153,62 @@ ParsedGeometry parseLiftGeometry(ObjectReader g) {
   const double home_height = g.number("home_height", positive("m"));
   g.finish();
   return {liftLegs(layout), makePose(0, 0, home_height, 0, 0, 0)};
+}
+
+// --- Plausibility ---------------------------------------------------------------
+
+std::string pointText(const Vec3& v) {
+  // Appended, not "literal" + string: g++ 12 warns falsely (-Wrestrict) on that.
+  std::string text(1, '[');
+  for (int k = 0; k < 3; ++k) {
+    if (k > 0) text += ", ";
+    text += formatNumber(v[k]);
+  }
+  return text + "]";
+}
+
+// No two base joints (crank pivots) and no two platform joints at one point:
+// such legs act as one (six identical legs are a single leg). Generated layouts
+// collide through a hexapod's pair angle of 0 or a vanishing radius.
+void checkDistinctJoints(const Model& m, const Location& geometry_at, bool explicit_legs) {
+  double size = 0.0;
+  for (const Leg& leg : m.legs) size = std::max({size, leg.base.norm(), leg.platform.norm()});
+  const double same = 1e-3 * size;  // joints closer than 0.1 % of the model size are one point
+  const bool rotary = m.family != Family::Hexapod;
+  for (const bool base : {true, false}) {
+    const char* key = base ? (rotary ? "pivot" : "base") : "platform";
+    const char* noun = base ? (rotary ? "crank pivot" : "base joint") : "platform joint";
+    for (int j = 1; j < m.legCount(); ++j) {
+      for (int i = 0; i < j; ++i) {
+        const Vec3& a = base ? m.legs[i].base : m.legs[i].platform;
+        const Vec3& b = base ? m.legs[j].base : m.legs[j].platform;
+        if ((a - b).norm() > same) continue;
+        const Location at = explicit_legs ? geometry_at.child("legs").child(j).child(key) : geometry_at;
+        const char* why = explicit_legs                 ? ""
+                          : m.family == Family::Hexapod ? " (a pair angle of 0 puts a pair's joints together)"
+                                                        : " (the radius is too small to keep the joints apart)";
+        failWithout(
+            at, legTag(j) + "'s " + noun + " " + pointText(b) + " is at the same point as " + legTag(i) + "'s" + why,
+            std::string("a distinct ") + noun + " per leg");
+      }
+    }
+  }
+}
+
+// At home every platform joint lies above its leg's base joint (the crank
+// pivot of a rotary leg): a platform below its base is a geometry typed upside
+// down (or a home pose with the wrong sign), not a machine of these families.
+void checkPlatformAboveBase(const Model& m, const Location& home_at) {
+  const Mat3 R = rotationOf(m.home);
+  for (int i = 0; i < m.legCount(); ++i) {
+    const double top = m.home[kZ] + (R * m.legs[i].platform).z();
+    const double bottom = m.legs[i].base.z();
+    if (top > bottom) continue;
+    failWithout(home_at,
+                legTag(i) + "'s platform joint is at z = " + formatNumber(top) + " m at the home pose, not above its " +
+                    (m.isRotary() ? "crank pivot" : "base joint") + " (z = " + formatNumber(bottom) + " m)",
+                "a platform above its base: every platform joint higher than its leg's base joint at home");
+  }
 }
 
 // --- Home, actuators, joints -------------------------------------------------
@@ -308,7 +367,8 @@ Mat3 readInertiaMatrix(const json& v, const Location& at) {
   const std::string expected = "[Ixx, Iyy, Izz], [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] or a symmetric 3x3 array (kg m^2)";
   if (!v.is_array() || (v.size() != 3 && v.size() != 6)) fail(at, "wrong type or size", v, expected);
   Mat3 I = Mat3::Zero();
-  const NumberRule moment = nonNegative("kg m^2"), product = anyNumber("kg m^2");
+  const NumberRule moment = closedRange(0.0, kMaxInertiaKgM2, "kg m^2");
+  const NumberRule product = closedRange(-kMaxInertiaKgM2, kMaxInertiaKgM2, "kg m^2");
   if (v.size() == 3 && v[0].is_array()) {
     for (int r = 0; r < 3; ++r) {
       const Vec3 row = readVec3(v[r], at.child(r), product);
@@ -338,43 +398,82 @@ Mat3 readInertiaMatrix(const json& v, const Location& at) {
   return I;
 }
 
-// Leg part {mass, com_distance, inertia (transverse, about the com)}.
-void parseLegPart(ObjectReader part, double& mass, double& com_distance, double& inertia) {
-  mass = part.number("mass", nonNegative("kg"));
+// How long a leg part is: `reach` bounds its centre of mass (its longest
+// extent from its own joint), `nominal` sets its default inertia.
+struct PartLength {
+  double reach = 0.0;
+  double nominal = 0.0;
+};
+
+// A crank or arm and a rod have their lengths; a hexapod's cylinder and piston
+// each reach at most the longest leg and are taken as half the longest home leg.
+std::pair<PartLength, PartLength> legPartLengths(const Model& m, const std::vector<double>& q_home) {
+  PartLength lower, upper;
+  for (int i = 0; i < m.legCount(); ++i) {
+    const Leg& leg = m.legs[i];
+    if (m.isRotary()) {
+      lower.reach = lower.nominal = std::max(lower.reach, leg.crank_length);
+      upper.reach = upper.nominal = std::max(upper.reach, leg.rod_length);
+    } else {
+      lower.reach = upper.reach = std::max(lower.reach, m.actuator_limits[i].max);
+      lower.nominal = upper.nominal = std::max(lower.nominal, 0.5 * q_home[i]);
+    }
+  }
+  return {lower, upper};
+}
+
+// Leg part {mass, com_distance, inertia (transverse, about the com)}. The com
+// lies on the part. A part with mass needs a transverse inertia for the
+// simulation (Bullet diverges within milliseconds without one): left out, it
+// is that of a uniform slender rod of the part's nominal length, m L^2 / 12.
+void parseLegPart(ObjectReader part, const PartLength& length, double& mass, double& com_distance, double& inertia) {
+  mass = part.number("mass", closedRange(0.0, kMaxMassKg, "kg"));
   com_distance = part.number("com_distance", 0.0, nonNegative("m"));
-  inertia = part.number("inertia", 0.0, nonNegative("kg m^2"));
+  if (com_distance > length.reach)
+    fail(part.at("com_distance"),
+         "beyond the part, which reaches at most " + formatNumber(length.reach) + " m from its joint", com_distance,
+         "a number in [0, " + formatNumber(length.reach) + "] (m)");
+  const double slender_rod = mass * length.nominal * length.nominal / 12.0;
+  inertia = part.number("inertia", slender_rod, closedRange(0.0, kMaxInertiaKgM2, "kg m^2"));
+  if (mass > 0.0 && !(inertia > 0.0))
+    fail(part.at("inertia"), "a part with mass needs a transverse inertia for simulation", inertia,
+         "a number in (0, " + formatNumber(kMaxInertiaKgM2) + "] (kg m^2), or no inertia for that of a slender rod (" +
+             formatNumber(slender_rod) + ")");
   part.finish();
 }
 
-void parseMasses(const json* masses, const Location& at, Model& m) {
+void parseMasses(const json* masses, const Location& at, Model& m, const std::vector<double>& q_home) {
   m.leg_inertia.assign(m.legCount(), LegInertia{});
   if (!masses) return;
   ObjectReader r(*masses, at);
-  if (auto b = r.optionalObject("platform")) m.platform = parseRigidBody(*b);
-  if (auto b = r.optionalObject("payload")) m.payload = parseRigidBody(*b);
+  if (auto b = r.optionalObject("platform")) m.platform = parseRigidBody(*b, m.characteristic_length);
+  if (auto b = r.optionalObject("payload")) m.payload = parseRigidBody(*b, m.characteristic_length);
   // Names of the two moving parts of each leg, per family.
   const char* lower = "cylinder";
   const char* upper = "piston";
   if (m.family == Family::Rss6) lower = "crank", upper = "rod";
   if (m.family == Family::Rss3Lift) lower = "arm", upper = "rod";
+  const auto [lower_length, upper_length] = legPartLengths(m, q_home);
   LegInertia leg;
-  if (auto p = r.optionalObject(lower)) parseLegPart(*p, leg.lower_mass, leg.lower_com_distance, leg.lower_inertia);
-  if (auto p = r.optionalObject(upper)) parseLegPart(*p, leg.upper_mass, leg.upper_com_distance, leg.upper_inertia);
+  if (auto p = r.optionalObject(lower))
+    parseLegPart(*p, lower_length, leg.lower_mass, leg.lower_com_distance, leg.lower_inertia);
+  if (auto p = r.optionalObject(upper))
+    parseLegPart(*p, upper_length, leg.upper_mass, leg.upper_com_distance, leg.upper_inertia);
   m.leg_inertia.assign(m.legCount(), leg);
   r.finish();
 }
 
 // --- Serial axes and the lift drive -------------------------------------------------
 
-SerialAxis parseSerialAxis(ObjectReader a) {
+SerialAxis parseSerialAxis(ObjectReader a, double platform_size) {
   SerialAxis axis;
   axis.name = a.string("name");
   if (axis.name.empty()) fail(a.at("name"), "empty", "", "a non-empty name");
   ObjectReader frame = a.object("frame_on_parent");
   axis.frame_on_parent = transformOf(parsePoseBlock(frame, Pose::Zero()));
-  if (auto moving = a.optionalObject("moving")) axis.moving = parseRigidBody(*moving);
-  axis.motor_inertia = a.number("motor_inertia", 0.0, nonNegative("kg m^2"));
-  axis.gear_inertia = a.number("gear_inertia", 0.0, nonNegative("kg m^2"));
+  if (auto moving = a.optionalObject("moving")) axis.moving = parseRigidBody(*moving, platform_size);
+  axis.motor_inertia = a.number("motor_inertia", 0.0, closedRange(0.0, kMaxInertiaKgM2, "kg m^2"));
+  axis.gear_inertia = a.number("gear_inertia", 0.0, closedRange(0.0, kMaxInertiaKgM2, "kg m^2"));
   axis.gear_ratio = a.number("gear_ratio", 1.0, positive());
   axis.endless = a.boolean("endless", true);
   if (axis.endless) {
@@ -401,13 +500,13 @@ void parseSerialAxes(ObjectReader& platform, Model& m) {
     const Location at = platform.at("serial_axes");
     requireArray(*axes, at, 0, 2, "serial axis objects");
     for (std::size_t i = 0; i < axes->size(); ++i)
-      m.serial_axes.push_back(parseSerialAxis(ObjectReader(axes->at(i), at.child(i))));
+      m.serial_axes.push_back(parseSerialAxis(ObjectReader(axes->at(i), at.child(i)), m.characteristic_length));
   }
   if (const json* cabin = platform.optional("cabin")) {
     if (m.serial_axes.empty())
       fail(platform.at("cabin"), "a cabin sits on the last serial axis, and there is none", *cabin,
            "\"serial_axes\" with at least one axis");
-    m.cabin = parseRigidBody(ObjectReader(*cabin, platform.at("cabin")));
+    m.cabin = parseRigidBody(ObjectReader(*cabin, platform.at("cabin")), m.characteristic_length);
   }
 }
 
@@ -436,10 +535,18 @@ Pose parsePoseBlock(ObjectReader reader, const Pose& fallback) {
   return pose;
 }
 
-RigidBodyInertia parseRigidBody(ObjectReader reader) {
+RigidBodyInertia parseRigidBody(ObjectReader reader, double platform_size) {
   RigidBodyInertia body;
-  body.mass = reader.number("mass", nonNegative("kg"));
+  body.mass = reader.number("mass", closedRange(0.0, kMaxMassKg, "kg"));
   body.com = reader.vec3("com", Vec3::Zero(), kAnyLength);
+  const double reach = kComReachFactor * platform_size;
+  if (body.com.norm() > reach)
+    fail(reader.at("com"),
+         formatNumber(body.com.norm()) + " m from the body's origin, far outside a platform of " +
+             formatNumber(platform_size) + " m",
+         *reader.optional("com"),
+         "a centre of mass within " + formatNumber(reach) + " m (" + formatNumber(kComReachFactor) +
+             " times the largest platform joint radius)");
   if (const json* inertia = reader.optional("inertia"))
     body.inertia = readInertiaMatrix(*inertia, reader.at("inertia"));
   reader.finish();
@@ -462,21 +569,23 @@ Model parsePlatform(const json& platform_json, const Location& at, const std::st
                           : m.family == Family::Rss6  ? parseRss6Geometry(geometry)
                                                       : parseLiftGeometry(geometry);
   m.legs = std::move(parsed.legs);
-  m.home = parseHome(p, m.family, parsed.implied_home);
-  m.actuator_limits = parseActuators(p.object("actuators"), m.isRotary(), m.legCount());
-  if (m.family == Family::Rss3Lift) chooseLiftBranches(m, geometry_at, p.at("home"));
-  const std::vector<double> q_home = checkHomeInRange(m, geometry_at, p.at("home"));
-  parseJoints(p.optional("joints"), p.at("joints"), m, q_home);
-  parseMasses(p.optional("masses"), p.at("masses"), m);
-  if (m.family == Family::Hexapod) parseSerialAxes(p, m);
-  if (m.family == Family::Rss3Lift) m.lift_drive = parseLiftDrive(p.object("drive"));
-  p.finish();
-
   m.characteristic_length = 0.0;
   for (const Leg& leg : m.legs) m.characteristic_length = std::max(m.characteristic_length, leg.platform.norm());
   if (!(m.characteristic_length > 0))
     failWithout(geometry_at, "every platform joint sits at the platform origin",
                 "platform joints away from the origin");
+  checkDistinctJoints(m, geometry_at, parsed.explicit_legs);
+  m.home = parseHome(p, m.family, parsed.implied_home);
+  m.actuator_limits = parseActuators(p.object("actuators"), m.isRotary(), m.legCount());
+  if (m.family == Family::Rss3Lift) chooseLiftBranches(m, geometry_at, p.at("home"));
+  const std::vector<double> q_home = checkHomeInRange(m, geometry_at, p.at("home"));
+  checkPlatformAboveBase(m, p.has("home") ? p.at("home") : geometry_at);
+  parseJoints(p.optional("joints"), p.at("joints"), m, q_home);
+  parseMasses(p.optional("masses"), p.at("masses"), m, q_home);
+  if (m.family == Family::Hexapod) parseSerialAxes(p, m);
+  if (m.family == Family::Rss3Lift) m.lift_drive = parseLiftDrive(p.object("drive"));
+  p.finish();
+
   try {
     checkModelConsistency(m);
   } catch (const std::logic_error& e) {

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string_view>
 
+#include "engine/core/resource_limits.hpp"
 #include "engine/core/text_number.hpp"
 
 namespace stewart {
@@ -169,6 +170,8 @@ PoseTable parsePoseTable(std::istream& in, const std::string& source_name) {
       previous_time_line = line_number;
     }
     table.poses.push_back(pose);
+    if (!ikPoses().accepts(static_cast<double>(table.poses.size())))
+      error.raise(refusalText(ikPoses(), static_cast<double>(table.poses.size()), "the table up to here"));
   }
   if (columns.empty())
     throw InputError(source_name +

@@ -5,9 +5,11 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include "engine/core/error.hpp"
+#include "engine/core/resource_limits.hpp"
 
 namespace stewart::project_detail {
 namespace {
@@ -25,8 +27,15 @@ void checkedAt(const Location& at, const std::function<void()>& check) {
   try {
     check();
   } catch (const InputError& e) {
-    throw InputError(at.source + ": " + at.where() + ": " + e.what());
+    throw InputError(at.place() + ": " + e.what());
   }
+}
+
+// The plan of a lift profile, its errors placed at `at`, checked against the sample limit at `rate_hz`.
+void checkLiftPlan(const Location& at, const LiftProfile& profile, double rate_hz) {
+  std::optional<LiftPlan> plan;
+  checkedAt(at, [&] { plan.emplace(profile); });
+  requireLiftSamplesWithinLimit(*plan, rate_hz, at.place());
 }
 
 std::filesystem::path filePath(ObjectReader& r, const TrajectoryContext& context) {
@@ -48,6 +57,14 @@ double coordinateValue(ObjectReader& r, const std::string& key, bool rotational,
     fail(r.at(wrong), rotational ? "a rotational coordinate takes degrees" : "a translational coordinate takes metres",
          *r.optional(wrong), "\"" + (rotational ? deg_key : key) + "\"");
   return rotational ? r.angleDeg(deg_key, fallback / kDeg, anyNumber("deg")) : r.number(key, fallback, anyNumber("m"));
+}
+
+// A generated source of `duration` [s] sampled at `rate_hz` stays within trajectorySamples().
+void requireSampledWithinLimit(ObjectReader& r, double duration, double rate_hz) {
+  const Location at = r.at("duration");
+  requireWithinLimit(trajectorySamples(), duration * rate_hz, at.place(),
+                     formatNumber(duration) + " s at " + formatNumber(rate_hz) + " Hz",
+                     "; a shorter duration or a lower rate gives fewer samples");
 }
 
 int poseAxis(ObjectReader& r, const std::string& key, const std::string& fallback) {
@@ -76,9 +93,16 @@ TrajectorySource parseBreathing(ObjectReader& r, const TrajectoryContext&) {
   o.amplitude_variation = r.number("amplitude_variation", 0.0, NumberRule{0.0, 1.0, false, true, ""});
   o.period_variation = r.number("period_variation", 0.0, NumberRule{0.0, 1.0, false, true, ""});
   o.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, std::numeric_limits<int>::max()));
-  if (o.duration * o.rate_hz > 1e8)
-    fail(r.at("duration"), "too many samples at " + formatNumber(o.rate_hz) + " Hz", o.duration,
-         "duration * rate <= 1e8");
+  requireSampledWithinLimit(r, o.duration, o.rate_hz);
+  // A breath shorter than a few samples is not sampled at all (and 1e-9 s breaths would take forever to count).
+  const double shortest = o.period * (1.0 - o.period_variation);
+  if (shortest * o.rate_hz < kMinSamplesPerBreath)
+    fail(r.at("period"),
+         "the shortest breath (" + formatNumber(shortest) + " s) spans " + formatNumber(shortest * o.rate_hz) +
+             " samples at " + formatNumber(o.rate_hz) + " Hz",
+         o.period,
+         "a period of at least " + formatNumber(kMinSamplesPerBreath / (o.rate_hz * (1.0 - o.period_variation))) +
+             " s (" + formatNumber(kMinSamplesPerBreath) + " samples per breath, period_variation included)");
   return s;
 }
 
@@ -98,7 +122,7 @@ TrajectorySource parseMarkers(ObjectReader& r, const TrajectoryContext& context)
       if (earlier == name) fail(r.at("markers").child(k), "marker named twice", name, "distinct marker names");
     s.pose.markers.push_back(name);
   }
-  s.rate_hz = r.number("rate", 0.0, halfOpenRange(0.0, 1e6, "Hz"));
+  s.rate_hz = r.number("rate", 0.0, halfOpenRange(0.0, kMaxMarkerRateHz, "Hz"));
   s.csv.rate_hz = s.rate_hz;
   static constexpr std::array<std::string_view, 3> kUnits{"mm", "cm", "m"};
   s.csv.length_unit = r.choice("length_unit", "mm", kUnits);
@@ -182,10 +206,7 @@ TrajectorySource parseLiftProfile(ObjectReader& r, const TrajectoryContext& cont
   for (std::size_t k = 0; k < segments.size(); ++k)
     s.profile.segments.push_back(parseLiftSegment(ObjectReader(segments[k], r.at("segments").child(k)), roll, pitch));
   s.rate_hz = rate(r, 1000.0);
-  checkedAt(r.at("segments"), [&] {
-    if (LiftPlan(s.profile).duration() * s.rate_hz > 1e8)
-      throw InputError("the profile lasts too long for its rate: more than 1e8 samples");
-  });
+  checkLiftPlan(r.at("segments"), s.profile, s.rate_hz);
   return s;
 }
 
@@ -211,16 +232,16 @@ TrajectorySource parseLiftTest(ObjectReader& r, const TrajectoryContext& context
   o.hold_before = r.number("hold_before", o.hold_before, closedRange(0.0, 1e6, "s"));
   o.hold_after = r.number("hold_after", o.hold_after, closedRange(0.0, 1e6, "s"));
   LiftProfileSourceSpec s;
+  s.rate_hz = rate(r, 1000.0);
   checkedAt(r.location(), [&] {
     const Paper002Test run = paper002Test(test, speed_index, speed, o);
-    LiftPlan plan(run.profile);
     s.profile = run.profile;
     s.loaded = run.loaded;
   });
+  checkLiftPlan(r.location(), s.profile, s.rate_hz);
   s.paper002_test = test;
   s.paper002_speed_index = speed_index;
   s.paper002_speed = speed;
-  s.rate_hz = rate(r, 1000.0);
   return s;
 }
 
@@ -271,9 +292,7 @@ TrajectorySource parseTestSignal(ObjectReader& r, const TrajectoryContext& conte
   s.signal = parseSignal(r, rotational);
   s.sampling.duration = r.number("duration", closedRange(0.0, 1e6, "s"));
   s.sampling.rate = rate(r, 1000.0);
-  if (s.sampling.duration * s.sampling.rate > 1e8)
-    fail(r.at("duration"), "too many samples at " + formatNumber(s.sampling.rate) + " Hz", s.sampling.duration,
-         "duration * rate <= 1e8");
+  requireSampledWithinLimit(r, s.sampling.duration, s.sampling.rate);
   checkedAt(r.location(), [&] { validateTestSignal(s.signal); });
   return s;
 }
@@ -341,6 +360,8 @@ std::vector<TrajectorySpec> parseTrajectories(const json& trajectories, const Lo
   for (std::size_t i = 0; i < trajectories.size(); ++i) {
     ObjectReader r(trajectories[i], at.child(i));
     TrajectorySpec spec;
+    spec.defined_in = at.source;
+    spec.pointer = at.child(i).pointer;
     spec.name = readUniqueName(r, at, i, names, "trajectory");
     spec.type = r.string("type");
     const auto parser = sourceTypes().find(spec.type);

@@ -10,6 +10,8 @@
 
 #include "engine/control/actuator_model.hpp"
 #include "engine/core/error.hpp"
+#include "engine/core/resource_limits.hpp"
+#include "engine/core/text_number.hpp"
 #include "engine/dynamics/inverse_dynamics.hpp"
 
 namespace stewart {
@@ -84,6 +86,12 @@ void checkTrajectory(const PoseTrajectory& commanded) {
 void checkOptions(const SimulationOptions& options, const Model& model) {
   if (!(options.physics.step_s > 0.0))
     throw InputError("simulation: step_s must be > 0 (got " + std::to_string(options.physics.step_s) + ")");
+  const double drift = options.loop_drift_tolerance_m;
+  if (!(drift > 0.0 && drift <= kMaxLoopDriftToleranceM))
+    throw InputError("simulation: loop_drift_tolerance_m is " + numberText(drift) + ", expected a number in (0, " +
+                     numberText(kMaxLoopDriftToleranceM) +
+                     "] m (a NaN or huge tolerance would switch the divergence "
+                     "guard off)");
   if (options.record_every < 1)
     throw InputError("simulation: record_every must be >= 1 (got " + std::to_string(options.record_every) + ")");
   const std::size_t n = options.control.gains.size();
@@ -489,6 +497,10 @@ SimulationResult simulateTrajectory(const Model& model, const PoseTrajectory& co
                                     const std::atomic<bool>* cancel) {
   checkTrajectory(commanded);
   checkOptions(options, model);
+  // Refused before any state is allocated; the request names duration and step.
+  requireWithinLimit(simulationSteps(), commanded.duration() / options.physics.step_s, "simulation",
+                     numberText(commanded.duration()) + " s at a " + numberText(options.physics.step_s) + " s step",
+                     "; simulate a shorter trajectory (crop it) or use a longer step");
   Simulation simulation(model, commanded, options);  // throws InputError if the first pose cannot be assembled
   return simulation.run(commanded.times.front(), commanded.duration(), progress, cancel);
 }

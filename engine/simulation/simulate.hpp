@@ -51,7 +51,7 @@ struct ControllerSettings {
 struct SimulationOptions {
   BulletSettings physics;  // step_s is the control and physics step
   ControllerSettings control;
-  double loop_drift_tolerance_m = 1e-3;  // larger drift = divergence
+  double loop_drift_tolerance_m = 1e-3;  // larger drift = divergence; in (0, kMaxLoopDriftToleranceM]
   int record_every = 1;                  // record every k-th step (and the last)
   bool actuated = true;                  // false: zero efforts, controllers off (passive runs, energy checks)
 };
@@ -61,6 +61,10 @@ const char* simulationStatusName(SimulationStatus s);  // "completed", "diverged
 
 // Recorded time series, one row per recorded step, one column per actuator
 // (or serial axis, or pose coordinate).
+// The largest loop-drift tolerance accepted: a gap of 10 cm at a closing joint
+// is a broken mechanism, whatever the platform's size.
+inline constexpr double kMaxLoopDriftToleranceM = 0.1;
+
 struct SimulationResult {
   SimulationStatus status = SimulationStatus::Completed;
   double stop_time_s = 0.0;  // time of the last step (where it diverged, if it did)

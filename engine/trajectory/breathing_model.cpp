@@ -6,12 +6,13 @@
 #include <random>
 #include <string>
 
+#include "engine/core/resource_limits.hpp"
+
 namespace stewart {
 
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kMaxSamples = 1e8;
 
 std::string number(double value) {
   char buffer[64];
@@ -50,7 +51,13 @@ void validate(const BreathingModelOptions& o) {
   if (!std::isfinite(norm) || norm == 0.0)
     throw InputError("breathing model: direction = (" + number(o.direction.x()) + ", " + number(o.direction.y()) +
                      ", " + number(o.direction.z()) + "), expected a finite non-zero vector");
-  if (o.duration * o.rate_hz > kMaxSamples) invalid("duration", o.duration, "at most 1e8 samples (duration * rate_hz)");
+  requireWithinLimit(trajectorySamples(), o.duration * o.rate_hz, "breathing model",
+                     number(o.duration) + " s at " + number(o.rate_hz) + " Hz");
+  const double shortest = o.period * (1.0 - o.period_variation);
+  if (shortest * o.rate_hz < kMinSamplesPerBreath)
+    throw InputError("breathing model: the shortest breath, period * (1 - period_variation) = " + number(shortest) +
+                     " s, spans " + number(shortest * o.rate_hz) + " samples at " + number(o.rate_hz) +
+                     " Hz, expected at least " + number(kMinSamplesPerBreath));
 }
 
 // Uniform in [-1, 1] from the generator's raw bits (the same on every standard library).
@@ -80,6 +87,10 @@ class BreathSequence {
       draw();
       t_end_ = t_start_ + period_;
       next_alpha_start_ = alpha_start_ + kPi;
+      // validate() keeps breaths longer than a few samples; a breath too short to move the clock would spin here.
+      if (!(t_end_ > t_start_))
+        throw InputError("breathing model: a breath of " + number(period_) + " s does not advance the time " +
+                         number(t_start_) + " s");
     }
     alpha = alpha_start_ + kPi * (t - t_start_) / period_;
     amplitude = amplitude_;

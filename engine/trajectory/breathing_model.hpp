@@ -50,10 +50,15 @@ struct BreathingModelOptions {
   std::uint64_t seed = 1;                // of the per-breath variation
 };
 
+// The shortest breath, period * (1 - period_variation), must span at least
+// this many samples: a shorter one is not sampled at all.
+inline constexpr double kMinSamplesPerBreath = 4.0;
+
 // Samples the breathing model. Throws InputError naming the parameter and its
 // value for an invalid option (period <= 0, rate_hz <= 0, exponent < 1,
 // amplitude < 0, duration < 0, a zero direction, a variation outside [0, 1),
-// a non-finite value, more than 10^8 samples).
+// a non-finite value, more samples than trajectorySamples() accepts, a breath
+// shorter than kMinSamplesPerBreath samples).
 PoseTrajectory breathingTrajectory(const BreathingModelOptions& options);
 
 // s(t) of the header for constant amplitude and period: cos^(2n)(pi t / tau - phi).

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/core/error.hpp"
+#include "engine/core/resource_limits.hpp"
 
 namespace stewart {
 
@@ -36,23 +37,30 @@ std::string named(const PoseTrajectory& t) {
   return t.origin.empty() ? std::string("trajectory") : "'" + t.origin + "'";
 }
 
+[[noreturn]] void fault(const char* function, std::string parameter, std::string detail) {
+  throw ConditioningError(function, std::move(parameter), std::move(detail));
+}
+
 // Always-on checks of a trajectory handed to a conditioning function.
 void checkTrajectory(const char* function, const PoseTrajectory& t, int min_samples) {
-  const std::string who = std::string(function) + ": " + named(t);
+  const std::string who = named(t);
   if (t.times.size() != t.poses.size())
-    throw InputError(who + " has " + std::to_string(t.times.size()) + " times but " + std::to_string(t.poses.size()) +
-                     " poses");
+    fault(function, "",
+          who + " has " + std::to_string(t.times.size()) + " times but " + std::to_string(t.poses.size()) + " poses");
   if (t.sampleCount() < min_samples)
-    throw InputError(who + " has " + std::to_string(t.sampleCount()) + " samples, expected at least " +
-                     std::to_string(min_samples));
+    fault(
+        function, "",
+        who + " has " + std::to_string(t.sampleCount()) + " samples, expected at least " + std::to_string(min_samples));
   for (int k = 0; k < t.sampleCount(); ++k) {
     if (!std::isfinite(t.times[k]))
-      throw InputError(who + ": time of sample " + std::to_string(k) + " is " + num(t.times[k]) + ", expected finite");
+      fault(function, "",
+            who + ": time of sample " + std::to_string(k) + " is " + num(t.times[k]) + ", expected finite");
     if (k > 0 && !(t.times[k] > t.times[k - 1]))
-      throw InputError(who + ": times must increase strictly, sample " + std::to_string(k) + " at " + num(t.times[k]) +
-                       " s follows " + num(t.times[k - 1]) + " s");
+      fault(function, "",
+            who + ": times must increase strictly, sample " + std::to_string(k) + " at " + num(t.times[k]) +
+                " s follows " + num(t.times[k - 1]) + " s");
     if (!t.poses[k].allFinite())
-      throw InputError(who + ": pose of sample " + std::to_string(k) + " is not finite " + poseText(t.poses[k]));
+      fault(function, "", who + ": pose of sample " + std::to_string(k) + " is not finite " + poseText(t.poses[k]));
   }
 }
 
@@ -114,7 +122,7 @@ Coordinates splineSecondDerivatives(const std::vector<double>& t, const Coordina
   A.setFromTriplets(entries.begin(), entries.end());
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
   lu.compute(A);
-  if (lu.info() != Eigen::Success) throw InputError("resample: spline system is singular (times too close?)");
+  if (lu.info() != Eigen::Success) fault("resample", "", "the spline system is singular (times too close?)");
   const Eigen::MatrixXd m = lu.solve(rhs);
   return m;
 }
@@ -256,15 +264,16 @@ class ScaledMotion {
 
 PoseTrajectory resample(const PoseTrajectory& trajectory, double rate_hz) {
   if (!std::isfinite(rate_hz) || rate_hz <= 0.0)
-    throw InputError("resample: rate_hz must be positive and finite, got " + num(rate_hz));
+    fault("resample", "rate_hz", "must be positive and finite, got " + num(rate_hz));
   checkTrajectory("resample", trajectory, 2);
   const std::vector<double>& t = trajectory.times;
   const int n = trajectory.sampleCount();
   const double dt = 1.0 / rate_hz;
   const double steps = trajectory.duration() / dt;
-  if (steps > 1e8)
-    throw InputError("resample: rate_hz " + num(rate_hz) + " over " + num(trajectory.duration()) +
-                     " s gives more than 1e8 samples");
+  if (!trajectorySamples().accepts(steps))
+    fault("resample", "rate_hz",
+          refusalText(trajectorySamples(), steps, num(rate_hz) + " Hz over " + num(trajectory.duration()) + " s",
+                      "; a lower rate gives fewer samples"));
   const int count = static_cast<int>(std::floor(steps + 1e-9)) + 1;
   const Coordinates y = unwrappedCoordinates(trajectory);
 
@@ -301,9 +310,9 @@ PoseTrajectory resample(const PoseTrajectory& trajectory, double rate_hz) {
 
 PoseTrajectory lowPassZeroPhase(const PoseTrajectory& trajectory, double cutoff_hz, int order) {
   if (order < 2 || order > 8 || order % 2 != 0)
-    throw InputError("lowPassZeroPhase: order must be 2, 4, 6 or 8, got " + std::to_string(order));
+    fault("lowPassZeroPhase", "order", "must be 2, 4, 6 or 8, got " + std::to_string(order));
   if (!std::isfinite(cutoff_hz) || cutoff_hz <= 0.0)
-    throw InputError("lowPassZeroPhase: cutoff_hz must be positive and finite, got " + num(cutoff_hz));
+    fault("lowPassZeroPhase", "cutoff_hz", "must be positive and finite, got " + num(cutoff_hz));
   checkTrajectory("lowPassZeroPhase", trajectory, 3);
   const int n = trajectory.sampleCount();
   const std::vector<double>& t = trajectory.times;
@@ -311,14 +320,15 @@ PoseTrajectory lowPassZeroPhase(const PoseTrajectory& trajectory, double cutoff_
   for (int k = 1; k < n; ++k) {
     const double step = t[k] - t[k - 1];
     if (std::abs(step - mean_step) > 1e-6 * mean_step)
-      throw InputError("lowPassZeroPhase: " + named(trajectory) + " is not uniformly sampled (step " + num(step) +
-                       " s before sample " + std::to_string(k) + ", mean step " + num(mean_step) +
-                       " s); resample first");
+      fault("lowPassZeroPhase", "",
+            named(trajectory) + " is not uniformly sampled (step " + num(step) + " s before sample " +
+                std::to_string(k) + ", mean step " + num(mean_step) + " s); resample first");
   }
   const double fs = 1.0 / mean_step;
   if (cutoff_hz >= 0.5 * fs)
-    throw InputError("lowPassZeroPhase: cutoff_hz " + num(cutoff_hz) + " must be below the Nyquist frequency " +
-                     num(0.5 * fs) + " Hz of the " + num(fs) + " Hz samples");
+    fault("lowPassZeroPhase", "cutoff_hz",
+          num(cutoff_hz) + " Hz must be below the Nyquist frequency " + num(0.5 * fs) +
+              " Hz of its input (sample step " + num(mean_step) + " s)");
   const std::vector<Biquad> sections = butterworthSections(cutoff_hz, fs, order);
   const int settle = settlingSamples(sections);
   const int pad = static_cast<int>(std::min<long long>(n - 1, 3LL * settle));
@@ -336,7 +346,7 @@ PoseTrajectory lowPassZeroPhase(const PoseTrajectory& trajectory, double cutoff_
 }
 
 PoseTrajectory removeMean(const PoseTrajectory& trajectory, const Pose& centre) {
-  if (!centre.allFinite()) throw InputError("removeMean: centre pose is not finite " + poseText(centre));
+  if (!centre.allFinite()) fault("removeMean", "centre", "pose is not finite " + poseText(centre));
   checkTrajectory("removeMean", trajectory, 1);
   Coordinates c = unwrappedCoordinates(trajectory);
   const Eigen::Matrix<double, 1, 6> mean = c.colwise().mean();
@@ -345,7 +355,7 @@ PoseTrajectory removeMean(const PoseTrajectory& trajectory, const Pose& centre) 
 }
 
 PoseTrajectory removeTrend(const PoseTrajectory& trajectory, const std::optional<Pose>& centre) {
-  if (centre && !centre->allFinite()) throw InputError("removeTrend: centre pose is not finite " + poseText(*centre));
+  if (centre && !centre->allFinite()) fault("removeTrend", "centre", "pose is not finite " + poseText(*centre));
   checkTrajectory("removeTrend", trajectory, 2);
   const int n = trajectory.sampleCount();
   Coordinates c = unwrappedCoordinates(trajectory);
@@ -364,14 +374,16 @@ PoseTrajectory removeTrend(const PoseTrajectory& trajectory, const std::optional
 
 PoseTrajectory crop(const PoseTrajectory& trajectory, double t_begin, double t_end, bool rebase_time) {
   if (!std::isfinite(t_begin) || !std::isfinite(t_end) || t_begin > t_end)
-    throw InputError("crop: window [t_begin, t_end] = [" + num(t_begin) + ", " + num(t_end) +
-                     "] s must be finite with t_begin <= t_end");
+    fault(
+        "crop", "",
+        "window [t_begin, t_end] = [" + num(t_begin) + ", " + num(t_end) + "] s must be finite with t_begin <= t_end");
   checkTrajectory("crop", trajectory, 1);
   const std::vector<double>& t = trajectory.times;
   const double tol = 1e-9 * std::max({1.0, std::abs(t.front()), std::abs(t.back())});
   if (t_end < t.front() - tol || t_begin > t.back() + tol)
-    throw InputError("crop: window [" + num(t_begin) + ", " + num(t_end) + "] s lies outside the data [" +
-                     num(t.front()) + ", " + num(t.back()) + "] s of " + named(trajectory));
+    fault("crop", "",
+          "window [" + num(t_begin) + ", " + num(t_end) + "] s lies outside the data [" + num(t.front()) + ", " +
+              num(t.back()) + "] s of " + named(trajectory));
   PoseTrajectory out;
   for (int k = 0; k < trajectory.sampleCount(); ++k) {
     if (t[k] >= t_begin - tol && t[k] <= t_end + tol) {
@@ -380,8 +392,7 @@ PoseTrajectory crop(const PoseTrajectory& trajectory, double t_begin, double t_e
     }
   }
   if (out.times.empty())
-    throw InputError("crop: window [" + num(t_begin) + ", " + num(t_end) + "] s holds no sample of " +
-                     named(trajectory));
+    fault("crop", "", "window [" + num(t_begin) + ", " + num(t_end) + "] s holds no sample of " + named(trajectory));
   if (rebase_time) {
     const double t0 = out.times.front();
     for (double& v : out.times) v -= t0;
@@ -393,17 +404,16 @@ PoseTrajectory crop(const PoseTrajectory& trajectory, double t_begin, double t_e
 ScaleToFitResult scaleToFit(const Model& model, const PoseTrajectory& trajectory, const Pose& centre, double margin,
                             double tolerance) {
   if (!std::isfinite(margin) || margin < 0.0)
-    throw InputError("scaleToFit: margin must be finite and >= 0, got " + num(margin));
+    fault("scaleToFit", "margin", "must be finite and >= 0, got " + num(margin));
   if (!std::isfinite(tolerance) || tolerance <= 0.0 || tolerance > 0.01)
-    throw InputError("scaleToFit: tolerance must be in (0, 0.01], got " + num(tolerance));
-  if (!centre.allFinite()) throw InputError("scaleToFit: centre pose is not finite " + poseText(centre));
+    fault("scaleToFit", "tolerance", "must be in (0, 0.01], got " + num(tolerance));
+  if (!centre.allFinite()) fault("scaleToFit", "centre", "pose is not finite " + poseText(centre));
   checkTrajectory("scaleToFit", trajectory, 1);
   {
     const IkResult ik = inverseKinematics(model, centre);
     if (!ik.withinLimits()) {
       std::string what = ik.violations.empty() ? std::string("a leg cannot close") : ik.violations.front().describe();
-      throw InputError("scaleToFit: centre pose " + poseText(centre) + " violates a limit of '" + model.name +
-                       "': " + what);
+      fault("scaleToFit", "", "centre pose " + poseText(centre) + " violates a limit of '" + model.name + "': " + what);
     }
   }
 
@@ -453,9 +463,10 @@ ScaleToFitResult scaleToFit(const Model& model, const PoseTrajectory& trajectory
     if (lo <= 0.0) {
       const int k = firstFailure(hi, true);
       const IkResult ik = inverseKinematics(model, motion.at(k, hi));
-      throw InputError("scaleToFit: no positive scale fits " + named(trajectory) + " about centre " + poseText(centre) +
-                       " (the centre lies on a limit): sample " + std::to_string(k) + ": " +
-                       (ik.violations.empty() ? std::string("a leg cannot close") : ik.violations.front().describe()));
+      fault("scaleToFit", "",
+            "no positive scale fits " + named(trajectory) + " about centre " + poseText(centre) +
+                " (the centre lies on a limit): sample " + std::to_string(k) + ": " +
+                (ik.violations.empty() ? std::string("a leg cannot close") : ik.violations.front().describe()));
     }
     const double s = lo / u_max;
     // Verification of the monotone assumption: the result itself must fit too

@@ -20,18 +20,39 @@
 // long as |pitch| stays clear of pi/2 (the spline error grows with the rpy
 // rates, which diverge there).
 //
-// Errors: bad parameters or unusable trajectories throw InputError naming the
-// function, the parameter and its value.
+// Errors: bad parameters or unusable trajectories throw ConditioningError (an
+// InputError) naming the function, the parameter and its value.
 
 #include <limits>
 #include <optional>
 #include <string>
 
+#include "engine/core/error.hpp"
 #include "engine/kinematics/kinematics.hpp"
 #include "engine/model/model.hpp"
 #include "engine/trajectory/pose_trajectory.hpp"
 
 namespace stewart {
+
+// What the functions below throw: an InputError whose what() is
+// "<function>: <parameter> <detail>", e.g. "lowPassZeroPhase: cutoff_hz 50 Hz
+// must be below the Nyquist frequency 25 Hz of its input (sample step 0.02 s)".
+// parameter() names the argument at fault, or is empty when the input
+// trajectory itself is (too few samples, uneven sampling); a caller that knows
+// where the argument came from (a conditioning step of a project file) names
+// that field instead and adds detail().
+class ConditioningError : public InputError {
+ public:
+  ConditioningError(const std::string& function, std::string parameter, std::string detail)
+      : InputError(function + ": " + (parameter.empty() ? "" : parameter + " ") + detail),
+        parameter_(std::move(parameter)),
+        detail_(std::move(detail)) {}
+  const std::string& parameter() const { return parameter_; }
+  const std::string& detail() const { return detail_; }
+
+ private:
+  std::string parameter_, detail_;
+};
 
 // Samples at t0 + k / rate_hz (k = 0, 1, ...) for every such time up to the
 // last input time (a time within 1e-9 of a step past it counts as the last).

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/core/resource_limits.hpp"
+#include "engine/core/text_number.hpp"
+
 namespace stewart {
 
 namespace {
@@ -151,14 +154,26 @@ LiftState LiftPlan::evaluate(double t) const {
   return stateIn(p, t - p.start);
 }
 
+void requireLiftSamplesWithinLimit(const LiftPlan& plan, double rate, const std::string& where) {
+  const std::vector<double>& ends = plan.segmentEndTimes();
+  std::size_t longest = 0;
+  double longest_s = 0.0;
+  for (std::size_t s = 0; s < ends.size(); ++s) {
+    const double length = ends[s] - (s == 0 ? 0.0 : ends[s - 1]);
+    if (length > longest_s) longest = s, longest_s = length;
+  }
+  requireWithinLimit(trajectorySamples(), plan.duration() * rate, where,
+                     numberText(plan.duration()) + " s of profile (segment " + std::to_string(longest + 1) + ": " +
+                         numberText(longest_s) + " s) at " + numberText(rate) + " Hz",
+                     "; a larger jerk, acceleration or speed shortens a move, a lower rate gives fewer samples");
+}
+
 PoseTrajectory sampleLiftProfile(const LiftProfile& profile, double rate, double base_height) {
   if (!(std::isfinite(rate) && rate > 0.0))
     throw InputError("lift profile \"" + profile.name + "\": sample rate: got " + number(rate) + ", expected > 0 Hz");
   const LiftPlan plan(profile);
   const double T = plan.duration();
-  if (T * rate > 1e8)
-    throw InputError("lift profile \"" + profile.name + "\": " + number(T) + " s at " + number(rate) +
-                     " Hz gives more than 1e8 samples");
+  requireLiftSamplesWithinLimit(plan, rate, "lift profile \"" + profile.name + "\"");
   PoseTrajectory trajectory;
   trajectory.origin = "lift profile " + profile.name;
   const auto last = static_cast<long>(std::floor(T * rate + 1e-9));

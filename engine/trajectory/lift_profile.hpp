@@ -90,6 +90,11 @@ class LiftPlan {
   LiftState current_;  // state at end_time_ (while building, then the final state)
 };
 
+// Refuses (InputError naming `where`) a plan that sampled at `rate` [Hz] would
+// exceed trajectorySamples() (engine/core/resource_limits.hpp); the message
+// names the longest segment, the usual culprit (a tiny jerk or speed).
+void requireLiftSamplesWithinLimit(const LiftPlan& plan, double rate, const std::string& where);
+
 // Samples the profile at `rate` [Hz]: z = base_height + height, roll, pitch; x = y = yaw = 0.
 PoseTrajectory sampleLiftProfile(const LiftProfile& profile, double rate, double base_height = 0.0);
 

@@ -6,6 +6,9 @@
 #include <numbers>
 #include <string>
 
+#include "engine/core/resource_limits.hpp"
+#include "engine/core/text_number.hpp"
+
 namespace stewart {
 
 namespace {
@@ -61,6 +64,8 @@ std::vector<double> sampleTimes(const SignalSampling& sampling) {
   require(std::isfinite(sampling.rate) && sampling.rate > 0.0, "test signal sample rate", sampling.rate, "> 0 Hz");
   require(std::isfinite(sampling.duration) && sampling.duration >= 0.0, "test signal duration", sampling.duration,
           ">= 0 s");
+  requireWithinLimit(trajectorySamples(), sampling.duration * sampling.rate, "test signal",
+                     numberText(sampling.duration) + " s at " + numberText(sampling.rate) + " Hz");
   // The small tolerance keeps t = duration when duration * rate is whole up to rounding.
   const auto last = static_cast<long>(std::floor(sampling.duration * sampling.rate + 1e-9));
   std::vector<double> times(last + 1);

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <system_error>
 
 #include "engine/core/error.hpp"
+#include "engine/core/resource_limits.hpp"
 #include "engine/trajectory/c3d.hpp"
 #include "engine/trajectory/conditioning.hpp"
 #include "engine/trajectory/cubic_planner.hpp"
@@ -183,9 +185,11 @@ std::vector<std::size_t> knotIndices(const std::vector<double>& times, double in
   return knots;
 }
 
+// The joint plan's errors are ConditioningErrors of the function "joint plan"
+// (parameters knot_interval and rate_hz), so buildTrajectory places them.
 void planInJointSpace(const Model& model, const JointPlanSpec& plan_spec, BuiltTrajectory& built) {
   const PoseTrajectory& source = built.trajectory;
-  if (source.sampleCount() < 2) throw InputError(source.origin + ": a joint plan needs at least 2 samples");
+  if (source.sampleCount() < 2) throw ConditioningError("joint plan", "", source.origin + ": needs at least 2 samples");
   const std::vector<std::size_t> knots = knotIndices(source.times, plan_spec.knot_interval);
   std::vector<double> knot_times;
   Eigen::MatrixXd knot_values(static_cast<Eigen::Index>(knots.size()), model.legCount());
@@ -194,8 +198,9 @@ void planInJointSpace(const Model& model, const JointPlanSpec& plan_spec, BuiltT
     const IkResult ik = inverseKinematics(model, source.poses[k]);
     if (!ik.reachable) {
       std::string why = ik.violations.empty() ? "a leg cannot close" : ik.violations.front().describe();
-      throw InputError(source.origin + ": joint plan knot at t = " + number(source.times[k]) +
-                       " s is unreachable: " + why);
+      throw ConditioningError(
+          "joint plan", "",
+          source.origin + ": the knot at t = " + number(source.times[k]) + " s is unreachable: " + why);
     }
     knot_times.push_back(source.times[k]);
     knot_values.row(static_cast<Eigen::Index>(j)) = ik.actuators.transpose();
@@ -204,9 +209,11 @@ void planInJointSpace(const Model& model, const JointPlanSpec& plan_spec, BuiltT
 
   ActuatorTrajectory planned;
   const double t0 = plan.startTime(), duration = plan.endTime() - t0;
-  if (duration * plan_spec.rate_hz > 1e8)
-    throw InputError(source.origin + ": joint plan over " + number(duration) + " s at " + number(plan_spec.rate_hz) +
-                     " Hz gives more than 1e8 samples");
+  if (!trajectorySamples().accepts(duration * plan_spec.rate_hz))
+    throw ConditioningError("joint plan", "rate_hz",
+                            refusalText(trajectorySamples(), duration * plan_spec.rate_hz,
+                                        number(plan_spec.rate_hz) + " Hz over " + number(duration) + " s",
+                                        "; a lower rate gives fewer samples"));
   const auto steps = static_cast<std::size_t>(std::floor(duration * plan_spec.rate_hz + 1e-9));
   for (std::size_t k = 0; k <= steps; ++k) planned.time.push_back(t0 + static_cast<double>(k) / plan_spec.rate_hz);
   if (planned.time.back() < plan.endTime() - 1e-9) planned.time.push_back(plan.endTime());
@@ -222,17 +229,51 @@ void planInJointSpace(const Model& model, const JointPlanSpec& plan_spec, BuiltT
   built.planned = std::move(planned);
 }
 
+// The project file's key of a conditioning or joint-plan parameter ("" for
+// arguments the file does not set, such as the centre pose).
+std::string keyOfParameter(const std::string& parameter) {
+  static const std::map<std::string, std::string> keys{{"rate_hz", "rate"},
+                                                       {"cutoff_hz", "cutoff"},
+                                                       {"order", "order"},
+                                                       {"margin", "margin"},
+                                                       {"knot_interval", "knot_interval"}};
+  const auto key = keys.find(parameter);
+  return key == keys.end() ? "" : key->second;
+}
+
+// An error of a conditioning step or the joint plan, placed at the field of
+// the project file it comes from: "<file>: /trajectories/1/conditioning/0/cutoff: <detail>".
+// A specification made in code has no place: "trajectory 'name': <function>: ...".
+std::string placedError(const TrajectorySpec& spec, const std::string& step_pointer, const InputError& error) {
+  if (spec.defined_in.empty()) return "trajectory '" + spec.name + "': " + error.what();
+  const std::string place = spec.defined_in + ": " + spec.pointer + "/" + step_pointer;
+  const auto* located = dynamic_cast<const ConditioningError*>(&error);
+  if (!located) return place + ": " + error.what();
+  const std::string key = keyOfParameter(located->parameter());
+  if (!key.empty()) return place + "/" + key + ": " + located->detail();
+  return place + ": " + (located->parameter().empty() ? located->detail() : error.what());
+}
+
 }  // namespace
 
 BuiltTrajectory buildTrajectory(const Model& model, const TrajectorySpec& spec) {
   BuiltTrajectory built;
   try {
     built.trajectory = fromSource(model, spec, built);
-    for (const ConditioningStep& step : spec.conditioning)
-      built.trajectory = condition(model, built.trajectory, step, built);
-    if (spec.joint_plan) planInJointSpace(model, *spec.joint_plan, built);
   } catch (const InputError& e) {
     throw InputError("trajectory '" + spec.name + "': " + e.what());
+  }
+  for (std::size_t k = 0; k < spec.conditioning.size(); ++k) {
+    try {
+      built.trajectory = condition(model, built.trajectory, spec.conditioning[k], built);
+    } catch (const InputError& e) {
+      throw InputError(placedError(spec, "conditioning/" + std::to_string(k), e));
+    }
+  }
+  try {
+    if (spec.joint_plan) planInJointSpace(model, *spec.joint_plan, built);
+  } catch (const InputError& e) {
+    throw InputError(placedError(spec, "joint_plan", e));
   }
   return built;
 }

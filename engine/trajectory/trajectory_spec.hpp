@@ -109,6 +109,12 @@ struct TrajectorySpec {
   // The source file may be absent ("if_missing": "skip"): jobs using the
   // trajectory then report "skipped" instead of failing the run.
   bool skip_if_missing = false;
+  // Where the trajectory is defined: the project file and the trajectory's
+  // JSON pointer ("/trajectories/1"), so that errors found only while it is
+  // built (a conditioning step that does not fit the data) name the field.
+  // Empty for a specification made in code.
+  std::string defined_in = {};
+  std::string pointer = {};
 };
 
 // The file a trajectory's source reads, or an empty path for generated sources.

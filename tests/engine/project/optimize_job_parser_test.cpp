@@ -126,7 +126,8 @@ TEST(OptimizeJobParser, SettingMistakesNameTheirField) {
   EXPECT_THAT(error(R"(, "control_points": 6)"),
               HasSubstr("/jobs/0/control_points: out of range: got 6, expected an integer in [7, 200]"));
   EXPECT_THAT(error(R"(, "control_points": 201)"), HasSubstr("/jobs/0/control_points: out of range"));
-  EXPECT_THAT(error(R"(, "t_end": 0)"), HasSubstr("/jobs/0/t_end: out of range: got 0, expected a number > 0 (s)"));
+  EXPECT_THAT(error(R"(, "t_end": 0)"),
+              HasSubstr("/jobs/0/t_end: out of range: got 0, expected a number in (0, 1000000] (s)"));
   EXPECT_THAT(error(R"(, "starts": 0)"),
               HasSubstr("/jobs/0/starts: out of range: got 0, expected an integer in [1, 100]"));
   EXPECT_THAT(error(R"(, "seed": -1)"),

@@ -223,11 +223,45 @@ TEST(TrajectoryParser, MistakesAreNamedByPointerValueAndExpectation) {
   EXPECT_THAT(errorFor(json::parse(R"([{"name": "a", "type": "lift_profile",
       "segments": [{"move_to": 1e12, "speed": 1}]}])"),
                        "stewart_lift.json"),
-              HasSubstr("/trajectories/0/segments: the profile lasts too long for its rate"));
+              HasSubstr("/trajectories/0/segments: 1e+12 s of profile (segment 1: 1e+12 s) at 1000 Hz is 1e15 "
+                        "samples"));
   EXPECT_THAT(errorFor(json::parse(R"([{"name": "a", "type": "lift_test", "test": 1, "speed_index": 1,
       "speed": 0.1, "tilt_roll_deg": 2}])"),
                        "stewart_lift.json"),
               HasSubstr("/trajectories/0/tilt_roll_deg: only the tilted tests 5 and 6 are tilted: got 2"));
+}
+
+// Values inside the documented ranges that would never finish or exhaust the
+// memory are refused at validation, with what they would cost.
+TEST(TrajectoryParser, Issue14Case08_SourcesThatWouldNeverFinishAreRefused) {
+  EXPECT_THAT(errorFor(json::parse(R"([{"name": "a", "type": "breathing_model", "period": 1e-9, "rate": 100,
+      "period_variation": 0.1}])")),
+              HasSubstr("p.json: /trajectories/0/period: the shortest breath (9e-10 s) spans 9e-08 samples at 100 Hz: "
+                        "got 1e-09, expected a period of at least 0.0444444444444 s"));
+  EXPECT_THAT(errorFor(json::parse(R"([{"name": "a", "type": "breathing_model", "period": 1, "rate": 100,
+      "period_variation": 0.999}])")),
+              HasSubstr("p.json: /trajectories/0/period: the shortest breath"));
+  EXPECT_THAT(
+      errorFor(json::parse(R"([{"name": "a", "type": "test_signal", "signal": "sine", "axis": "z",
+      "duration": 1e6, "rate": 100}])")),
+      HasSubstr("p.json: /trajectories/0/duration: 1000000 s at 100 Hz is 1e8 samples (about 30 GB of poses "
+                "and actuator states); expected at most 1e7 samples (about 3 GB of poses and actuator states)"));
+  EXPECT_THAT(errorFor(json::parse(R"([{"name": "a", "type": "breathing_model", "duration": 1e6, "rate": 100,
+      "period": 4}])")),
+              HasSubstr("p.json: /trajectories/0/duration: 1000000 s at 100 Hz is 1e8 samples"));
+  // A jerk of 1e-12 m/s^3 stretches a 0.24 m move over hours (3.9 GB of samples at 1 kHz).
+  EXPECT_THAT(errorFor(json::parse(R"([{"name": "a", "type": "lift_profile", "segments": [{"move_to": 0.24,
+      "speed": 0.1, "acceleration": 0.5, "jerk": 1e-12}]}])"),
+                       "stewart_lift.json"),
+              HasSubstr("p.json: /trajectories/0/segments: "));
+  EXPECT_THAT(errorFor(json::parse(R"([{"name": "a", "type": "lift_profile", "segments": [{"move_to": 0.24,
+      "speed": 0.1, "acceleration": 0.5, "jerk": 1e-12}]}])"),
+                       "stewart_lift.json"),
+              HasSubstr("s of profile (segment 1: "));
+  EXPECT_THAT(errorFor(json::parse(R"([{"name": "a", "type": "lift_test", "test": 1, "speed_index": 1,
+      "speed": 0.1, "jerk": 1e-12}])"),
+                       "stewart_lift.json"),
+              HasSubstr("p.json: /trajectories/0: "));
 }
 
 TEST(TrajectoryParser, TrajectoryJobsMustNameAnExistingTrajectory) {

@@ -252,6 +252,49 @@ TEST(Simulate, PassiveLiftFallsUnderGravity) {
   EXPECT_EQ(run.effort.cwiseAbs().maxCoeff(), 0.0);
 }
 
+// The documented default of a leg part's transverse inertia (docs/PROJECT_FORMAT.md)
+// must simulate: with zero the 8-DOF example diverged after 2 ms.
+TEST(Simulate, Issue14Case09_LegPartsWithTheDefaultInertiaSimulate) {
+  const std::filesystem::path file = std::filesystem::path(STEWART_SOURCE_DIR) / "projects" / "dlr_8dof.json";
+  nlohmann::json doc = readJsonFile(file);
+  for (const char* part : {"cylinder", "piston"}) doc["platform"]["masses"][part].erase("inertia");
+  const Project project = parseProject(doc, file.string(), file.parent_path());
+  const PoseTrajectory heave = projectTrajectory(project, "heave_sine", 0.5);
+  const SimulationResult run = simulateTrajectory(project.model, heave, {});
+  EXPECT_TRUE(run.completed()) << run.message;
+  EXPECT_LT(run.max_loop_drift_m, 1e-4);
+}
+
+// A NaN tolerance made every drift comparison false: the guard was off.
+TEST(Simulate, Issue14Case09_NanOrHugeDriftToleranceIsRefused) {
+  const Project project = exampleProject("dlr_8dof");
+  const PoseTrajectory heave = projectTrajectory(project, "heave_sine", 0.1);
+  for (const double tolerance : {std::nan(""), 1e300, 0.0}) {
+    SimulationOptions options;
+    options.loop_drift_tolerance_m = tolerance;
+    EXPECT_THROW(simulateTrajectory(project.model, heave, options), InputError) << tolerance;
+  }
+}
+
+// 1e7 steps (100000 s at 10 ms) would record about 7 GB; refused before the
+// first step, with the cost in the message.
+TEST(Simulate, Issue14Case08_StepsBeyondTheLimitAreRefusedBeforeRunning) {
+  const Project project = exampleProject("dlr_8dof");
+  PoseTrajectory hold;
+  hold.times = {0.0, 1e5};
+  hold.poses = {project.model.home, project.model.home};
+  SimulationOptions options;
+  options.physics.step_s = 0.01;
+  try {
+    simulateTrajectory(project.model, hold, options);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("100000 s at a 0.01 s step is 1e7 steps (about 7 GB"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("expected at most 5e6 steps"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Simulate, TooShortTrajectoryIsAnInputError) {
   const Project project = exampleProject("dlr_8dof");
   PoseTrajectory one;

@@ -132,6 +132,21 @@ TEST(BreathingModel, ZeroDurationGivesOneSample) {
   EXPECT_EQ(breathingTrajectory(o).sampleCount(), 1);
 }
 
+// A period of 1e-9 s at 100 Hz is ten million breaths per sample: counted one
+// by one (with variation) it never finished.
+TEST(BreathingModel, Issue14Case08_BreathsShorterThanAFewSamplesAreRefused) {
+  BreathingModelOptions o = typical();
+  o.period = 1e-9;
+  EXPECT_THAT(test::errorOf([&] { breathingTrajectory(o); }), HasSubstr("the shortest breath"));
+  o = typical();
+  o.rate_hz = 100.0;
+  o.period = 4.0;
+  o.period_variation = 0.999;  // breaths down to 4 ms: less than one sample
+  EXPECT_THAT(test::errorOf([&] { breathingTrajectory(o); }), HasSubstr("spans 0.4 samples at 100 Hz"));
+  o.period_variation = 0.99;  // 40 ms: four samples, enough
+  EXPECT_NO_THROW(breathingTrajectory(o));
+}
+
 TEST(BreathingModel, InvalidParametersAreNamed) {
   const auto expectError = [](BreathingModelOptions o, const std::string& name) {
     try {

@@ -239,6 +239,75 @@ TEST(TrajectoryBuild, MissingOptionalSourceIsReportedInsteadOfRead) {
   EXPECT_FALSE(missingOptionalSource(breathingSpec()).has_value());  // generated: never missing
 }
 
+// The organ project with one trajectory: a pose trace read from `trace`
+// (rows "t x y z rx ry rz") followed by `conditioning`.
+Project projectWithTrace(const test::TempDir& dir, const std::string& trace, const nlohmann::json& conditioning,
+                         const nlohmann::json& joint_plan = nullptr) {
+  nlohmann::json doc = readJsonFile(test::sourceDir() / "projects" / "organ_breathing.json");
+  dir.write("trace.txt", trace);
+  nlohmann::json trajectory = {
+      {"name", "traced"}, {"type", "pose_trace"}, {"file", "trace.txt"}, {"conditioning", conditioning}};
+  if (!joint_plan.is_null()) trajectory["joint_plan"] = joint_plan;
+  doc["trajectories"] = nlohmann::json::array({trajectory});
+  doc["jobs"] = nlohmann::json::array();
+  return parseProject(doc, "projects/p.json", dir.path());
+}
+
+// Rows of a still trace at 0, step, 2 step, ... (count rows).
+std::string stillTrace(double step, int count) {
+  std::string rows;
+  for (int k = 0; k < count; ++k) rows += std::to_string(k * step) + " 0 0 0 0 0 0\n";
+  return rows;
+}
+
+// Errors found only while a trajectory is built name the project file, the
+// step's JSON pointer and the field; before, six of them named neither
+// ("lowPassZeroPhase: cutoff_hz 1 must be below the Nyquist frequency 5e-301 Hz").
+TEST(TrajectoryBuild, Issue14Case10_ConditioningErrorsNameTheFileAndTheField) {
+  using nlohmann::json;
+  const std::string huge_steps = "0 0 0 0 0 0 0\n1e300 0 0 0 0 0 0\n2e300 0 0 0 0 0 0\n";
+  struct Case {
+    const char* description;
+    std::string trace;
+    json conditioning;
+    const char* message;  // the start of the error after "projects/p.json: /trajectories/0/"
+  };
+  const std::vector<Case> cases = {
+      {"cutoff above the Nyquist frequency", huge_steps, json::array({{{"step", "low_pass"}, {"cutoff", 1.0}}}),
+       "conditioning/0/cutoff: 1 Hz must be below the Nyquist frequency 5e-301 Hz of its input (sample step 1e+300 s)"},
+      {"resampling to too many samples", huge_steps, json::array({{{"step", "resample"}, {"rate", 1.0}}}),
+       "conditioning/0/rate: 1 Hz over 2e+300 s is 2e300 samples"},
+      {"filtering an uneven trace", "0 0 0 0 0 0 0\n0.1 0 0 0 0 0 0\n0.3 0 0 0 0 0 0\n0.4 0 0 0 0 0 0\n",
+       json::array({{{"step", "low_pass"}, {"cutoff", 1.0}}}), "conditioning/0: "},
+      {"cropping outside the data", stillTrace(0.1, 21),
+       json::array({{{"step", "crop"}, {"begin", 100.0}, {"end", 200.0}}}),
+       "conditioning/0: window [100, 200] s lies outside the data [0, 2] s"},
+      {"filtering what a crop left", stillTrace(0.1, 21),
+       json::array({{{"step", "crop"}, {"begin", 0.0}, {"end", 0.05}}, {{"step", "low_pass"}, {"cutoff", 1.0}}}),
+       "conditioning/1: "},
+      {"resampling a single sample", stillTrace(0.1, 21),
+       json::array({{{"step", "crop"}, {"begin", 0.0}, {"end", 0.05}}, {{"step", "resample"}, {"rate", 10.0}}}),
+       "conditioning/1: "},
+  };
+  test::TempDir dir;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.description);
+    const Project p = projectWithTrace(dir, c.trace, c.conditioning);
+    const std::string message = errorOf([&] { buildTrajectory(p.model, p.trajectories.front()); });
+    EXPECT_THAT(message, ::testing::StartsWith(std::string("projects/p.json: /trajectories/0/") + c.message));
+  }
+}
+
+TEST(TrajectoryBuild, JointPlanErrorsNameTheFileAndTheField) {
+  test::TempDir dir;
+  // 20 s planned at 1 MHz would be 2e7 samples.
+  const Project p =
+      projectWithTrace(dir, stillTrace(1.0, 21), nlohmann::json::array(), {{"knot_interval", 1.0}, {"rate", 1e6}});
+  EXPECT_THAT(errorOf([&] { buildTrajectory(p.model, p.trajectories.front()); }),
+              ::testing::StartsWith("projects/p.json: /trajectories/0/joint_plan/rate: 1e+06 Hz over 20 s is 2e7 "
+                                    "samples (about 6 GB of poses and actuator states); expected at most 1e7"));
+}
+
 TEST(TrajectoryBuild, TooFewSamplesForALimitCheckIsAnError) {
   const Project p = example("organ_breathing.json");
   const BuiltTrajectory built = buildTrajectory(p.model, breathingSpec(0.01, 0.01));  // 2 samples
