@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,8 @@
 
 #include "app/render/chart_renderer.hpp"
 #include "engine/core/error.hpp"
+#include "engine/core/resource_limits.hpp"
+#include "engine/core/text_number.hpp"
 
 namespace stewart::cli {
 namespace {
@@ -21,7 +24,79 @@ double secondsNow() {
 // Progress appears only after this long, so quick jobs print nothing.
 constexpr double kProgressDelaySeconds = 0.5;
 
+std::string unitSuffix(const std::string& unit) {
+  return unit.empty() ? "" : " (" + unit + ")";
+}
+
+// A CLI11 check over the option's text: `check` returns the refusal's
+// "expected ..." part, or "" to accept.
+CLI::Validator textCheck(std::function<std::string(const std::string&)> check, std::string description) {
+  return CLI::Validator(
+      [check = std::move(check)](std::string& text) {
+        const std::string expected = check(text);
+        return expected.empty() ? std::string() : fmt::format("got \"{}\", expected {}", text, expected);
+      },
+      std::move(description));
+}
+
+CLI::Validator realRange(double lower, double upper, bool lower_open, const std::string& unit) {
+  const std::string expected =
+      fmt::format("a decimal number in {}{:g}, {:g}]{}", lower_open ? "(" : "[", lower, upper, unitSuffix(unit));
+  return textCheck(
+      [=](const std::string& text) {
+        const std::optional<double> value = parseFiniteNumber(text);
+        const bool above = value && (lower_open ? *value > lower : *value >= lower);
+        return above && *value <= upper ? std::string() : expected;
+      },
+      fmt::format("{}{:g}..{:g}", lower_open ? ">" : "", lower, upper));
+}
+
 }  // namespace
+
+CLI::Validator realIn(double lower, double upper, const std::string& unit) {
+  return realRange(lower, upper, false, unit);
+}
+
+CLI::Validator realAbove(double lower_open, double upper, const std::string& unit) {
+  return realRange(lower_open, upper, true, unit);
+}
+
+CLI::Validator wholeIn(long long lower, long long upper, const std::string& unit) {
+  const std::string expected =
+      fmt::format("a whole number in [{}, {}]{} in plain digits", lower, upper, unitSuffix(unit));
+  return textCheck(
+      [=](const std::string& text) {
+        // Plain digits only: CLI11 itself would read "010" as octal 8 and "0x10" as 16.
+        std::string_view digits(text);
+        if (!digits.empty() && digits.front() == '-') digits.remove_prefix(1);
+        const bool plain = !digits.empty() && digits.find_first_not_of("0123456789") == std::string_view::npos &&
+                           (digits.size() == 1 || digits.front() != '0');
+        long long value = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+        const bool whole = plain && ec == std::errc() && end == text.data() + text.size();
+        return whole && value >= lower && value <= upper ? std::string() : expected;
+      },
+      fmt::format("{}..{}", lower, upper));
+}
+
+std::pair<int, int> parseFrameSize(const std::string& text, const std::string& option, int msaa) {
+  const auto side = [](std::string_view digits) -> std::optional<int> {
+    int value = 0;
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+    if (digits.empty() || digits.front() == '-' || ec != std::errc() || end != digits.data() + digits.size())
+      return std::nullopt;
+    return value;
+  };
+  const std::string_view view(text);
+  const auto x = view.find('x');
+  const auto width = x == std::string_view::npos ? std::nullopt : side(view.substr(0, x));
+  const auto height = x == std::string_view::npos ? std::nullopt : side(view.substr(x + 1));
+  if (!width || !height)
+    throw InputError(
+        fmt::format("{}: got \"{}\", expected WIDTHxHEIGHT in pixels (plain digits), e.g. 1280x720", option, text));
+  requireFrameSize(*width, *height, msaa, option + " " + text);
+  return {*width, *height};
+}
 
 void drawJobFigures(JobOutcome& outcome, const std::filesystem::path& out_dir) {
   for (const Figure& figure : outcome.figures) {
@@ -66,17 +141,11 @@ std::vector<double> parseNumbers(const std::string& text, const std::string& opt
     if (start == std::string::npos) break;
     const std::size_t end = std::min(spaced.find(' ', start), spaced.size());
     const std::string token = spaced.substr(start, end - start);
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(token, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != token.size() || !std::isfinite(value))
-      throw InputError(fmt::format("{}: '{}' is not a finite number (in \"{}\"); expected {} numbers: {}", option,
-                                   token, text, expected, meaning));
-    values.push_back(value);
+    const std::optional<double> value = parseFiniteNumber(token);
+    if (!value)
+      throw InputError(fmt::format("{}: '{}' is not a finite decimal number (in \"{}\"); expected {} numbers: {}",
+                                   option, token, text, expected, meaning));
+    values.push_back(*value);
     pos = end;
   }
   if (values.size() != expected)

@@ -48,7 +48,23 @@ void addOverrideOption(CLI::App& app, std::vector<std::string>& overrides);
 // Loads a project with overrides; a missing file is an InputError naming it.
 Project loadProjectChecked(const std::filesystem::path& path, const std::vector<std::string>& overrides);
 
-// Parses `expected` numbers separated by spaces or commas from an option value.
+// Checks of numeric options, the same for every subcommand (CLI11's own
+// conversion takes "nan", "inf", hex and octal): the text must be a finite
+// decimal number with nothing after it, within the range. A refusal is a
+// usage error (exit 2) that reads
+//   --trail: got "nan", expected a decimal number in [0, 1e+06] (s)
+// Whole numbers are plain digits: 1000, not 1e3, 2.5, 010 (octal to CLI11) or 0x10.
+CLI::Validator realIn(double lower, double upper, const std::string& unit = "");
+CLI::Validator realAbove(double lower_open, double upper, const std::string& unit = "");  // (lower, upper]
+CLI::Validator wholeIn(long long lower, long long upper, const std::string& unit = "");
+
+// WIDTHxHEIGHT in pixels (plain digits, e.g. 1280x720), each side in
+// [16, 8192] and the frame within framePixels(msaa) (engine/core/resource_limits.hpp).
+// Throws InputError naming `option`, the text and what is expected.
+std::pair<int, int> parseFrameSize(const std::string& text, const std::string& option, int msaa);
+
+// Parses `expected` numbers separated by spaces or commas from an option value:
+// finite decimal numbers only (no hex, NaN or infinity).
 // Throws InputError naming the option, what was expected and what was given.
 std::vector<double> parseNumbers(const std::string& text, const std::string& option, std::size_t expected,
                                  const std::string& meaning);

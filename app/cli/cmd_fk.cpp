@@ -3,10 +3,12 @@
 
 #include <fmt/format.h>
 
+#include <limits>
 #include <memory>
 
 #include "app/cli/cli_common.hpp"
 #include "engine/core/error.hpp"
+#include "engine/core/resource_limits.hpp"
 #include "engine/jobs/report.hpp"
 #include "engine/kinematics/kinematics.hpp"
 
@@ -47,11 +49,11 @@ Pose guessFromOptions(const Model& model, const FkOptionsCli& options) {
 }
 
 int runFk(const FkOptionsCli& options) {
+  if (options.all) requireWithinLimit(assemblySeeds(), options.seeds, "--seeds", "");
   const Project project = loadProjectChecked(options.project, options.overrides);
   const Model& model = project.model;
   const VecN q = actuatorsFromOptions(model, options);
   const Pose guess = guessFromOptions(model, options);
-  if (options.seeds < 1) throw InputError(fmt::format("--seeds: got {}, expected a positive count", options.seeds));
 
   const FkResult fk = forwardKinematics(model, q, guess);
   const bool converged = fk.status == FkStatus::Converged;
@@ -89,7 +91,9 @@ Command addFkCommand(CLI::App& root) {
   app->add_option("--guess", options->guess, "Start pose \"x y z roll pitch yaw\" (default: the home pose)")
       ->type_name("\"X Y Z R P Y\"");
   app->add_flag("--all", options->all, "Also list every assembly mode found (seeded Newton solves)");
-  app->add_option("--seeds", options->seeds, "Number of seeded solves for --all")->capture_default_str();
+  app->add_option("--seeds", options->seeds, "Number of seeded solves for --all (at most 1e6)")
+      ->check(wholeIn(1, std::numeric_limits<int>::max()))
+      ->capture_default_str();
   app->add_flag("--degrees", options->degrees, "Crank angles and guess angles are in degrees");
   addOverrideOption(*app, options->overrides);
   app->footer("Exit codes: 0 a pose was found, 1 no converged pose, 2 bad input.");

@@ -26,34 +26,18 @@ struct GuiCliOptions {
   int msaa = 4;
 };
 
-std::pair<int, int> parseSize(const std::string& text) {
-  const auto x = text.find('x');
-  try {
-    if (x != std::string::npos) {
-      std::size_t a = 0, b = 0;
-      const int w = std::stoi(text.substr(0, x), &a);
-      const int h = std::stoi(text.substr(x + 1), &b);
-      if (a == x && b == text.size() - x - 1) return {w, h};
-    }
-  } catch (const std::exception&) {
-  }
-  throw InputError("--size \"" + text + "\": expected WIDTHxHEIGHT in pixels, e.g. 1600x900");
-}
-
 int runGuiCommand(const GuiCliOptions& options) {
   gui::GuiRunOptions run;
   run.app.project = options.project;
   run.app.state_dir = options.state_dir;
   run.app.offer_recovery = !options.no_recovery;
-  if (options.msaa < 0 || options.msaa > 16)
-    throw InputError("--msaa " + std::to_string(options.msaa) + ": expected 0 to 16 samples");
   run.app.viewport_msaa = options.msaa;
   if (!options.project.empty() && !std::filesystem::exists(options.project))
     throw InputError(options.project + ": no such project file");
   run.headless = options.headless;
   run.script = options.script;
   run.screenshot = options.screenshot;
-  std::tie(run.width, run.height) = parseSize(options.size);
+  std::tie(run.width, run.height) = parseFrameSize(options.size, "--size", options.msaa);
   run.max_frames = options.frames;
   run.fps_report = options.fps;
   return gui::runGui(run);
@@ -74,12 +58,14 @@ Command addGuiCommand(CLI::App& root) {
   app->add_option("--screenshot", options->screenshot, "PNG of the whole window written when the run ends");
   app->add_option("--size", options->size, "Window size in pixels, WIDTHxHEIGHT")->capture_default_str();
   app->add_option("--frames", options->frames,
-                  "Stop after this many frames (window: 0 = until closed; headless without a script: default 3)");
+                  "Stop after this many frames (window: 0 = until closed; headless without a script: default 3)")
+      ->check(wholeIn(0, 1'000'000'000));
   app->add_flag("--fps", options->fps, "Print frame-time statistics when the run ends");
   app->add_option("--state-dir", options->state_dir,
                   "Folder of the recent-files list and autosaves (default $STEWART_GUI_STATE_DIR, "
                   "$XDG_STATE_HOME/stewart or ~/.local/state/stewart)");
   app->add_option("--msaa", options->msaa, "Multisampling of the 3D viewport (0 = none; llvmpipe draws faster)")
+      ->check(wholeIn(0, 16))
       ->capture_default_str();
   app->add_flag("--no-recovery", options->no_recovery, "Do not offer autosaved changes from an earlier session");
   return {app, [options] { return runGuiCommand(*options); }};

@@ -36,22 +36,6 @@ struct OptimizeOptions {
   std::vector<std::string> overrides;
 };
 
-// The same ranges as the "optimize" job in a project file (docs/PROJECT_FORMAT.md).
-void checkRanges(const OptimizeOptions& o) {
-  if (o.control_points < 7 || o.control_points > 200)
-    throw InputError(
-        fmt::format("--N {}: expected an integer in [7, 200] (control points per motor; three are fixed at each end)",
-                    o.control_points));
-  if (!(o.t_end > 0.0) || !std::isfinite(o.t_end))
-    throw InputError(fmt::format("--t-end {}: expected a duration > 0 s", o.t_end));
-  if (o.starts < 1 || o.starts > 100)
-    throw InputError(fmt::format("--starts {}: expected an integer in [1, 100] (starts per sign)", o.starts));
-  if (o.seed < 0) throw InputError(fmt::format("--seed {}: expected an integer >= 0", o.seed));
-  if (o.max_iterations < 1 || o.max_iterations > 100000)
-    throw InputError(fmt::format("--max-iterations {}: expected an integer in [1, 100000] (Ipopt iterations per solve)",
-                                 o.max_iterations));
-}
-
 std::vector<int> signsOf(const std::string& text) {
   if (text == "both") return {1, -1};
   if (text == "positive") return {1};
@@ -86,7 +70,6 @@ std::string jobNameFor(const std::string& objective) {
 }
 
 JobSpec jobFromOptions(const Project& project, const OptimizeOptions& o) {
-  checkRanges(o);
   OptimizeJobSpec spec;
   spec.objective = o.objective;
   spec.resolved = parseWorstCaseObjective(project.model, project.load_cases, o.objective, "--objective");
@@ -220,17 +203,21 @@ Command addOptimizeCommand(CLI::App& root) {
   app->add_option("--N,--control-points", options->control_points,
                   "Cubic B-spline control points per motor, spread evenly over [0, t_end]; 7..200 (default 30, "
                   "paper 000)")
+      ->check(wholeIn(7, 200, "control points per motor; three are fixed at each end"))
       ->type_name("N");
   app->add_option("--t-end", options->t_end,
                   "Duration of the motion [s], > 0 (default 5; paper 000: 5 for axis 7, 3 "
                   "for axis 8)")
+      ->check(realAbove(0.0, 1e6, "s"))
       ->type_name("S");
   app->add_option("--starts", options->starts,
                   "Starts per sign (multi-start over peak instants and motions); "
                   "1..100 (default 1)")
+      ->check(wholeIn(1, 100, "starts per sign"))
       ->type_name("K");
   app->add_option("--seed", options->seed,
                   "Seed of the random starting motions (every start) and peak instants (starts 2..K), >= 0 (default 1)")
+      ->check(wholeIn(0, 9'007'199'254'740'992LL))  // 2^53: every integer up to it is exact in the text check
       ->type_name("S");
   app->add_option("--sign", options->sign, "Maximise the value, its negative or both (default both)")
       ->type_name("both|positive|negative");
@@ -241,6 +228,7 @@ Command addOptimizeCommand(CLI::App& root) {
       ->allow_extra_args(false)
       ->type_name("hexapod,axis7,axis8");
   app->add_option("--max-iterations", options->max_iterations, "Ipopt iterations per solve, 1..100000 (default 1000)")
+      ->check(wholeIn(1, 100000, "Ipopt iterations per solve"))
       ->type_name("N");
   app->add_option("--out", options->out, "Output folder (created if needed)")->required()->type_name("DIR");
   app->add_flag("--json", options->json, "Print the job's results.json entry instead of the table");

@@ -31,25 +31,6 @@ struct RenderOptions {
   std::vector<std::string> overrides;
 };
 
-std::pair<int, int> parseSize(const std::string& text) {
-  const auto x = text.find('x');
-  int w = 0, h = 0;
-  std::size_t used_w = 0, used_h = 0;
-  try {
-    if (x != std::string::npos) {
-      w = std::stoi(text.substr(0, x), &used_w);
-      h = std::stoi(text.substr(x + 1), &used_h);
-    }
-  } catch (const std::exception&) {
-    used_w = 0;
-  }
-  const bool parsed = x != std::string::npos && used_w == x && used_h == text.size() - x - 1;
-  if (!parsed || w < 16 || h < 16 || w > 8192 || h > 8192)
-    throw InputError(
-        fmt::format("--size: got \"{}\", expected WIDTHxHEIGHT with both in 16..8192, e.g. 1280x720", text));
-  return {w, h};
-}
-
 const TrajectorySpec& chooseTrajectory(const Project& project, const std::string& name) {
   if (!name.empty()) return findTrajectory(project, name);
   if (project.trajectories.empty())
@@ -72,7 +53,7 @@ const char* targetName(media::RenderTarget target) {
 int runRender(const RenderOptions& o) {
   const Project project = loadProjectChecked(o.project, o.overrides);
   const TrajectorySpec& spec = chooseTrajectory(project, o.source);
-  const auto [width, height] = parseSize(o.size);
+  const auto [width, height] = parseFrameSize(o.size, "--size", o.msaa);
   media::RenderSettings settings;
   settings.width = width;
   settings.height = height;
@@ -135,22 +116,26 @@ Command addRenderCommand(CLI::App& root) {
       ->required()
       ->type_name("PATH");
   app->add_option("--size", o->size, "Frame size in pixels (even for MP4)")->type_name("WxH")->capture_default_str();
-  app->add_option("--fps", o->fps, "Frames per second")->check(CLI::Range(1, 240))->capture_default_str();
+  app->add_option("--fps", o->fps, "Frames per second")->check(wholeIn(1, 240))->capture_default_str();
   app->add_option("--camera", o->camera, "front, side, top, isometric, or a camera of the project's \"cameras\"")
       ->capture_default_str();
-  app->add_option("--from", o->from, "Start of the time window [s] (default: the trajectory's start)")->type_name("T");
-  app->add_option("--to", o->to, "End of the time window [s] (default: the trajectory's end)")->type_name("T");
+  app->add_option("--from", o->from, "Start of the time window [s] (default: the trajectory's start)")
+      ->check(realIn(-1e9, 1e9, "s"))
+      ->type_name("T");
+  app->add_option("--to", o->to, "End of the time window [s] (default: the trajectory's end)")
+      ->check(realIn(-1e9, 1e9, "s"))
+      ->type_name("T");
   app->add_option("--colouring", o->colouring,
                   "Leg colours by remaining margin: position (stroke/angle), velocity, worst (of both), none")
       ->check(CLI::IsMember({"position", "velocity", "worst", "none"}))
       ->capture_default_str();
   app->add_option("--trail", o->trail, "Seconds of point-of-interest path drawn behind the platform")
-      ->check(CLI::Range(0.0, 1e6))
+      ->check(realIn(0.0, 1e6, "s"))
       ->capture_default_str();
-  app->add_option("--msaa", o->msaa, "Antialiasing samples (1 = off)")->check(CLI::Range(1, 16))->capture_default_str();
+  app->add_option("--msaa", o->msaa, "Antialiasing samples (1 = off)")->check(wholeIn(1, 16))->capture_default_str();
   app->add_option("--preset", o->preset, "x264 speed preset: ultrafast .. veryslow (MP4 only)")->capture_default_str();
   app->add_option("--crf", o->crf, "x264 quality, 0 (lossless) .. 51 (MP4 only)")
-      ->check(CLI::Range(0, 51))
+      ->check(wholeIn(0, 51))
       ->capture_default_str();
   addOverrideOption(*app, o->overrides);
   app->footer(

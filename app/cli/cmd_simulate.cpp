@@ -143,24 +143,24 @@ Command addSimulateCommand(CLI::App& root) {
   app->add_option("--out", options->out, "Write the time series (the simulate job's CSV columns) to this file")
       ->type_name("FILE.csv");
   app->add_option("--step", options->step, "Physics and control step [s]")
-      ->check(CLI::Range(1e-5, 1e-2))
+      ->check(realIn(1e-5, 1e-2, "s"))
       ->type_name("S");
   app->add_option("--drift-tolerance", options->drift_tolerance,
                   "Largest gap [m] at a closing joint before the run counts as diverged")
-      ->check(CLI::PositiveNumber)
+      ->check(realAbove(0.0, kMaxLoopDriftToleranceM, "m"))
       ->type_name("M");
   app->add_option("--gains", options->gains,
                   "PID gains for every actuator: kp,ki,kd (N/m... or N m/rad...; default: the project family's)")
       ->type_name("KP,KI,KD");
   app->add_flag("--no-feedforward", options->no_feedforward, "Switch off the inverse-dynamics feed-forward");
   app->add_option("--payload-mass", options->payload_mass, "Payload mass [kg] for this run (com as in the project)")
-      ->check(CLI::Range(0.0, 1e6))
+      ->check(realIn(0.0, 1e6, "kg"))
       ->type_name("KG");
   app->add_option("--metrics-from", options->metrics_from, "Metrics ignore the start-up before this time [s]")
-      ->check(CLI::Range(0.0, 1e9))
+      ->check(realIn(0.0, 1e9, "s"))
       ->type_name("S");
   app->add_option("--csv-rate", options->csv_rate, "Rows per second in --out (0 = every step)")
-      ->check(CLI::Range(0.0, 1e6))
+      ->check(realIn(0.0, 1e6, "Hz"))
       ->type_name("HZ");
   app->add_flag("--json", options->json, "Print the summary as JSON (the simulate job's metrics)");
   addOverrideOption(*app, options->overrides);

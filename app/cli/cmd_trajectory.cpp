@@ -169,7 +169,7 @@ Command addTrajectoryCommand(CLI::App& root) {
   app->add_flag("--list", options->list, "List the project's trajectories and whether their files are present");
   app->add_option("--max-reports", options->max_reports,
                   "Violation intervals listed per limit kind and actuator (all are counted)")
-      ->check(CLI::Range(1, 100000))
+      ->check(wholeIn(1, 100000))
       ->type_name("N");
   app->add_flag("--json", options->json,
                 "Print the summary as JSON (the fields of the trajectory job's metrics and more)");

@@ -48,8 +48,10 @@ int runWorkspace(const WorkspaceOptions& o) {
   const Project project = loadProjectChecked(o.project, o.overrides);
   const Model& model = project.model;
   const bool position_mode = o.mode == "position";
-  if (o.samples < 2 || o.samples > 1001)
-    throw InputError(fmt::format("--samples: got {}, expected 2 ... 1001 samples per axis", o.samples));
+  const auto mode = position_mode ? WorkspaceResult::Mode::Position : WorkspaceResult::Mode::Orientation;
+  requireWorkspaceWithinLimit(
+      automaticGridPoints(model, mode, o.samples), "--samples",
+      fmt::format("{} samples per axis of the {} platform", o.samples, familyName(model.family)));
   const Vec3 fixed = fixedCoordinates(model, o, position_mode);
 
   const auto start = std::chrono::steady_clock::now();
@@ -90,7 +92,9 @@ Command addWorkspaceCommand(CLI::App& root) {
       ->type_name("\"R P Y\"");
   app->add_option("--position", options->position, "Fixed \"x y z\" [m] for --mode orientation; default: home")
       ->type_name("\"X Y Z\"");
-  app->add_option("--samples", options->samples, "Grid samples per varied axis")->capture_default_str();
+  app->add_option("--samples", options->samples, "Grid samples per varied axis (at most 1e7 grid points in all)")
+      ->check(wholeIn(2, 1001))
+      ->capture_default_str();
   app->add_flag("--degrees", options->degrees, "Angles of --orientation are in degrees");
   app->add_option("--out", options->out, "Write the reachable grid points to this CSV file")->type_name("FILE.csv");
   addOverrideOption(*app, options->overrides);

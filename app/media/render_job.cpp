@@ -26,6 +26,7 @@ void runRenderJob(const Project& project, const JobSpec& job, const std::filesys
   RenderSettings settings;
   settings.width = spec.width;
   settings.height = spec.height;
+  settings.msaa = kRenderJobMsaa;
   settings.fps = spec.fps;
   settings.camera = findCamera(project, spec.camera);
   settings.from = spec.from;

@@ -10,6 +10,7 @@
 #include "app/render/image.hpp"
 #include "app/render/offscreen_renderer.hpp"
 #include "engine/core/error.hpp"
+#include "engine/core/resource_limits.hpp"
 
 namespace stewart::media {
 namespace {
@@ -69,9 +70,11 @@ std::vector<double> frameTimes(const PoseTrajectory& trajectory, const RenderSet
                      seconds(start) + " .. " + seconds(end) + ")");
   const double lo = std::max(from, start), hi = std::min(to, end);
   std::vector<double> times;
-  const auto count = static_cast<long>(std::floor((hi - lo) * settings.fps + 1e-9));
-  if (count > 10'000'000)
-    throw InputError("render window: more than 10^7 frames at " + std::to_string(settings.fps) + " fps");
+  const double frames = std::floor((hi - lo) * settings.fps + 1e-9) + 1.0;
+  requireWithinLimit(renderFrames(static_cast<double>(settings.width) * settings.height), frames, "render window",
+                     seconds(hi - lo) + " at " + std::to_string(settings.fps) + " fps",
+                     "; render a shorter window (--from, --to) or at a lower frame rate");
+  const auto count = static_cast<long>(frames) - 1;
   for (long k = 0; k <= count; ++k) times.push_back(lo + static_cast<double>(k) / settings.fps);
   return times;
 }

@@ -50,10 +50,7 @@ void makeFramebuffer(const GlApi& gl, int width, int height, int samples, unsign
 }  // namespace
 
 OffscreenRenderer::OffscreenRenderer(int width, int height, int msaa_samples) : width_(width), height_(height) {
-  if (width < kMinSize || width > kMaxSize || height < kMinSize || height > kMaxSize) {
-    throw InputError("image size: got " + sizeText(width, height) + ", expected WIDTHxHEIGHT with both in " +
-                     std::to_string(kMinSize) + ".." + std::to_string(kMaxSize));
-  }
+  requireFrameSize(width, height, msaa_samples, "image size");
   context_ = std::make_unique<OffscreenContext>();
   gl_ = std::make_unique<GlApi>();
   std::string missing;

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "app/render/image.hpp"
+#include "engine/core/resource_limits.hpp"
 #include "engine/plot/chart.hpp"
 #include "engine/scene/scene.hpp"
 
@@ -21,11 +22,12 @@ struct GlApi;
 
 class OffscreenRenderer {
  public:
-  static constexpr int kMinSize = 16;
-  static constexpr int kMaxSize = 8192;
+  static constexpr int kMinSize = kMinFrameSide;
+  static constexpr int kMaxSize = kMaxFrameSide;
 
-  // Throws stewart::InputError for a size outside kMinSize..kMaxSize (or above
-  // the GL limits), std::runtime_error if the context or framebuffer cannot be
+  // Throws stewart::InputError for a size outside kMinSize..kMaxSize, a frame
+  // larger than framePixels(msaa_samples) accepts (engine/core/resource_limits.hpp)
+  // or one above the GL limits, std::runtime_error if the context or framebuffer cannot be
   // made. msaa_samples <= 1 renders without multisampling; larger values are
   // clamped to GL_MAX_SAMPLES.
   OffscreenRenderer(int width, int height, int msaa_samples = 4);
