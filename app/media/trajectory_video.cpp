@@ -57,7 +57,7 @@ RenderTarget renderTargetOf(const std::filesystem::path& out) {
   return RenderTarget::PngFrames;
 }
 
-std::vector<double> frameTimes(const PoseTrajectory& trajectory, const RenderSettings& settings) {
+std::vector<double> frameTimes(const PoseTrajectory& trajectory, const RenderSettings& settings, bool first_only) {
   if (trajectory.sampleCount() < 2)
     throw InputError(trajectory.origin + ": a render needs at least 2 samples, got " +
                      std::to_string(trajectory.sampleCount()));
@@ -69,6 +69,7 @@ std::vector<double> frameTimes(const PoseTrajectory& trajectory, const RenderSet
     throw InputError("render window " + seconds(from) + " .. " + seconds(to) + " lies outside the trajectory (" +
                      seconds(start) + " .. " + seconds(end) + ")");
   const double lo = std::max(from, start), hi = std::min(to, end);
+  if (first_only) return {lo};
   std::vector<double> times;
   const double frames = std::floor((hi - lo) * settings.fps + 1e-9) + 1.0;
   requireWithinLimit(renderFrames(static_cast<double>(settings.width) * settings.height), frames, "render window",
@@ -109,8 +110,8 @@ RenderReport renderTrajectory(const Model& model, const BuiltTrajectory& built, 
   const auto started = Clock::now();
   RenderReport report;
   report.target = renderTargetOf(out);
-  std::vector<double> times = frameTimes(built.trajectory, settings);
-  if (report.target == RenderTarget::SinglePng) times.resize(1);
+  const std::vector<double> times =
+      frameTimes(built.trajectory, settings, report.target == RenderTarget::SinglePng);
   report.start_s = times.front();
   report.end_s = times.back();
 

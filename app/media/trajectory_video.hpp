@@ -48,9 +48,12 @@ struct RenderReport {
 };
 
 // Frame times from + k / fps while <= to, with from/to defaulting to the
-// trajectory's start and end. InputError if the window is empty or outside
-// the trajectory, naming the times.
-std::vector<double> frameTimes(const PoseTrajectory& trajectory, const RenderSettings& settings);
+// trajectory's start and end; only the first with `first_only` (a single PNG).
+// InputError if the window is empty or outside the trajectory, naming the
+// times, or if it holds more frames than renderFrames() accepts
+// (engine/core/resource_limits.hpp), with what they would cost.
+std::vector<double> frameTimes(const PoseTrajectory& trajectory, const RenderSettings& settings,
+                               bool first_only = false);
 
 // Scene state at time t: pose interpolated linearly between the samples
 // around t (angles along the shorter way), actuator velocities likewise from

@@ -55,7 +55,7 @@ TEST(CliInputs, Issue14Case08_SizeLikeOptionsAreRefusedWithTheirCost) {
   EXPECT_FALSE(fs::exists(dir / "big.png"));
 }
 
-TEST(CliInputs, Issue14Case08_TheLiftMapsItsOneAxisAt1001Samples) {
+TEST(CliInputs, TheLiftMapsItsOneAxisAt1001Samples) {
   // The limit is on grid points: the lift's position map varies z alone.
   const CliResult r = runCli({"workspace", project("stewart_lift.json").string(), "--samples", "1001"});
   EXPECT_EQ(r.exit_code, 0) << r.err;

@@ -65,6 +65,20 @@ TEST(FrameTimes, CoverTheWindowAtTheFrameRate) {
   EXPECT_THAT(errorOf([&] { frameTimes(ramp(2.0, 100.0), s); }), HasSubstr("is before --from"));
 }
 
+// Ten thousand seconds at 30 fps are 3e5 frames (about 1.7 h of rendering at
+// 1280 x 720): refused with the cost before the first frame; a single PNG
+// needs only the first.
+TEST(FrameTimes, Issue14Case08_WindowsOfTooManyFramesAreRefused) {
+  PoseTrajectory long_hold;
+  long_hold.times = {0.0, 1e4};
+  long_hold.poses = {makePose(0, 0, 1, 0, 0, 0), makePose(0, 0, 1, 0, 0, 0)};
+  RenderSettings s;
+  EXPECT_THAT(errorOf([&] { frameTimes(long_hold, s); }),
+              HasSubstr("render window: 10000 s at 30 fps is 300001 frames (about 1.7 h of rendering); expected at "
+                        "most 100000 frames"));
+  EXPECT_EQ(frameTimes(long_hold, s, true), std::vector<double>{0.0});
+}
+
 TEST(StateAt, InterpolatesPosesAndRatesAndCollectsTheTrail) {
   PoseTrajectory t = ramp(1.0, 10.0);
   // Yaw crossing +-pi between samples 4 and 5: interpolation goes the short way.

@@ -285,21 +285,30 @@ TEST(Fk, Issue14Case09_ImpossibleHugeLegLengthsDoNotConverge) {
   }
 }
 
-// Convergence is per leg and relative to the length it must reach: a platform
-// scaled up a million times converges as the original does.
+// Convergence is per leg and relative to the length it must reach: on a
+// platform scaled up a million times the closure errors round at ~1e-10 m, so
+// an absolute 1e-12 m is out of reach, while the scaled poses converge as the
+// original ones do.
 TEST(Fk, Issue14Case09_ConvergenceIsRelativeToTheLegLength) {
   Model big = test::regularHexapod();
   constexpr double kScale = 1e6;
   for (Leg& leg : big.legs) leg.base *= kScale, leg.platform *= kScale;
   big.home.head<3>() *= kScale;
   big.characteristic_length *= kScale;
-  Pose truth = big.home;
-  truth[kZ] += 0.05 * kScale;
-  truth[kRoll] += deg(3);
-  const VecN q = ikOrDie(big, truth);
-  const FkResult r = forwardKinematics(big, q, big.home);
-  EXPECT_EQ(r.status, FkStatus::Converged) << "residual " << r.residual << " m after " << r.iterations;
-  EXPECT_LT(poseDistance(r.pose, truth) / kScale, 1e-9);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int converged = 0;
+  constexpr int kPoses = 40;
+  for (int k = 0; k < kPoses; ++k) {
+    Pose truth = big.home;
+    for (int c = 0; c < 3; ++c) truth[c] += 0.05 * kScale * unit(rng);
+    for (int c = 3; c < 6; ++c) truth[c] += deg(5) * unit(rng);
+    const FkResult r = forwardKinematics(big, ikOrDie(big, truth), big.home);
+    const bool found = (r.pose.head<3>() - truth.head<3>()).cwiseAbs().maxCoeff() < 1e-9 * kScale &&
+                       (rotationOf(r.pose) - rotationOf(truth)).cwiseAbs().maxCoeff() < 1e-9;
+    if (r.status == FkStatus::Converged && found) ++converged;
+  }
+  EXPECT_EQ(converged, kPoses);
 }
 
 }  // namespace
