@@ -3,8 +3,9 @@
 // steps, workspace grid points, FK seeds, pixels and frames of a render, poses
 // of an ik job. Each limit carries what one unit costs (memory, time), so a
 // refusal says what the request would have cost and what is accepted, e.g.
-//   "p.json: /trajectories/0/rate: 1e+06 Hz over 100 s is 1e8 samples (about
-//    30 GB of poses and actuator states); expected at most 1e7 samples (about 3 GB)"
+//   "p.json: /trajectories/0/conditioning/0/rate: 1e+06 Hz over 100 s is 1e8
+//    samples (about 30 GB of poses and actuator states); expected at most 1e7
+//    samples (about 3 GB of poses and actuator states)"
 // The limits keep the largest accepted job well inside a 24 GB, 2-core machine
 // and far above what the papers' studies need (120 s at 1 kHz is 1.2e5
 // samples). docs/PROJECT_FORMAT.md ("Size limits") and docs/CLI.md list them.
