@@ -91,9 +91,11 @@ std::pair<int, int> parseFrameSize(const std::string& text, const std::string& o
   const auto x = view.find('x');
   const auto width = x == std::string_view::npos ? std::nullopt : side(view.substr(0, x));
   const auto height = x == std::string_view::npos ? std::nullopt : side(view.substr(x + 1));
-  if (!width || !height)
+  const auto inRange = [](int pixels) { return pixels >= kMinFrameSide && pixels <= kMaxFrameSide; };
+  if (!width || !height || !inRange(*width) || !inRange(*height))
     throw InputError(
-        fmt::format("{}: got \"{}\", expected WIDTHxHEIGHT in pixels (plain digits), e.g. 1280x720", option, text));
+        fmt::format("{}: got \"{}\", expected WIDTHxHEIGHT in pixels (plain digits, each in {}..{}), e.g. 1280x720",
+                    option, text, kMinFrameSide, kMaxFrameSide));
   requireFrameSize(*width, *height, msaa, option + " " + text);
   return {*width, *height};
 }

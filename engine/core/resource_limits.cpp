@@ -98,8 +98,8 @@ std::string refusalText(const WorkLimit& limit, double count, const std::string&
 void requireFrameSize(int width, int height, int msaa, const std::string& where) {
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   if (width < kMinFrameSide || height < kMinFrameSide || width > kMaxFrameSide || height > kMaxFrameSide)
-    throw InputError(where + ": a " + size + " frame, expected width and height in " + std::to_string(kMinFrameSide) +
-                     ".." + std::to_string(kMaxFrameSide) + " pixels");
+    throw InputError(where + ": " + size + " pixels, expected width and height in " + std::to_string(kMinFrameSide) +
+                     ".." + std::to_string(kMaxFrameSide));
   requireWithinLimit(framePixels(msaa), static_cast<double>(width) * height, where, "the frame",
                      "; choose a smaller size (3840x2160 is " + approximateCount(3840.0 * 2160.0) + " pixels)");
 }

@@ -40,7 +40,7 @@ TEST(ResourceLimits, FrameSizesNeedBothSidesInRangeAndFewEnoughPixels) {
   EXPECT_NO_THROW(requireFrameSize(3840, 2160, 4, "--size"));
   EXPECT_NO_THROW(requireFrameSize(4096, 4096, 16, "--size"));  // the pixel limit does not depend on msaa
   EXPECT_THAT(errorOf([] { requireFrameSize(15, 720, 4, "--size"); }),
-              HasSubstr("--size: a 15x720 frame, expected width and height in 16..8192 pixels"));
+              HasSubstr("--size: 15x720 pixels, expected width and height in 16..8192"));
   EXPECT_THAT(errorOf([] { requireFrameSize(8192, 8192, 1, "--size"); }),
               HasSubstr("--size: the frame is 6.7e7 pixels (about 1.3 GB of frame buffers at 1x multisampling)"));
 }
