@@ -110,8 +110,7 @@ RenderReport renderTrajectory(const Model& model, const BuiltTrajectory& built, 
   const auto started = Clock::now();
   RenderReport report;
   report.target = renderTargetOf(out);
-  const std::vector<double> times =
-      frameTimes(built.trajectory, settings, report.target == RenderTarget::SinglePng);
+  const std::vector<double> times = frameTimes(built.trajectory, settings, report.target == RenderTarget::SinglePng);
   report.start_s = times.front();
   report.end_s = times.back();
 
