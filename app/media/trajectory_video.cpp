@@ -11,6 +11,7 @@
 #include "app/render/offscreen_renderer.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/output_file.hpp"
+#include "engine/core/resource_limits.hpp"
 
 namespace stewart::media {
 namespace {
@@ -67,7 +68,7 @@ void checkRenderOutput(const Project& project, const std::filesystem::path& out,
   checkOutputFolder(out, what);
 }
 
-std::vector<double> frameTimes(const PoseTrajectory& trajectory, const RenderSettings& settings) {
+std::vector<double> frameTimes(const PoseTrajectory& trajectory, const RenderSettings& settings, bool first_only) {
   if (trajectory.sampleCount() < 2)
     throw InputError(trajectory.origin + ": a render needs at least 2 samples, got " +
                      std::to_string(trajectory.sampleCount()));
@@ -79,10 +80,13 @@ std::vector<double> frameTimes(const PoseTrajectory& trajectory, const RenderSet
     throw InputError("render window " + seconds(from) + " .. " + seconds(to) + " lies outside the trajectory (" +
                      seconds(start) + " .. " + seconds(end) + ")");
   const double lo = std::max(from, start), hi = std::min(to, end);
+  if (first_only) return {lo};
   std::vector<double> times;
-  const auto count = static_cast<long>(std::floor((hi - lo) * settings.fps + 1e-9));
-  if (count > 10'000'000)
-    throw InputError("render window: more than 10^7 frames at " + std::to_string(settings.fps) + " fps");
+  const double frames = std::floor((hi - lo) * settings.fps + 1e-9) + 1.0;
+  requireWithinLimit(renderFrames(static_cast<double>(settings.width) * settings.height), frames, "render window",
+                     seconds(hi - lo) + " at " + std::to_string(settings.fps) + " fps",
+                     "; render a shorter window (--from, --to) or at a lower frame rate");
+  const auto count = static_cast<long>(frames) - 1;
   for (long k = 0; k <= count; ++k) times.push_back(lo + static_cast<double>(k) / settings.fps);
   return times;
 }
@@ -117,8 +121,7 @@ RenderReport renderTrajectory(const Model& model, const BuiltTrajectory& built, 
   const auto started = Clock::now();
   RenderReport report;
   report.target = renderTargetOf(out);
-  std::vector<double> times = frameTimes(built.trajectory, settings);
-  if (report.target == RenderTarget::SinglePng) times.resize(1);
+  const std::vector<double> times = frameTimes(built.trajectory, settings, report.target == RenderTarget::SinglePng);
   report.start_s = times.front();
   report.end_s = times.back();
 

@@ -414,5 +414,44 @@ TEST(Fk, AllModesOfRotaryPlatformsContainTheTruePose) {
   }
 }
 
+// Leg lengths no pose can produce, so large that the closure errors lose every
+// digit: the old test (the largest |r_i|, NaNs dropped, against 1e-12 m)
+// reported such a solve as converged with residual 0.
+TEST(Fk, Issue14Case09_ImpossibleHugeLegLengthsDoNotConverge) {
+  for (const Model& m : {test::regularHexapod(), test::irregularHexapod()}) {
+    VecN q = VecN::Constant(6, 2.0);
+    q[0] = q[1] = 1e300;
+    const FkResult r = forwardKinematics(m, q, m.home);
+    EXPECT_NE(r.status, FkStatus::Converged) << m.name;
+    EXPECT_FALSE(r.residual <= 1.0) << m.name << ": residual " << r.residual;  // a NaN residual fails too
+  }
+}
+
+// Convergence is per leg and relative to the length it must reach: on a
+// platform scaled up a million times the closure errors round at ~1e-10 m, so
+// an absolute 1e-12 m is out of reach, while the scaled poses converge as the
+// original ones do.
+TEST(Fk, Issue14Case09_ConvergenceIsRelativeToTheLegLength) {
+  Model big = test::regularHexapod();
+  constexpr double kScale = 1e6;
+  for (Leg& leg : big.legs) leg.base *= kScale, leg.platform *= kScale;
+  big.home.head<3>() *= kScale;
+  big.characteristic_length *= kScale;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int converged = 0;
+  constexpr int kPoses = 40;
+  for (int k = 0; k < kPoses; ++k) {
+    Pose truth = big.home;
+    for (int c = 0; c < 3; ++c) truth[c] += 0.05 * kScale * unit(rng);
+    for (int c = 3; c < 6; ++c) truth[c] += deg(5) * unit(rng);
+    const FkResult r = forwardKinematics(big, ikOrDie(big, truth), big.home);
+    const bool found = (r.pose.head<3>() - truth.head<3>()).cwiseAbs().maxCoeff() < 1e-9 * kScale &&
+                       (rotationOf(r.pose) - rotationOf(truth)).cwiseAbs().maxCoeff() < 1e-9;
+    if (r.status == FkStatus::Converged && found) ++converged;
+  }
+  EXPECT_EQ(converged, kPoses);
+}
+
 }  // namespace
 }  // namespace stewart
