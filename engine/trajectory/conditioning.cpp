@@ -29,8 +29,13 @@ std::string num(double v) {
 }
 
 std::string poseText(const Pose& p) {
-  return "(" + num(p[0]) + ", " + num(p[1]) + ", " + num(p[2]) + ", " + num(p[3]) + ", " + num(p[4]) + ", " +
-         num(p[5]) + ")";
+  // Appended piece by piece: "(" + std::string inlined into a g++ 12 -Wrestrict false positive.
+  std::string text = "(";
+  for (int c = 0; c < 6; ++c) {
+    if (c > 0) text += ", ";
+    text += num(p[c]);
+  }
+  return text + ")";
 }
 
 std::string named(const PoseTrajectory& t) {
