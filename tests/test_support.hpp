@@ -14,12 +14,18 @@
 
 #include "engine/core/error.hpp"
 #include "engine/core/output_file.hpp"
+#include "engine/project/project.hpp"
 
 namespace stewart::test {
 
 // An example project of the repository: exampleProject("dlr_8dof.json").
 inline std::filesystem::path exampleProject(const std::string& file) {
   return std::filesystem::path(STEWART_SOURCE_DIR) / "projects" / file;
+}
+
+// The JSON document of an example project, to edit before parsing it.
+inline nlohmann::json exampleDocument(const std::string& file) {
+  return readJsonFile(exampleProject(file));
 }
 
 // An empty folder under the build's test output, one per test (group/name):

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "engine/core/error.hpp"
+#include "tests/test_support.hpp"
 
 namespace {
 
@@ -27,14 +28,10 @@ using stewart::Mp4Writer;
 using stewart::VideoOptions;
 using ::testing::HasSubstr;
 
-// This process's temporary files of `path` (engine/core/output_file.hpp names them ".<name>.stewart-tmp-<pid>-<n>").
-std::vector<fs::path> temporaryFilesOf(const fs::path& path) {
-  std::vector<fs::path> found;
-  const std::string prefix = "." + path.filename().string() + ".stewart-tmp-" + std::to_string(::getpid()) + "-";
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(path.parent_path(), ec))
-    if (entry.path().filename().string().rfind(prefix, 0) == 0) found.push_back(entry.path());
-  return found;
+// The temporary files beside `path` (engine/core/output_file.hpp names them
+// ".<name>.stewart-tmp-<pid>-<n>"); every test has a folder of its own.
+std::vector<std::string> temporaryFilesOf(const fs::path& path) {
+  return stewart::test::temporaryFilesIn(path.parent_path());
 }
 
 // The running test's own folder, video/<suite>.<test>: ctest runs every test
@@ -261,9 +258,9 @@ TEST(Mp4Writer, DestroyedWithoutFinishLeavesNoFile) {
   {
     Mp4Writer writer(path, 64, 64);
     for (int k = 0; k < 40; ++k) writer.addFrame(solidFrame(64, 64, {k, k, k}).data());
-    const std::vector<fs::path> parts = temporaryFilesOf(path);
+    const std::vector<std::string> parts = temporaryFilesOf(path);
     ASSERT_EQ(parts.size(), 1u) << "frames go to one temporary file";
-    EXPECT_GT(fs::file_size(parts[0]), 0u);
+    EXPECT_GT(fs::file_size(path.parent_path() / parts[0]), 0u);
     EXPECT_FALSE(fs::exists(path));
   }
   EXPECT_FALSE(fs::exists(path));

@@ -23,9 +23,7 @@ std::filesystem::path projectsDir() {
   return exampleProject("dlr_8dof.json").parent_path();
 }
 
-json exampleDocument(const char* file) {
-  return readJsonFile(exampleProject(file));
-}
+using test::exampleDocument;
 
 json& jobNamed(json& document, const std::string& name) {
   for (json& job : document["jobs"])

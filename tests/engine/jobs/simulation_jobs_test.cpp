@@ -21,9 +21,7 @@ using test::jobNamed;
 
 using ::testing::HasSubstr;
 
-nlohmann::json exampleDocument(const std::string& name) {
-  return readJsonFile(test::sourceDir() / "projects" / name);
-}
+using test::exampleDocument;
 
 std::vector<std::string> csvLines(const std::filesystem::path& path) {
   std::ifstream in(path);

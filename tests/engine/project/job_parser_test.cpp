@@ -17,9 +17,7 @@ using json = nlohmann::json;
 using test::errorOf;
 using ::testing::HasSubstr;
 
-json exampleDocument(const std::string& file) {
-  return readJsonFile(test::exampleProject(file));
-}
+using test::exampleDocument;
 
 // The example with `jobs` as its only jobs.
 std::string errorForJobs(const std::string& file, const json& jobs) {

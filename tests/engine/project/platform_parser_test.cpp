@@ -20,9 +20,7 @@ using json = nlohmann::json;
 using test::errorOf;
 using ::testing::HasSubstr;
 
-json exampleDocument(const std::string& file) {
-  return readJsonFile(test::exampleProject(file));
-}
+using test::exampleDocument;
 
 Project parsed(const json& document) {
   return parseProject(document, "projects/x.json", test::exampleProject("dlr_8dof.json").parent_path());
