@@ -20,8 +20,8 @@ packages=(
   # Images and video (PNG frames, H.264 MP4 through FFmpeg's libraries)
   libpng-dev zlib1g-dev
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libswresample-dev
-  # Tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # Tests and benchmarks (python3 runs CI's benchmark guard, scripts/check_bench_targets.py)
+  libgtest-dev libgmock-dev libbenchmark-dev python3
   # CLI
   libcli11-dev libfmt-dev
   # A display for GUI tests on machines without one (xvfb-run needs xauth)
