@@ -392,7 +392,22 @@ C3dFile parseC3d(std::span<const std::uint8_t> bytes, const std::string& source_
   file.declared_frame_count = last_one_based - first_one_based + 1;
 
   std::uint64_t data_block = header_data_block;
-  if (data_block == 0) data_block = static_cast<std::uint64_t>(firstNumber(file.parameter("POINT", "DATA_START"), 0));
+  if (data_block == 0) {
+    const C3dParameter* data_start_parameter = file.parameter("POINT", "DATA_START");
+    const double raw = firstNumber(data_start_parameter, 0.0);
+    // An int16 block number above 32767 reads as negative. Anything else that
+    // is not a whole block number is refused before converting: a negative or
+    // huge double converted to an unsigned integer is undefined.
+    const double block =
+        data_start_parameter != nullptr && data_start_parameter->type == 2 && raw < 0.0 ? raw + 65536.0 : raw;
+    if (!(block >= 0.0 && block <= 65535.0 && block == std::floor(block))) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.10g", raw);
+      in.fail(static_cast<std::uint64_t>(data_start_parameter->data_offset),
+              "POINT:DATA_START is " + std::string(text) + ", expected a whole block number from 2 to 65535");
+    }
+    data_block = static_cast<std::uint64_t>(block);
+  }
   if (data_block < 2)
     in.fail(16, "data section block number is " + std::to_string(data_block) + ", expected 2 or more");
   const std::uint64_t data_start = (data_block - 1) * kBlockSize;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <random>
 #include <string>
@@ -67,7 +68,10 @@ struct SyntheticSpec {
   // with POINT:SCALE and POINT:RATE (real files sometimes do; the parameters win).
   std::optional<double> header_scale;
   std::optional<double> header_rate;
-  bool write_point_scale = true;                    // false: no POINT:SCALE, the header's word is all there is
+  bool write_point_scale = true;  // false: no POINT:SCALE, the header's word is all there is
+  // When set, header word 9 (data start block) is 0 and POINT:DATA_START holds
+  // this value as a float: the reader must take the block from the parameter.
+  std::optional<float> data_start_float;
   std::vector<std::vector<SyntheticPoint>> frames;  // frames[f][point]
 };
 
@@ -173,7 +177,7 @@ std::vector<std::uint8_t> writeSynthetic(const SyntheticSpec& s) {
   }
   w.i16(10);
   w.f32(static_cast<float>(s.header_scale.value_or(signed_scale)));
-  w.i16(3);  // data start block
+  w.i16(s.data_start_float ? 0 : 3);  // data start block
   w.i16(s.analog_samples_per_frame);
   w.f32(static_cast<float>(s.header_rate.value_or(s.rate)));
   w.padTo(512);
@@ -187,7 +191,7 @@ std::vector<std::uint8_t> writeSynthetic(const SyntheticSpec& s) {
   w.parameter(1, "USED", payloadInt16(p, s.declared_point_used >= 0 ? s.declared_point_used : points), false);
   if (s.write_point_scale) w.parameter(1, "SCALE", payloadFloat(p, static_cast<float>(signed_scale)), false);
   w.parameter(1, "RATE", payloadFloat(p, static_cast<float>(s.rate)), false);
-  w.parameter(1, "DATA_START", payloadInt16(p, 3), false);
+  w.parameter(1, "DATA_START", s.data_start_float ? payloadFloat(p, *s.data_start_float) : payloadInt16(p, 3), false);
   w.parameter(1, "FRAMES", payloadInt16(p, frames), false);
   w.parameter(1, "LABELS", payloadStrings(s.labels, 8), false);
   w.parameter(1, "UNITS", payloadStrings({s.units}, 4), false);
@@ -403,6 +407,26 @@ TEST(C3dSynthetic, DataSectionBeyondTheFileIsAnError) {
   bytes[16] = 200;  // data start block 200: byte 101888
   const std::string message = parseError(bytes, "synthetic.c3d");
   EXPECT_NE(message.find("synthetic.c3d: byte 16: data section at block 200"), std::string::npos) << message;
+}
+
+TEST(C3dSynthetic, DataStartParameterIsUsedWhenTheHeaderWordIsZero) {
+  auto spec = smallSpec(C3dProcessor::Intel, false);
+  spec.data_start_float = 3.0f;
+  checkSmall(parseC3d(writeSynthetic(spec), "synthetic.c3d"), C3dProcessor::Intel, false);
+}
+
+// Found by fuzzing in CI: a negative POINT:DATA_START was converted to an
+// unsigned block number (undefined behaviour) instead of being refused.
+TEST(C3dSynthetic, DataStartParameterThatIsNoBlockNumberIsRefused) {
+  for (const float block : {-26360.0f, 2.5f, 1e30f, std::numeric_limits<float>::quiet_NaN()}) {
+    SCOPED_TRACE(block);
+    auto spec = smallSpec(C3dProcessor::Intel, false);
+    spec.data_start_float = block;
+    const std::string message = parseError(writeSynthetic(spec), "synthetic.c3d");
+    EXPECT_NE(message.find("synthetic.c3d: byte "), std::string::npos) << message;
+    EXPECT_NE(message.find("POINT:DATA_START is "), std::string::npos) << message;
+    EXPECT_NE(message.find("expected a whole block number from 2 to 65535"), std::string::npos) << message;
+  }
 }
 
 TEST(C3dSynthetic, HugeDimensionsAreRejectedBeforeAllocating) {
