@@ -153,7 +153,7 @@ void drawMetrics(const Model& model, const SimulationResult& r, const TrackingMe
   ImGui::TextUnformatted(r2.c_str());
   ImGui::PopTextWrapPos();
   ImGui::Text("Largest loop drift %.3g mm; %s feedback", r.max_loop_drift_m * 1000.0,
-              r.implicit_feedback ? "implicit (stable PD)" : "explicit");
+              r.stable_pd ? "stable PD (Tan et al. 2011)" : "explicit PID");
 }
 
 void drawPlots(workbench::AppState& state, SimulationPanelState& panel, const Model& model, const SimulationResult& r,

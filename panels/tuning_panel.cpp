@@ -71,30 +71,9 @@ RelayOptions relayOptionsFor(const Model& model, int actuator, double amplitude,
   relay.actuator = actuator;
   relay.relay_amplitude = amplitude;
   relay.duration_s = duration_s;
-  // As in the tune job: without hysteresis the relay chatters at the step
-  // rate on these nearly pure-inertia loops; 0.5 % of the range gives a clean
-  // limit cycle.
-  const ActuatorLimits& limits = model.actuator_limits[actuator];
-  relay.hysteresis = hysteresis > 0.0 ? hysteresis : 0.005 * (limits.max - limits.min);
+  (void)model;
+  relay.hysteresis = hysteresis;  // 0: autoTune's default, 0.5 % of the range
   return relay;
-}
-
-RelayTuning autoTune(const Model& model, const std::vector<PidGains>& hold, const RelayOptions& options,
-                     RelayOptions* used, std::string* note) {
-  RelayTuning r = relayTune(model, hold, options);
-  if (used) *used = options;
-  const double limit = model.actuator_limits[options.actuator].max_force;
-  if (r.converged || options.relay_amplitude != 0.0 || !(limit > 0.0 && std::isfinite(limit))) return r;
-  RelayOptions retry = options;
-  retry.relay_amplitude = 0.5 * limit;
-  retry.duration_s = std::max(options.duration_s, 8.0);
-  RelayTuning second = relayTune(model, hold, retry);
-  if (!second.converged) return r;
-  if (used) *used = retry;
-  if (note)
-    *note = "the 10 % relay did not converge (" + r.message + "); retried at 50 % of the force limit over " +
-            std::to_string(static_cast<int>(retry.duration_s)) + " s";
-  return second;
 }
 
 namespace {
@@ -372,9 +351,10 @@ void drawStepSection(workbench::AppState& state, TuningPanelState& panel,
         "tuning auto-tune actuator " + which,
         [project, shared, hold, actuator, revision, options](workbench::JobControl& control) -> workbench::JobFinish {
           control.setStatus("relay feedback");
-          RelayOptions used;
-          std::string note;
-          RelayTuning r = autoTune(project->model, hold, options, &used, &note);
+          const AutoTuning tuning = autoTune(project->model, hold, options);
+          const RelayTuning& r = tuning.result;
+          const RelayOptions& used = tuning.used;
+          const std::string& note = tuning.note;
           control.setProgress(1.0);
           return [shared, r, actuator, revision, used, note](workbench::AppState& s) {
             TuningData::Relay relay{actuator, revision, r, {}, used, note};

@@ -2,7 +2,7 @@
 // PID tuning panel: the gains of every actuator (from the project's tune or
 // simulate job, else defaultGains), the step response of one actuator
 // computed in the background by the engine's closed-chain simulation
-// (engine/control/tuning.hpp) with its rise time, overshoot and settling
+// (engine/tuning/tuning.hpp) with its rise time, overshoot and settling
 // time, the closed-loop bandwidth from sine dwells, relay auto-tuning (Ziegler-Nichols) that fills suggested gains, and
 // up to four named gain sets whose step responses are overlaid and tabulated.
 
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/control/tuning.hpp"
+#include "engine/tuning/tuning.hpp"
 #include "panels/plot_widget.hpp"
 
 namespace stewart {
@@ -96,15 +96,8 @@ bool sameGains(const std::vector<PidGains>& a, const std::vector<PidGains>& b);
 // The name "Keep as set" gives: `wanted` if non-empty and unused, else "set N" with the first free N
 // (a used wanted name gets " 2", " 3", ...).
 std::string uniqueSetName(const std::vector<GainSetEntry>& sets, const std::string& wanted);
-// Relay options for the panel's settings: amplitude 0 stays 0 (the engine's 10 % of the force limit),
-// hysteresis 0 becomes the tune job's 0.5 % of the actuator's range.
+// Relay options for the panel's settings: amplitude 0 and hysteresis 0 stay 0, for autoTune
+// (engine/tuning/tuning.hpp) to fill in as it does for the tune job.
 RelayOptions relayOptionsFor(const Model& model, int actuator, double amplitude = 0.0, double hysteresis = 0.0,
                              double duration_s = 4.0);
-// Relay auto-tuning as the panel runs it: relayTune with `options`; when that finds no steady
-// oscillation and the amplitude was left automatic, once more at 50 % of the force limit over at
-// least 8 s (a heavy platform drifts under a 10 % relay: the static load is only fed forward at
-// home). `used` and `note` tell what ran.
-RelayTuning autoTune(const Model& model, const std::vector<PidGains>& hold, const RelayOptions& options,
-                     RelayOptions* used = nullptr, std::string* note = nullptr);
-
 }  // namespace stewart::panels

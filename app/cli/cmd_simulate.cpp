@@ -32,6 +32,7 @@ struct SimulateOptions {
   double metrics_from = 0.0;
   double csv_rate = 100.0;
   bool no_feedforward = false;
+  std::string discretisation = "auto";
   bool json = false;
   std::vector<std::string> overrides;
 };
@@ -47,6 +48,7 @@ SimulationOptions simulationOptions(const SimulateOptions& o) {
   s.physics.step_s = o.step;
   s.loop_drift_tolerance_m = o.drift_tolerance;
   s.control.feedforward = !o.no_feedforward;
+  s.control.discretisation = *feedbackDiscretisationFromName(o.discretisation);
   if (!o.gains.empty()) {
     const std::vector<double> g = parseNumbers(o.gains, "--gains", 3, "kp, ki, kd (effort per unit error, ...)");
     for (double v : g)
@@ -70,6 +72,9 @@ std::string textSummary(const Model& model, const nlohmann::json& s) {
       fmt::format("simulation of '{}' on '{}'\n", s["trajectory"].get<std::string>(), s["project"].get<std::string>());
   text += fmt::format("  status     {}\n", s["message"].get<std::string>());
   text += fmt::format("  drift      max loop drift {:.3g} mm\n", m["max_loop_drift_m"].get<double>() * 1000.0);
+  text += fmt::format("  feedback   {}\n", m["feedback"].get<std::string>() == "stable_pd"
+                                               ? "stable PD (Tan et al. 2011; README, Forward simulation)"
+                                               : "explicit PID");
   text += "  pose       axis    RMS error   max error  unit        R^2\n";
   static const char* const kNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
   for (int c = 0; c < 6; ++c) {
@@ -152,6 +157,11 @@ Command addSimulateCommand(CLI::App& root) {
                   "PID gains for every actuator: kp,ki,kd (N/m... or N m/rad...; default: the project family's)")
       ->type_name("KP,KI,KD");
   app->add_flag("--no-feedforward", options->no_feedforward, "Switch off the inverse-dynamics feed-forward");
+  app->add_option("--discretisation", options->discretisation,
+                  "Feedback discretisation: auto (stable_pd where Kd dt exceeds half an actuator's inertia), "
+                  "explicit (the PID on the measured state) or stable_pd (Tan et al. 2011; README)")
+      ->check(CLI::IsMember({"auto", "explicit", "stable_pd"}))
+      ->capture_default_str();
   app->add_option("--payload-mass", options->payload_mass, "Payload mass [kg] for this run (com as in the project)")
       ->check(realIn(0.0, 1e6, "kg"))
       ->type_name("KG");

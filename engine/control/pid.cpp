@@ -74,4 +74,38 @@ PidOutput pidUpdateWithRate(const PidGains& gains, PidState& state, double error
   return pidFinish(gains, state, error, dt, feedforward, min, max);
 }
 
+namespace {
+// The low-pass's weight of a new sample (1 without a filter, and on the
+// first update, where the filter starts at its input).
+double filterWeight(const PidGains& gains, const PidState& state, double dt) {
+  if (!state.started || gains.derivative_cutoff_hz <= 0.0) return 1.0;
+  const double tau = 1.0 / (2.0 * std::numbers::pi * gains.derivative_cutoff_hz);
+  return 1.0 - std::exp(-dt / tau);
+}
+}  // namespace
+
+StablePdTerms stablePdTerms(const PidGains& gains, const PidState& state, double error, double step_rate_error,
+                            double dt) {
+  assert(dt > 0.0);
+  const double alpha = filterWeight(gains, state, dt);
+  const double derivative = state.filtered_derivative + alpha * (step_rate_error - state.filtered_derivative);
+  StablePdTerms t;
+  t.base = gains.kp * (error + dt * step_rate_error) + gains.ki * (state.integral + error * dt) + gains.kd * derivative;
+  // The step's own acceleration moves the end-of-step rate by dt qdd and,
+  // through the semi-implicit integrator (q+ = q + dt qd+), the position by
+  // dt^2 qdd.
+  t.acceleration_gain = (gains.kp * dt + gains.kd * alpha) * dt;
+  return t;
+}
+
+void stablePdCommit(const PidGains& gains, PidState& state, double error, double step_rate_error,
+                    double predicted_acceleration, double dt, bool hold_integral) {
+  const double alpha = filterWeight(gains, state, dt);
+  const double raw = step_rate_error - dt * predicted_acceleration;  // the rate error at the end of the step
+  state.filtered_derivative += alpha * (raw - state.filtered_derivative);
+  if (!hold_integral) state.integral += error * dt;
+  state.previous_error = error;
+  state.started = true;
+}
+
 }  // namespace stewart

@@ -51,4 +51,27 @@ PidOutput pidUpdate(const PidGains& gains, PidState& state, double error, double
 PidOutput pidUpdateWithRate(const PidGains& gains, PidState& state, double error, double error_rate, double dt,
                             double feedforward, double min, double max);
 
+// The stable PD's update (Tan, Liu and Turk 2011; equations in
+// engine/simulation/closed_loop.hpp) in two halves, because it depends on
+// the acceleration qdd that the command itself causes: stablePdTerms gives
+// the command as u = base - acceleration_gain * qdd, the caller solves its
+// dynamics for qdd, and stablePdCommit stores the state for that qdd.
+// `error` = q_ref - q now; `step_rate_error` = the reference's rate over the
+// step minus qd now. With the semi-implicit integrator (qd+ = qd + dt qdd,
+// q+ = q + dt qd+) the errors at the end of the step are
+//   e+ = error + dt step_rate_error - dt^2 qdd,  e'+ = step_rate_error - dt qdd
+// and u = Kp e+ + Ki int(e) + Kd e'+. The derivative low-pass, if any,
+// filters e'+ (a filter weakens the implicit damping as it weakens the
+// derivative).
+struct StablePdTerms {
+  double base = 0.0;               // u for qdd = 0
+  double acceleration_gain = 0.0;  // (Kp dt + Kd alpha) dt: command per unit predicted acceleration
+};
+StablePdTerms stablePdTerms(const PidGains& gains, const PidState& state, double error, double step_rate_error,
+                            double dt);
+// hold_integral: the command saturated in the direction the error pushes
+// (conditional integration, as the explicit PID does first).
+void stablePdCommit(const PidGains& gains, PidState& state, double error, double step_rate_error,
+                    double predicted_acceleration, double dt, bool hold_integral);
+
 }  // namespace stewart

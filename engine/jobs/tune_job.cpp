@@ -2,11 +2,11 @@
 #include <numbers>
 #include <sstream>
 
-#include "engine/control/tuning.hpp"
 #include "engine/jobs/report.hpp"
 #include "engine/jobs/simulation_jobs.hpp"
 #include "engine/simulation/tracking_metrics.hpp"
 #include "engine/trajectory/trajectory_build.hpp"
+#include "engine/tuning/tuning.hpp"
 
 namespace stewart {
 namespace {
@@ -179,13 +179,10 @@ void runTuneJob(const JobContext& context, const TuneJobSpec& spec, JobOutcome& 
   for (const TuneJobSpec::GainSet& c : spec.compare) sets.push_back({c.name, c.gains});
   if (spec.relay) {
     RelayOptions relay;
-    relay.actuator = spec.actuator;
-    // Without hysteresis the relay chatters at the step rate on these nearly
-    // pure-inertia loops (no -180 deg crossing); 0.5 % of the range sets a
-    // clean limit cycle.
-    const ActuatorLimits& limits = model.actuator_limits[spec.actuator];
-    relay.hysteresis = 0.005 * (limits.max - limits.min);
-    const RelayTuning r = relayTune(model, std::vector<PidGains>(1, initial), relay, spec.options);
+    relay.actuator = spec.actuator;  // hysteresis, amplitude and retry: autoTune's policy, as in the GUI
+    const AutoTuning tuning = autoTune(model, std::vector<PidGains>(1, initial), relay, spec.options);
+    const RelayTuning& r = tuning.result;
+    if (!tuning.note.empty()) outcome.message += "relay: " + tuning.note + "; ";
     outcome.metrics["relay_converged"] = r.converged;
     outcome.metrics["relay_ultimate_gain"] = nullable(r.ultimate_gain);
     outcome.metrics["relay_ultimate_period_s"] = nullable(r.ultimate_period_s);

@@ -245,6 +245,9 @@ SimulationOptions parseSimulationOptions(ObjectReader& job, const Model& model) 
     if (const json* gains = control->optional("gains"))
       o.control.gains = parseGainList(*gains, control->at("gains"), model.legCount());
     o.control.feedforward = control->boolean("feedforward", o.control.feedforward);
+    static constexpr std::array<std::string_view, 3> kDiscretisations{"auto", "explicit", "stable_pd"};
+    o.control.discretisation =
+        *feedbackDiscretisationFromName(control->choice("discretisation", "auto", kDiscretisations));
     if (auto axis = control->optionalObject("axis_gains")) {
       if (model.serial_axes.empty())
         fail(control->at("axis_gains"), "the platform has no serial axes", *control->optional("axis_gains"),

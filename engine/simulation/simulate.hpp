@@ -1,8 +1,8 @@
 #pragma once
-// Trajectory-following simulation: the Bullet mechanism
-// (bullet_platform.hpp) driven by one PID per actuator (engine/control/pid.hpp)
-// with optional inverse-dynamics feed-forward, through the actuator models
-// (engine/control/actuator_model.hpp), at a fixed step. The serial axes of
+// Trajectory-following simulation: the closed-loop stepper (closed_loop.hpp:
+// the Bullet mechanism driven by one PID or stable PD per actuator through
+// the actuator models) with optional inverse-dynamics feed-forward, at a
+// fixed step. The serial axes of
 // the hexapod are held at their commanded angle (0 unless given) by PIDs of
 // their own with feed-forward from the serial-axis inverse dynamics.
 //
@@ -25,28 +25,10 @@
 #include "engine/kinematics/kinematics.hpp"
 #include "engine/model/model.hpp"
 #include "engine/simulation/bullet_platform.hpp"
+#include "engine/simulation/closed_loop.hpp"
 #include "engine/trajectory/pose_trajectory.hpp"
 
 namespace stewart {
-
-// How the actuators' feedback is discretised. Explicit: the PID output as
-// is, which is unstable once kd * step exceeds about twice the actuator's
-// effective inertia (the paper 001 gains on the organ platform's 0.4 g m^2
-// cranks: kd dt / m ~ 140). Implicit ("stable PD", Tan, Liu and Turk 2011):
-// the feedback acts on the error predicted one step ahead, with the
-// acceleration it causes solved through the actuator-space inertia M_q at
-// home, u = M_q (M_q + dt Kd)^-1 (Kp (e + dt e') + Kd e' + Ki int e); the
-// same continuous-time controller, stable for any gains, but without the
-// PID's anti-windup (its limits are applied after the scaling). Auto:
-// implicit where some actuator's kd * step exceeds half its inertia.
-enum class FeedbackDiscretisation { Auto, Explicit, Implicit };
-
-struct ControllerSettings {
-  std::vector<PidGains> gains;  // one per actuator, or one for all; empty = defaultGains(model)
-  bool feedforward = true;      // add the inverse dynamics effort (through the drive model) to the PID output
-  PidGains axis_gains;          // serial axes (hexapod); zero = defaultAxisGains(model)
-  FeedbackDiscretisation discretisation = FeedbackDiscretisation::Auto;
-};
 
 struct SimulationOptions {
   BulletSettings physics;  // step_s is the control and physics step
@@ -88,39 +70,12 @@ struct SimulationResult {
   double max_loop_drift_m = 0.0;
   long steps = 0;
   double wall_time_s = 0.0;
-  double real_time_factor = 0.0;   // simulated seconds per wall second
-  bool implicit_feedback = false;  // which discretisation ran (ControllerSettings::discretisation)
+  double real_time_factor = 0.0;  // simulated seconds per wall second
+  bool stable_pd = false;         // which feedback discretisation ran (ControllerSettings::discretisation)
 
   bool completed() const { return status == SimulationStatus::Completed; }
   int samples() const { return static_cast<int>(time.size()); }
 };
-
-// Paper 001's PID gains for the organ platform's servos: Kp 500 N m/rad,
-// Ki 0.1 N m/(rad s), Kd 50 N m s/rad.
-PidGains paper001Gains();
-
-// Gains that track the model's trajectories well out of the box: the paper
-// 001 gains (Kp 500, Ki 0.1, Kd 50) scaled to the family's effort and inertia
-// (see the .cpp for how).
-std::vector<PidGains> defaultGains(const Model& model);
-PidGains defaultAxisGains(const Model& model);
-
-// Actuator-space inertia at home, M_q = J^-T M J^-1 (legs and locked serial
-// axes included): column i holds the efforts (gravity off, at rest) that move
-// actuator i alone at unit acceleration. NaN if the model cannot be inverted
-// at home.
-Eigen::MatrixXd actuatorInertiaAtHome(const Model& model);
-
-// The implicit-feedback scaling M_q (M_q + dt Kd)^-1 for derivative gains kd
-// (mechanism units, one per actuator), or an empty matrix where `choice` and
-// the gains call for explicit feedback (Auto: implicit once some kd dt exceeds
-// half of M_ii) or M_q is not finite. `inertia` is actuatorInertiaAtHome.
-Eigen::MatrixXd implicitFeedbackScaling(const Eigen::MatrixXd& inertia, const Eigen::VectorXd& kd, double dt,
-                                        FeedbackDiscretisation choice);
-
-// Mechanism effort per unit controller command: k_p eta where the controller
-// commands the lift's motor torque, else 1.
-double controllerToMechanism(const Model& model);
 
 using SimulationProgress = std::function<void(double fraction)>;
 

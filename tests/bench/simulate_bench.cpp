@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "engine/dynamics/inverse_dynamics.hpp"
 #include "engine/project/project.hpp"
 #include "engine/simulation/simulate.hpp"
 #include "engine/trajectory/trajectory_build.hpp"
@@ -58,3 +59,31 @@ void BM_SimulateLiftTest(benchmark::State& state) {
 BENCHMARK(BM_SimulateLiftTest)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+// One inverse-dynamics call at a moving state of each family: the cost the
+// stable PD pays per step for its model (the bias at the measured state) and
+// per inertia refresh (one call per actuator).
+void inverseDynamicsAtMovingPose(benchmark::State& state, const std::string& project_name) {
+  bench::guarded(state, [&] {
+    const Project project =
+        loadProject(std::filesystem::path(STEWART_SOURCE_DIR) / "projects" / (project_name + ".json"));
+    Vec6 rates, accelerations;
+    rates << 0.01, -0.02, 0.03, 0.05, -0.04, 0.02;
+    accelerations << 0.1, 0.2, -0.1, 0.3, 0.1, -0.2;
+    const PlatformMotion motion = platformMotionFromPoseRates(project.model.home, rates, accelerations);
+    for (auto _ : state) {
+      const InverseDynamicsResult id = inverseDynamics(project.model, motion);
+      benchmark::DoNotOptimize(id.actuator_efforts.data());
+    }
+  });
+}
+
+void BM_InverseDynamicsHexapod(benchmark::State& state) {
+  inverseDynamicsAtMovingPose(state, "dlr_8dof");
+}
+BENCHMARK(BM_InverseDynamicsHexapod);
+
+void BM_InverseDynamicsOrgan(benchmark::State& state) {
+  inverseDynamicsAtMovingPose(state, "organ_breathing");
+}
+BENCHMARK(BM_InverseDynamicsOrgan);

@@ -86,42 +86,16 @@ TEST(TuningHelpers, SetNamesAreUnique) {
   EXPECT_EQ(uniqueSetName(sets, "soft"), "soft 3");
 }
 
-TEST(TuningHelpers, RelayHysteresisDefaultsToHalfAPercentOfTheRange) {
+TEST(TuningHelpers, RelayOptionsLeaveTheDefaultsToTheEngine) {
   const Project dlr = loadProject(projectFile("dlr_8dof"));
-  const ActuatorLimits& limits = dlr.model.actuator_limits[2];
   const RelayOptions automatic = relayOptionsFor(dlr.model, 2);
   EXPECT_EQ(automatic.actuator, 2);
-  EXPECT_DOUBLE_EQ(automatic.hysteresis, 0.005 * (limits.max - limits.min));
+  EXPECT_EQ(automatic.hysteresis, 0.0);
   EXPECT_EQ(automatic.relay_amplitude, 0.0);
   const RelayOptions given = relayOptionsFor(dlr.model, 0, 5000.0, 0.002, 6.0);
   EXPECT_DOUBLE_EQ(given.hysteresis, 0.002);
   EXPECT_DOUBLE_EQ(given.relay_amplitude, 5000.0);
   EXPECT_DOUBLE_EQ(given.duration_s, 6.0);
-}
-
-// On the heavy DLR platform a relay of 10 % of the 20 kN limit drifts (no steady
-// oscillation); the panel's auto-tune retries at 50 % and gets Ziegler-Nichols gains.
-TEST(TuningHelpers, AutoTuneRetriesALargerRelayOnTheHeavyHexapod) {
-  const Project dlr = loadProject(projectFile("dlr_8dof"));
-  const std::vector<PidGains> hold = defaultGains(dlr.model);
-  RelayOptions used;
-  std::string note;
-  const RelayTuning r = autoTune(dlr.model, hold, relayOptionsFor(dlr.model, 0), &used, &note);
-  ASSERT_TRUE(r.converged) << r.message;
-  EXPECT_DOUBLE_EQ(used.relay_amplitude, 0.5 * dlr.model.actuator_limits[0].max_force);
-  EXPECT_GE(used.duration_s, 8.0);
-  EXPECT_NE(note.find("retried at 50 %"), std::string::npos) << note;
-  EXPECT_GT(r.ultimate_period_s, 0.0);
-  EXPECT_NEAR(r.gains.kp, 0.6 * r.ultimate_gain, 1e-9 * r.gains.kp);
-  EXPECT_NEAR(r.gains.ki, r.gains.kp / (r.ultimate_period_s / 2.0), 1e-9 * r.gains.ki);
-  EXPECT_NEAR(r.gains.kd, r.gains.kp * r.ultimate_period_s / 8.0, 1e-9 * r.gains.kd);
-  // A relay given explicitly is not retried.
-  RelayOptions explicit_relay = relayOptionsFor(dlr.model, 0, 2000.0);
-  note.clear();
-  const RelayTuning once = autoTune(dlr.model, hold, explicit_relay, &used, &note);
-  EXPECT_DOUBLE_EQ(used.relay_amplitude, 2000.0);
-  EXPECT_TRUE(note.empty());
-  EXPECT_FALSE(once.converged);
 }
 
 // The panel in a real ImGui context without a renderer, on the DLR project.

@@ -91,7 +91,7 @@ TEST(SimulateJob, ChestRecordingIsTrackedAsWellAsTheGeneratedMotion) {
 // The README's figures for `stewart run projects/organ_breathing.json --jobs
 // breathing_study,chest_recording_study` (section "Dynamics, simulation and
 // control"), to their printed precision: the generated breathing tracked to
-// 0.6 um RMS in z, the chest recording to 0.3 um, R^2 = 1.000 in every
+// 1.2 nm RMS in z, the chest recording to 1.0 nm, R^2 = 1.000 in every
 // moving axis.
 TEST(SimulateJob, Issue14Case12_OrganStudiesMatchTheReadmeFigures) {
   STEWART_REQUIRE_SHARED_DATA();
@@ -99,10 +99,10 @@ TEST(SimulateJob, Issue14Case12_OrganStudiesMatchTheReadmeFigures) {
   const Project p = loadProject(test::sourceDir() / "projects" / "organ_breathing.json");
   const JobOutcome breathing = runJob(p, jobNamed(p, "breathing_study"), dir.path());
   ASSERT_EQ(breathing.status, "ok") << breathing.message;
-  EXPECT_NEAR(breathing.metrics["rms_error_z_m"].get<double>(), 0.6e-6, 0.05e-6) << breathing.metrics.dump();
+  EXPECT_NEAR(breathing.metrics["rms_error_z_m"].get<double>(), 1.2e-9, 0.05e-9) << breathing.metrics.dump();
   const JobOutcome chest = runJob(p, jobNamed(p, "chest_recording_study"), dir.path());
   ASSERT_EQ(chest.status, "ok") << chest.message;
-  EXPECT_NEAR(chest.metrics["rms_error_z_m"].get<double>(), 0.3e-6, 0.05e-6) << chest.metrics.dump();
+  EXPECT_NEAR(chest.metrics["rms_error_z_m"].get<double>(), 1.0e-9, 0.05e-9) << chest.metrics.dump();
   for (const char* axis : {"y", "z"}) EXPECT_GE(breathing.metrics[std::string("r2_") + axis].get<double>(), 0.9995);
   for (const char* axis : {"x", "y", "z"}) EXPECT_GE(chest.metrics[std::string("r2_") + axis].get<double>(), 0.9995);
 }

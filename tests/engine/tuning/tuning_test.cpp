@@ -1,4 +1,4 @@
-#include "engine/control/tuning.hpp"
+#include "engine/tuning/tuning.hpp"
 
 #include <gtest/gtest.h>
 
@@ -260,6 +260,34 @@ TEST(TuningErrors, BadInputIsReported) {
   PidGains no_kp = paper001Gains();
   no_kp.kp = 0.0;
   EXPECT_THROW(optimiseGains(project.model, organBreathing(project), no_kp, {}), InputError);
+}
+
+// On the heavy DLR platform a relay of 10 % of the 20 kN limit drifts (no
+// steady oscillation); autoTune, which the tune job and the GUI both run,
+// retries at 50 % and gets Ziegler-Nichols gains.
+TEST(TuningAutoTune, RetriesALargerRelayOnTheHeavyHexapod) {
+  const Project dlr = exampleProject("dlr_8dof");
+  const std::vector<PidGains> hold = defaultGains(dlr.model);
+  RelayOptions options;
+  options.actuator = 0;
+  const AutoTuning tuning = autoTune(dlr.model, hold, options);
+  const RelayTuning& r = tuning.result;
+  ASSERT_TRUE(r.converged) << r.message;
+  const ActuatorLimits& limits = dlr.model.actuator_limits[0];
+  EXPECT_DOUBLE_EQ(tuning.used.hysteresis, 0.005 * (limits.max - limits.min));
+  EXPECT_DOUBLE_EQ(tuning.used.relay_amplitude, 0.5 * limits.max_force);
+  EXPECT_GE(tuning.used.duration_s, 8.0);
+  EXPECT_NE(tuning.note.find("retried at 50 %"), std::string::npos) << tuning.note;
+  EXPECT_GT(r.ultimate_period_s, 0.0);
+  EXPECT_NEAR(r.gains.kp, 0.6 * r.ultimate_gain, 1e-9 * r.gains.kp);
+  EXPECT_NEAR(r.gains.ki, r.gains.kp / (r.ultimate_period_s / 2.0), 1e-9 * r.gains.ki);
+  EXPECT_NEAR(r.gains.kd, r.gains.kp * r.ultimate_period_s / 8.0, 1e-9 * r.gains.kd);
+  // A relay given explicitly is not retried.
+  options.relay_amplitude = 2000.0;
+  const AutoTuning once = autoTune(dlr.model, hold, options);
+  EXPECT_DOUBLE_EQ(once.used.relay_amplitude, 2000.0);
+  EXPECT_TRUE(once.note.empty());
+  EXPECT_FALSE(once.result.converged);
 }
 
 }  // namespace

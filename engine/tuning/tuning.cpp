@@ -1,4 +1,4 @@
-#include "engine/control/tuning.hpp"
+#include "engine/tuning/tuning.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -88,58 +88,77 @@ InverseDynamicsResult staticLoadAtHome(const Model& model, const SimulationOptio
   return id;
 }
 
-// The closed loop of every actuator at home, one of them excited: a small
-// copy of simulate.cpp's loop with a constant static feed-forward, and the
-// excited actuator commanded in actuator space.
-class ActuatorLoop {
+LoopSettings loopSettings(const std::vector<PidGains>& gains, const SimulationOptions& base) {
+  LoopSettings l;
+  l.physics = base.physics;
+  l.control = base.control;
+  l.control.gains = gains;
+  l.actuated = true;
+  return l;
+}
+
+// A single-actuator experiment on the closed-loop stepper (closed_loop.hpp),
+// the one simulateTrajectory runs: every actuator holds its home value with
+// the static load at home fed forward, the excited one follows the
+// experiment's command (or is driven by the relay instead of its controller).
+class ActuatorExperiment {
  public:
-  ActuatorLoop(const Model& model, const std::vector<PidGains>& gains, const SimulationOptions& base)
-      : model_(model),
-        base_(base),
-        gains_(gains),
-        n_(model.legCount()),
-        axes_(static_cast<int>(model.serial_axes.size())),
-        platform_(model, model.home, base.physics),
-        pid_(n_),
-        drive_(n_),
-        axis_pid_(axes_) {
+  ActuatorExperiment(const Model& model, const std::vector<PidGains>& gains, const SimulationOptions& base)
+      : model_(model), base_(base), n_(model.legCount()), loop_(model, loopSettings(gains, base), model.home) {
     if (!actuatorCoordinates(model, model.home, q_home_))
       throw InputError("tuning: the home pose cannot be assembled (a leg cannot close)");
     const InverseDynamicsResult id = staticLoadAtHome(model, base);
-    ff_.resize(n_);
-    for (int i = 0; i < n_; ++i) ff_[i] = commandForEffort(model, i, id.actuator_efforts[i], 0.0, 0.0, drive_[i]);
-    axis_ff_.assign(axes_, 0.0);
-    for (int k = 0; k < axes_ && k < static_cast<int>(id.axes.size()); ++k) axis_ff_[k] = id.axes[k].joint_torque;
-    axis_gains_ = base.control.axis_gains;
-    if (axis_gains_.kp == 0.0 && axis_gains_.ki == 0.0 && axis_gains_.kd == 0.0) axis_gains_ = defaultAxisGains(model);
-    for (const SerialAxis& a : model.serial_axes)
-      axis_limit_.push_back(a.max_torque > 0.0 ? a.max_torque * a.gear_ratio : kInf);
-    inertia_ = actuatorInertiaAtHome(model);
+    reference_.position = q_home_;
+    reference_.velocity = reference_.acceleration = VecN::Zero(n_);
+    for (int k = 0; k < static_cast<int>(model.serial_axes.size()) && k < static_cast<int>(id.axes.size()); ++k)
+      reference_.axis_feedforward.push_back(id.axes[k].joint_torque);
+    ActuatorDriveState at_rest;
+    static_command_.resize(n_);
+    for (int i = 0; i < n_; ++i)
+      static_command_[i] = commandForEffort(model, i, id.actuator_efforts[i], 0.0, 0.0, at_rest);
+    reference_.feedforward_command.resize(n_);
+    for (int i = 0; i < n_; ++i) reference_.feedforward_command[i] = static_command_[i];
   }
 
   // Controller-side static load of actuator i.
-  double staticCommand(int i) const { return ff_[i]; }
+  double staticCommand(int i) const { return static_command_[i]; }
 
   ExperimentRecord run(const Experiment& e, const std::atomic<bool>* cancel) {
     const double dt = base_.physics.step_s;
     const long steps = std::max(1L, std::lround(e.duration_s / dt));
     ExperimentRecord r;
     for (std::vector<double>* v : {&r.time, &r.command, &r.position, &r.effort}) v->reserve(steps + 1);
-    relay_sign_ = 1.0;  // starts pushing towards +q
-    setUpDiscretisation(e, dt);
+    if (e.relay) reference_.open_loop_command = VecN::Constant(n_, kNaN);
+    double relay_sign = 1.0;  // starts pushing towards +q
+    const int j = e.actuator;
     for (long k = 0; k <= steps; ++k) {
       const double t = k * dt;
-      const PlatformPhysicsState s = platform_.state();
-      if (stopped(r, s, t, cancel)) break;
+      const PlatformPhysicsState s = loop_.state();
+      if (const auto stop = loopStop(s, t, base_.loop_drift_tolerance_m, cancel)) {
+        r.status = stop->cancelled ? SimulationStatus::Cancelled : SimulationStatus::Diverged;
+        r.message = stop->message;
+        break;
+      }
       const CommandSample c = e.command(t);
-      const bool saturated = control(e, c, s, t, dt);
+      reference_.position[j] = q_home_[j] + c.offset;
+      reference_.velocity[j] = c.rate;
+      const double position = s.actuator_positions[j] - q_home_[j];
+      if (e.relay) {
+        const double error = c.offset - position;
+        if (error > e.hysteresis) relay_sign = 1.0;
+        if (error < -e.hysteresis) relay_sign = -1.0;
+        reference_.open_loop_command[j] = static_command_[j] + e.relay_amplitude * relay_sign;
+      }
       r.time.push_back(t);
       r.command.push_back(c.offset);
-      r.position.push_back(s.actuator_positions[e.actuator] - q_home_[e.actuator]);
-      r.effort.push_back(efforts_[e.actuator]);
-      if (k == steps) break;
-      if (saturated) ++r.saturated_steps;
-      platform_.step(efforts_, axis_torques_);
+      r.position.push_back(position);
+      if (k == steps) {
+        r.effort.push_back(loop_.output().effort[j]);
+        break;
+      }
+      loop_.step(t, reference_);
+      r.effort.push_back(loop_.output().effort[j]);
+      if (loop_.output().any_saturated) ++r.saturated_steps;
       r.steps = k + 1;
     }
     if (r.status == SimulationStatus::Completed) r.message = formatted("completed %.3f s", r.steps * dt);
@@ -147,99 +166,13 @@ class ActuatorLoop {
   }
 
  private:
-  bool stopped(ExperimentRecord& r, const PlatformPhysicsState& s, double t, const std::atomic<bool>* cancel) const {
-    const bool finite = s.finite && std::isfinite(s.loop_drift_m) && s.actuator_positions.allFinite() &&
-                        s.actuator_velocities.allFinite();
-    if (!finite) {
-      r.status = SimulationStatus::Diverged;
-      r.message = formatted("non-finite mechanism state at t = %.4f s", t);
-    } else if (s.loop_drift_m > base_.loop_drift_tolerance_m) {
-      r.status = SimulationStatus::Diverged;
-      r.message = formatted("loop drift %.4g mm above %.4g mm at t = %.4f s", 1e3 * s.loop_drift_m,
-                            1e3 * base_.loop_drift_tolerance_m, t);
-    } else if (cancel && cancel->load(std::memory_order_relaxed)) {
-      r.status = SimulationStatus::Cancelled;
-      r.message = formatted("cancelled at t = %.4f s", t);
-    } else {
-      return false;
-    }
-    return true;
-  }
-
-  // As simulate.cpp: the explicit PID is unstable once kd dt exceeds about
-  // twice an actuator's inertia (the organ's cranks under the paper gains), so
-  // where kd dt > M_ii / 2 (or as base.control.discretisation says) the
-  // feedback f is made implicit ("stable PD", Tan, Liu and Turk 2011):
-  // tau = f - dt Kd qdd with qdd = M^-1 tau gives tau = M (M + dt Kd)^-1 f,
-  // with Kp acting on the error predicted a step ahead. The relay's row has
-  // kd = 0, so its effort passes unchanged.
-  void setUpDiscretisation(const Experiment& e, double dt) {
-    Eigen::VectorXd kd(n_);
-    for (int i = 0; i < n_; ++i)
-      kd[i] = e.relay && i == e.actuator ? 0.0 : gainsOf(gains_, i).kd * controllerToMechanism(model_);
-    scaling_ = implicitFeedbackScaling(inertia_, kd, dt, base_.control.discretisation);
-    implicit_ = scaling_.size() > 0;
-  }
-
-  // Fills efforts_ and axis_torques_ for the step at t; true if any limit cut a command.
-  bool control(const Experiment& e, const CommandSample& c, const PlatformPhysicsState& s, double t, double dt) {
-    VecN feedback(n_);
-    for (int i = 0; i < n_; ++i) {
-      const double rate = s.actuator_velocities[i];
-      const bool excited = i == e.actuator;
-      const double error = q_home_[i] + (excited ? c.offset : 0.0) - s.actuator_positions[i];
-      const double error_rate = (excited ? c.rate : 0.0) - rate;
-      if (excited && e.relay) {
-        if (error > e.hysteresis) relay_sign_ = 1.0;
-        if (error < -e.hysteresis) relay_sign_ = -1.0;
-        feedback[i] = e.relay_amplitude * relay_sign_;
-      } else if (implicit_) {
-        feedback[i] =
-            pidUpdateWithRate(gainsOf(gains_, i), pid_[i], error + dt * error_rate, error_rate, dt, 0.0, -kInf, kInf)
-                .unsaturated;
-      } else {
-        const CommandRange range = commandRange(model_, i, rate);
-        feedback[i] =
-            pidUpdateWithRate(gainsOf(gains_, i), pid_[i], error, error_rate, dt, ff_[i], range.min, range.max)
-                .unsaturated -
-            ff_[i];
-      }
-    }
-    if (implicit_) feedback = scaling_ * feedback;
-    efforts_.setZero(n_);
-    bool saturated = false;
-    for (int i = 0; i < n_; ++i) {
-      const DeliveredEffort d = deliverEffort(model_, i, ff_[i] + feedback[i], s.actuator_velocities[i], t, drive_[i]);
-      efforts_[i] = d.delivered;
-      saturated = saturated || d.saturated;
-    }
-    axis_torques_.assign(axes_, 0.0);
-    for (int k = 0; k < axes_; ++k) {
-      const double angle = k < static_cast<int>(s.axis_angles.size()) ? s.axis_angles[k] : 0.0;
-      const double rate = k < static_cast<int>(s.axis_velocities.size()) ? s.axis_velocities[k] : 0.0;
-      axis_torques_[k] =
-          pidUpdateWithRate(axis_gains_, axis_pid_[k], -angle, -rate, dt, axis_ff_[k], -axis_limit_[k], axis_limit_[k])
-              .output;
-    }
-    return saturated;
-  }
-
   const Model& model_;
   const SimulationOptions& base_;
-  std::vector<PidGains> gains_;
-  const int n_, axes_;
-  BulletPlatform platform_;
-  std::vector<PidState> pid_;
-  std::vector<ActuatorDriveState> drive_;
-  std::vector<PidState> axis_pid_;
-  PidGains axis_gains_;
-  std::vector<double> axis_ff_, axis_limit_;
-  VecN q_home_, ff_, efforts_;
-  std::vector<double> axis_torques_;
-  double relay_sign_ = 1.0;
-  Eigen::MatrixXd inertia_;  // M_q at home, mechanism units
-  bool implicit_ = false;
-  Eigen::MatrixXd scaling_;  // M (M + dt Kd)^-1, implicit feedback only
+  const int n_;
+  ClosedLoop loop_;
+  VecN q_home_;
+  std::vector<double> static_command_;
+  LoopReference reference_;
 };
 
 void checkStep(const SimulationOptions& base) {
@@ -250,8 +183,8 @@ void checkStep(const SimulationOptions& base) {
 ExperimentRecord runExperiment(const Model& model, const std::vector<PidGains>& gains, const Experiment& e,
                                const SimulationOptions& base, const std::atomic<bool>* cancel = nullptr) {
   checkStep(base);
-  ActuatorLoop loop(model, gains, base);
-  return loop.run(e, cancel);
+  ActuatorExperiment experiment(model, gains, base);
+  return experiment.run(e, cancel);
 }
 
 // ---- Step response analysis -------------------------------------------------
@@ -657,7 +590,7 @@ RelayTuning relayTune(const Model& model, const std::vector<PidGains>& hold_gain
     throw InputError("relay tuning: hysteresis must be >= 0 (got " + std::to_string(options.hysteresis) + ")");
   checkStep(base);
   const std::vector<PidGains> gains = resolvedGains(model, hold_gains, "relay tuning");
-  ActuatorLoop loop(model, gains, base);
+  ActuatorExperiment loop(model, gains, base);
   Experiment e;
   e.actuator = options.actuator;
   e.duration_s = options.duration_s;
@@ -687,6 +620,29 @@ RelayTuning relayTune(const Model& model, const std::vector<PidGains>& hold_gain
               formatted(", %.0f periods, spread %.3g", o.periods, o.spread) +
               (r.converged ? "" : " (not converged: needs 3 periods within 10 %)");
   return r;
+}
+
+AutoTuning autoTune(const Model& model, const std::vector<PidGains>& hold_gains, const RelayOptions& options,
+                    const SimulationOptions& base) {
+  checkActuator(model, options.actuator, "auto-tuning");
+  AutoTuning tuning;
+  tuning.used = options;
+  const ActuatorLimits& limits = model.actuator_limits[options.actuator];
+  if (tuning.used.hysteresis == 0.0) tuning.used.hysteresis = 0.005 * (limits.max - limits.min);
+  tuning.result = relayTune(model, hold_gains, tuning.used, base);
+  const double limit = limits.max_force;
+  if (tuning.result.converged || options.relay_amplitude != 0.0 || !(limit > 0.0 && std::isfinite(limit)))
+    return tuning;
+  RelayOptions retry = tuning.used;
+  retry.relay_amplitude = 0.5 * limit;
+  retry.duration_s = std::max(options.duration_s, 8.0);
+  RelayTuning second = relayTune(model, hold_gains, retry, base);
+  if (!second.converged) return tuning;
+  tuning.note = "the 10 % relay did not converge (" + tuning.result.message +
+                "); retried at 50 % of the force limit over " + formatted("%.0f", retry.duration_s) + " s";
+  tuning.result = std::move(second);
+  tuning.used = retry;
+  return tuning;
 }
 
 GainOptimisation optimiseGains(const Model& model, const PoseTrajectory& trajectory, const PidGains& initial,

@@ -102,6 +102,20 @@ struct RelayTuning {
 RelayTuning relayTune(const Model& model, const std::vector<PidGains>& hold_gains, const RelayOptions& options,
                       const SimulationOptions& base = {});
 
+// Relay auto-tuning with the one policy every front end uses (the `tune`
+// job, the GUI's PID tuning panel): a hysteresis of 0 becomes 0.5 % of the
+// actuator's range (without one the relay chatters at the step rate on
+// these nearly pure-inertia loops); where the relay amplitude was left at 0
+// (10 % of the force limit) and that relay does not converge, it is retried
+// at 50 % of the force limit over at least 8 s.
+struct AutoTuning {
+  RelayTuning result;  // the converged attempt, else the first one
+  RelayOptions used;   // the options of `result`, defaults filled in
+  std::string note;    // why a retry was made; empty if none
+};
+AutoTuning autoTune(const Model& model, const std::vector<PidGains>& hold_gains, const RelayOptions& options,
+                    const SimulationOptions& base = {});
+
 struct GainOptimisationOptions {
   double weight_ise = 1.0;          // on the ISE of the position error, normalised by the initial gains' ISE
   double weight_overshoot = 1.0;    // on the step overshoot fraction (step on actuator 0)
