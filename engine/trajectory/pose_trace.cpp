@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <sstream>
 #include <utility>
 
@@ -149,18 +150,18 @@ AxisMapping parseAxisMapping(std::string_view text, const std::vector<std::strin
 
 namespace {
 
-constexpr std::array<const char*, 7> kTraceColumns{"t", "x", "y", "z", "rx", "ry", "rz"};
+const std::array<std::string, 7> kTraceColumnNames{"t", "x", "y", "z", "rx", "ry", "rz"};
 
 // Fields of a line: comma-separated if it has a comma, else whitespace-separated.
-std::vector<std::string_view> traceFields(std::string_view line) {
-  std::vector<std::string_view> fields;
+std::vector<std::string> traceFields(std::string_view line) {
+  std::vector<std::string> fields;
   const bool commas = line.find(',') != std::string_view::npos;
   const char* separators = commas ? "," : " \t";
   std::size_t pos = 0;
   while (true) {
     const auto end = line.find_first_of(separators, pos);
     const auto field = trimmed(line.substr(pos, end == std::string_view::npos ? end : end - pos));
-    if (commas || !field.empty()) fields.push_back(field);
+    if (commas || !field.empty()) fields.emplace_back(field);
     if (end == std::string_view::npos) break;
     pos = end + 1;
   }
@@ -195,42 +196,62 @@ Pose composedPose(const std::array<double, 6>& sample, const Mat3& P, const Pose
   return pose;
 }
 
+// The time column, then the value columns, and their names for messages.
+struct ChosenColumns {
+  std::vector<int> columns;
+  std::vector<std::string> names;
+};
+
+ChosenColumns chosenColumns(const TraceColumns& columns) {
+  const std::size_t count = columns.values.size();
+  if (count != 3 && count != 6)
+    throw InputError("pose trace columns: got " + std::to_string(count) +
+                     " value columns, expected 3 (x y z) or 6 (x y z rx ry rz)");
+  ChosenColumns chosen;
+  chosen.names.assign(kTraceColumnNames.begin(), kTraceColumnNames.begin() + 1 + static_cast<std::ptrdiff_t>(count));
+  trace_text::checkColumns(columns, std::span(chosen.names).subspan(1), "pose trace columns");
+  chosen.columns.push_back(columns.time);
+  chosen.columns.insert(chosen.columns.end(), columns.values.begin(), columns.values.end());
+  return chosen;
+}
+
 }  // namespace
 
 PoseTrajectory parsePoseTrace(std::istream& in, const std::string& source_name, const PoseTraceOptions& options) {
   const TraceScales scales = scalesOf(options);
   const Mat3 P = parseAxisMapping(options.axis_mapping, options.source_axes, "pose trace axis mapping").matrix();
+  const TraceColumns& columns = options.columns;
+  const ChosenColumns chosen = chosenColumns(columns);
   PoseTrajectory trajectory;
   trajectory.origin = source_name + " pose trace";
-  bool header_allowed = true;
+  bool header_allowed = !columns.header_rows;
   int previous_line = 0;
   std::string line;
   for (int line_number = 1; std::getline(in, line); ++line_number) {
+    if (trace_text::inHeaderRows(columns, line_number)) continue;
     const std::string_view text = trace_text::contentOf(line, line_number == 1);
     if (text.empty()) continue;
     const std::string at = trace_text::where(source_name, line_number);
-    const std::vector<std::string_view> fields = traceFields(text);
-    if (fields.size() != kTraceColumns.size())
-      throw InputError(at + "wrong number of fields: got " + std::to_string(fields.size()) +
-                       ", expected 7 (t x y z rx ry rz)");
-    const bool header = header_allowed && !parseFiniteNumber(fields[0]);
+    const std::vector<std::string> fields = columns.delimiter == TraceDelimiter::Auto
+                                                ? traceFields(text)
+                                                : trace_text::splitFields(text, columns.delimiter);
+    if (columns.row_width > 0 && fields.size() != static_cast<std::size_t>(columns.row_width))
+      throw InputError(at + "wrong number of fields: got " + std::to_string(fields.size()) + ", expected " +
+                       std::to_string(columns.row_width) + " (t x y z rx ry rz)");
+    const bool header = header_allowed && !trace_text::holdsNumber(fields, columns.time);
     header_allowed = false;
     if (header) continue;
-    std::array<double, 7> row{};
-    for (std::size_t f = 0; f < fields.size(); ++f) {
-      const auto value = parseFiniteNumber(fields[f]);
-      if (!value)
-        throw InputError(at + "column " + std::to_string(f + 1) + " (" + kTraceColumns[f] + "): not a number: got \"" +
-                         std::string(fields[f]) + "\", expected a finite decimal number");
-      row[f] = *value * (f == 0 ? scales.time : f <= 3 ? scales.length : scales.angle);
-    }
-    if (!trajectory.times.empty() && !(row[0] > trajectory.times.back()))
-      throw InputError(at + "column 1 (t): time not strictly increasing: got \"" + std::string(fields[0]) +
-                       "\", expected a time after the one on line " + std::to_string(previous_line));
-    const std::array<double, 6> sample{row[1], row[2], row[3], row[4], row[5], row[6]};
+    const std::vector<double> row = trace_text::numbersInColumns(fields, chosen.columns, chosen.names, at, text);
+    const double t = row[0] * scales.time;
+    if (!trajectory.times.empty() && !(t > trajectory.times.back()))
+      throw InputError(at + "column " + std::to_string(columns.time) + " (t): time not strictly increasing: got \"" +
+                       fields[columns.time - 1] + "\", expected a time after the one on line " +
+                       std::to_string(previous_line));
+    std::array<double, 6> sample{};
+    for (std::size_t v = 1; v < row.size(); ++v) sample[v - 1] = row[v] * (v <= 3 ? scales.length : scales.angle);
     const Pose* previous = trajectory.poses.empty() ? nullptr : &trajectory.poses.back();
     trajectory.poses.push_back(composedPose(sample, P, options.centre, previous));
-    trajectory.times.push_back(row[0]);
+    trajectory.times.push_back(t);
     previous_line = line_number;
   }
   if (trajectory.times.empty())

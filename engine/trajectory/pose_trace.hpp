@@ -2,12 +2,17 @@
 // 6-DoF pose traces: text files of measured or prescribed relative motion, one
 // row `t x y z rx ry rz` per sample (e.g. a tumour or patient-surface trace in
 // patient axes). Format:
-//   - fields separated by commas, or by whitespace (spaces, tabs) if a line has no comma;
+//   - fields separated by commas, or by whitespace (spaces, tabs) if a line has no
+//     comma (TraceDelimiter::Auto), or by the declared delimiter (trace_columns.hpp);
 //   - '#' starts a comment (to the end of the line); blank lines, CR (CRLF files)
 //     and a UTF-8 BOM are ignored;
-//   - an optional header: a first non-comment line whose first field is not a
-//     number is skipped (it must still have seven fields);
-//   - exactly seven finite numbers per row; t strictly increasing.
+//   - an optional header: a first non-comment line whose time field is not a
+//     number is skipped (in the classic layout it must still have seven fields),
+//     or exactly TraceColumns::header_rows lines when that is set;
+//   - classic layout (the default): exactly seven fields per row, t x y z rx ry rz;
+//     with chosen columns: any number of fields, t and 3 (x y z; no rotation) or
+//     6 (x y z rx ry rz) values in the chosen ones (1-based), the others ignored;
+//   - the chosen fields finite numbers; t strictly increasing.
 // The units are DECLARED in the options, not read from the file (traces come
 // from many tools with no common header convention).
 //
@@ -34,6 +39,7 @@
 #include "engine/core/error.hpp"
 #include "engine/core/pose.hpp"
 #include "engine/trajectory/pose_trajectory.hpp"
+#include "engine/trajectory/trace_columns.hpp"
 
 namespace stewart {
 
@@ -54,13 +60,20 @@ struct AxisMapping {
 AxisMapping parseAxisMapping(std::string_view text, const std::vector<std::string>& source_axes = {"x", "y", "z"},
                              const std::string& what = "axis mapping");
 
+// The classic layout: seven fields per row, t x y z rx ry rz.
+inline TraceColumns classicPoseTraceColumns() {
+  return TraceColumns{1, {2, 3, 4, 5, 6, 7}, 7, std::nullopt, TraceDelimiter::Auto};
+}
+
 struct PoseTraceOptions {
   std::string length_unit = "m";                        // "m", "cm", "mm"
   std::string angle_unit = "rad";                       // "rad", "deg"
   std::string time_unit = "s";                          // "s", "ms"
   std::vector<std::string> source_axes{"x", "y", "z"};  // names of the trace's axes, for axis_mapping
   std::string axis_mapping;                             // parseAxisMapping text; "" = identity
-  Pose centre = Pose::Zero();                           // usually the model's home pose
+  // values: the columns of x y z (a translation-only trace) or x y z rx ry rz, in the trace's own axes.
+  TraceColumns columns = classicPoseTraceColumns();
+  Pose centre = Pose::Zero();  // usually the model's home pose
 };
 
 // Reads a pose trace file.

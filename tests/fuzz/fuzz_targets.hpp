@@ -35,9 +35,9 @@ void projectLoader(Input data);
 void c3dReader(Input data);
 // Text -> parseMarkerCsv (plain and Vicon layouts), then the marker frame.
 void markerCsvReader(Input data);
-// Text -> parsePoseTrace with two sets of units and an axis mapping.
+// Text -> parsePoseTrace with two sets of units and an axis mapping, and by chosen columns.
 void poseTraceReader(Input data);
-// Text -> parseSurrogateSignal -> surrogateTrajectory.
+// Text -> parseSurrogateSignal (classic layout, and by chosen columns) -> surrogateTrajectory.
 void surrogateReader(Input data);
 // Text -> gui::parseScript.
 void guiScriptReader(Input data);

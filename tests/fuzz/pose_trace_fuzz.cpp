@@ -1,5 +1,6 @@
 // Fuzz target of the pose-trace reader: text -> parsePoseTrace in SI units,
-// and in mm/deg/ms with an axis mapping, then the trajectory's checks.
+// in mm/deg/ms with an axis mapping, and by chosen columns (three, ';'), then
+// the trajectory's checks.
 //
 //   build-fuzz/tests/fuzz_pose_trace_reader -max_total_time=30 CORPUS_DIR
 
@@ -19,7 +20,11 @@ void poseTraceReader(Input data) {
   mapped.angle_unit = "deg";
   mapped.time_unit = "ms";
   mapped.axis_mapping = "x=-y, y=x, z=z";
-  for (const PoseTraceOptions& options : {si, mapped}) {
+  // A translation-only export read by its columns: t in column 2, x y z in 5, 4, 1, semicolons.
+  PoseTraceOptions chosen;
+  chosen.length_unit = "cm";
+  chosen.columns = TraceColumns{2, {5, 4, 1}, 0, std::nullopt, TraceDelimiter::Semicolon};
+  for (const PoseTraceOptions& options : {si, mapped, chosen}) {
     std::istringstream in{std::string(asText(data))};
     try {
       checkTrajectory(parsePoseTrace(in, "fuzz.txt", options), "pose trace");

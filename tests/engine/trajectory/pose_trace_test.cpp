@@ -9,6 +9,8 @@
 #include <functional>
 #include <numbers>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "tests/test_support.hpp"
 
@@ -153,6 +155,88 @@ TEST(PoseTrace, CrlfBomAndMissingFile) {
 TEST(PoseTrace, YawStaysContinuousAcrossPi) {
   const PoseTrajectory t = parse("0 0 0 0 0 0 3.1\n1 0 0 0 0 0 3.2\n");
   EXPECT_NEAR(t.poses[1][kYaw], 3.2, 1e-12);
+}
+
+// --- Chosen columns ----------------------------------------------------------------
+
+PoseTraceOptions withColumns(int time, std::vector<int> values, TraceDelimiter delimiter = TraceDelimiter::Auto) {
+  PoseTraceOptions o;
+  o.columns = TraceColumns{time, std::move(values), 0, std::nullopt, delimiter};
+  return o;
+}
+
+TEST(PoseTrace, TranslationOnlyTraceReadsItsChosenColumnsInDeclaredUnits) {
+  TempDir dir;
+  // An export with a header, semicolons and decimal commas: z, t [ms], a label, y, x [cm].
+  const auto path = dir.write("trace.csv",
+                              "SI;time;label;AP;LR\n"
+                              "0,5;0;a;-1;2\n"
+                              "1,5;40;b;-2;2,5\n");
+  PoseTraceOptions o = withColumns(2, {5, 4, 1}, TraceDelimiter::Semicolon);
+  o.length_unit = "cm";
+  o.time_unit = "ms";
+  o.centre = makePose(0.1, 0.0, 0.5, 0.0, 0.0, 0.3);
+  const PoseTrajectory t = readPoseTrace(path, o);
+  ASSERT_EQ(t.sampleCount(), 2);
+  EXPECT_NEAR(t.times[1], 0.04, 1e-15);
+  expectPoseNear(t.poses[0], makePose(0.1 + 0.02, -0.01, 0.5 + 0.005, 0.0, 0.0, 0.3), 1e-15);
+  expectPoseNear(t.poses[1], makePose(0.1 + 0.025, -0.02, 0.5 + 0.015, 0.0, 0.0, 0.3), 1e-15);
+}
+
+TEST(PoseTrace, ReorderedSixColumnsEqualTheClassicLayout) {
+  const std::string classic = "0 1 2 3 0.1 0.2 0.3\n1 4 5 6 -0.1 0.05 0.2\n";
+  // The same samples as rz ry rx z y x, t, plus an ignored column.
+  const std::string reordered = "0.3,0.2,0.1,3,2,1,0,99\n0.2,0.05,-0.1,6,5,4,1,99\n";
+  const PoseTrajectory a = parse(classic);
+  const PoseTrajectory b = parse(reordered, withColumns(7, {6, 5, 4, 3, 2, 1}));
+  ASSERT_EQ(b.sampleCount(), 2);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(a.times[k], b.times[k]);
+    expectPoseNear(a.poses[k], b.poses[k], 0.0);
+  }
+  // The classic column order on the reordered file reads other values: x = 0.2 (its column 2), and so on.
+  const PoseTrajectory wrong = parse(reordered, withColumns(7, {2, 3, 4, 5, 6, 1}));
+  EXPECT_DOUBLE_EQ(wrong.poses[0][kX], 0.2);
+  EXPECT_DOUBLE_EQ(wrong.poses[0][kZ], 3.0);
+}
+
+TEST(PoseTrace, ChosenColumnErrorsNameFileLineColumnValueAndExpectation) {
+  const PoseTraceOptions three = withColumns(1, {2, 3, 9});
+  EXPECT_THAT(errorOf([&] { parse("0 0 0 0 0 0 0 0 0\n1 0 0 0 0 0 0\n", three); }),
+              HasSubstr("trace.txt:2: column 9 (z): out of range: got 7 fields in \"1 0 0 0 0 0 0\", expected at "
+                        "least 9"));
+  EXPECT_THAT(errorOf([&] { parse("0 0 0 0 0 0 0 0 0\n1 0 mm 0 0 0 0 0 0\n", three); }),
+              HasSubstr("trace.txt:2: column 3 (y): not a number: got \"mm\", expected a finite decimal number"));
+  EXPECT_THAT(errorOf([&] { parse("5 0 0 0 0 0 0 0 0\n\n4 0 0 0 0 0 0 0 0\n", three); }),
+              HasSubstr("trace.txt:3: column 1 (t): time not strictly increasing: got \"4\""));
+  EXPECT_THAT(errorOf([] {
+                parse("0 0 0 0\n", withColumns(1, {2, 3, 2}));
+              }),
+              HasSubstr("pose trace columns: column 2 (z) is chosen twice (also for x)"));
+  EXPECT_THAT(errorOf([] {
+                parse("0 0 0 0\n", withColumns(3, {2, 3, 4}));
+              }),
+              HasSubstr("pose trace columns: column 3 (y) is also the time column"));
+  EXPECT_THAT(errorOf([] {
+                parse("0 0 0 0\n", withColumns(1, {2, 3, 4, 5}));
+              }),
+              HasSubstr("got 4 value columns, expected 3 (x y z) or 6 (x y z rx ry rz)"));
+  // Rows of chosen columns may be wider or narrower than seven fields, as long as they hold the columns.
+  EXPECT_EQ(parse("0 1 2 3\n1 1 2 3 4 5 6 7 8\n", withColumns(1, {2, 3, 4})).sampleCount(), 2);
+}
+
+TEST(PoseTrace, DeclaredHeaderRowsAndDelimiter) {
+  PoseTraceOptions o = withColumns(1, {2, 3, 4}, TraceDelimiter::Tab);
+  o.columns.header_rows = 3;
+  const PoseTrajectory t = parse("Recorder v2\n\nt\tx\ty\tz\n0\t0,001\t0\t0\n1\t0,002\t0\t0\n", o);
+  ASSERT_EQ(t.sampleCount(), 2);
+  EXPECT_NEAR(t.poses[1][kX], 0.002, 1e-15);
+  o.columns.header_rows = 2;
+  EXPECT_THAT(errorOf([&] { parse("Recorder v2\n\nt\tx\ty\tz\n0\t0\t0\t0\n", o); }),
+              HasSubstr("trace.txt:3: column 1 (t): not a number: got \"t\""));
+  // The classic layout still checks seven fields on a header and on every row.
+  EXPECT_THAT(errorOf([] { parse("t x y z\n0 0 0 0 0 0 0\n"); }),
+              HasSubstr("trace.txt:1: wrong number of fields: got 4, expected 7"));
 }
 
 }  // namespace
