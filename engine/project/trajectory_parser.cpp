@@ -6,10 +6,12 @@
 #include <map>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "engine/core/error.hpp"
 #include "engine/core/resource_limits.hpp"
+#include "engine/trajectory/trace_columns.hpp"
 
 namespace stewart::project_detail {
 namespace {
@@ -137,13 +139,80 @@ TrajectorySource parseMarkers(ObjectReader& r, const TrajectoryContext& context)
   return s;
 }
 
+// --- Columns of text traces (engine/trajectory/trace_columns.hpp) ---------------------------
+
+// Column numbers start at 1, as a spreadsheet user counts them; the bound only keeps them an int.
+constexpr int kMaxColumn = 1000000;
+
+int columnNumber(const json& value, const Location& at) {
+  return readInteger(value, at, 1, kMaxColumn);
+}
+
+// `header_rows` (absent: auto-detect) and `delimiter`, shared by pose_trace and surrogate.
+void parseTraceTable(ObjectReader& r, TraceColumns& columns) {
+  if (r.has("header_rows")) columns.header_rows = r.integer("header_rows", 0, kMaxColumn);
+  static constexpr std::array<std::string_view, 5> kDelimiters{"auto", "comma", "semicolon", "tab", "whitespace"};
+  columns.delimiter = trace_text::delimiterFromName(r.choice("delimiter", "auto", kDelimiters));
+}
+
+// `time_column` and `columns` (x y z, or x y z rx ry rz); absent: the classic seven-field rows.
+void parsePoseTraceColumns(ObjectReader& r, TraceColumns& columns) {
+  if (!r.has("time_column") && !r.has("columns")) return;
+  columns.time = r.integer("time_column", 1, 1, kMaxColumn);
+  columns.row_width = 0;
+  if (const json* chosen = r.optional("columns")) {
+    const Location at = r.at("columns");
+    requireArray(*chosen, at, 3, 6, "3 column numbers (x y z) or 6 (x y z rx ry rz), counted from 1");
+    if (chosen->size() != 3 && chosen->size() != 6)
+      fail(at, "wrong number of columns", *chosen, "3 column numbers (x y z) or 6 (x y z rx ry rz), counted from 1");
+    columns.values.clear();
+    for (std::size_t k = 0; k < chosen->size(); ++k) {
+      const int column = columnNumber((*chosen)[k], at.child(k));
+      if (column == columns.time)
+        fail(at.child(k), "is the time column", column,
+             "a column other than time_column " + std::to_string(columns.time));
+      for (std::size_t j = 0; j < k; ++j)
+        if (columns.values[j] == column)
+          fail(at.child(k), "column chosen twice (also at " + at.child(j).pointer + ")", column,
+               "a different column for each value");
+      columns.values.push_back(column);
+    }
+  }
+  for (const int column : columns.values)
+    if (column == columns.time)
+      fail(r.at("time_column"), "is also a value column (\"columns\" defaults to [2, 3, 4, 5, 6, 7])", column,
+           "a time column outside \"columns\"");
+}
+
+// `time_column` and `value_column`; absent: the classic two-field rows.
+void parseSurrogateColumns(ObjectReader& r, TraceColumns& columns) {
+  if (!r.has("time_column") && !r.has("value_column")) return;
+  columns.time = r.integer("time_column", 1, 1, kMaxColumn);
+  const int value = r.integer("value_column", 2, 1, kMaxColumn);
+  if (value == columns.time) {
+    const bool value_given = r.has("value_column");
+    fail(r.at(value_given ? "value_column" : "time_column"),
+         value_given ? "is also the time column" : "is also the value column (value_column defaults to 2)", value,
+         "different columns for time and value");
+  }
+  columns.values = {value};
+  columns.row_width = 0;
+}
+
+// --- Sources (continued) -----------------------------------------------------------
+
 TrajectorySource parsePoseTrace(ObjectReader& r, const TrajectoryContext& context) {
   PoseTraceSourceSpec s;
   s.file = filePath(r, context);
   static constexpr std::array<std::string_view, 3> kLength{"m", "cm", "mm"};
   static constexpr std::array<std::string_view, 2> kAngle{"rad", "deg"};
   static constexpr std::array<std::string_view, 2> kTime{"s", "ms"};
+  parsePoseTraceColumns(r, s.options.columns);
+  parseTraceTable(r, s.options.columns);
   s.options.length_unit = r.choice("length_unit", "m", kLength);
+  if (s.options.columns.values.size() == 3 && r.has("angle_unit"))
+    fail(r.at("angle_unit"), "has no effect: three columns are x y z, a trace without rotation",
+         *r.optional("angle_unit"), "no angle_unit, or six columns");
   s.options.angle_unit = r.choice("angle_unit", "rad", kAngle);
   s.options.time_unit = r.choice("time_unit", "s", kTime);
   if (const json* axes = r.optional("source_axes")) {
@@ -158,15 +227,41 @@ TrajectorySource parsePoseTrace(ObjectReader& r, const TrajectoryContext& contex
   return s;
 }
 
+// The signal's declared unit, which must suit the axis; "" when not declared.
+std::string surrogateValueUnit(ObjectReader& r, bool rotational) {
+  const json* unit = r.optional("value_unit");
+  if (!unit) return "";
+  const std::string name = readString(*unit, r.at("value_unit"));
+  static constexpr std::array<std::string_view, 3> kLength{"m", "cm", "mm"};
+  static constexpr std::array<std::string_view, 2> kAngle{"rad", "deg"};
+  const std::span<const std::string_view> accepted =
+      rotational ? std::span<const std::string_view>(kAngle) : std::span<const std::string_view>(kLength);
+  for (const std::string_view known : accepted)
+    if (name == known) return name;
+  fail(r.at("value_unit"),
+       rotational ? "a rotational axis takes an angle unit" : "a translational axis takes a length unit", name,
+       rotational ? "one of \"rad\", \"deg\"" : "one of \"m\", \"cm\", \"mm\"");
+}
+
 TrajectorySource parseSurrogate(ObjectReader& r, const TrajectoryContext& context) {
   SurrogateSourceSpec s;
   s.file = filePath(r, context);
   s.options.axis = poseAxis(r, "axis", "z");
   const bool rotational = s.options.axis >= kRoll;
-  s.options.gain = coordinateValue(r, "gain", rotational, rotational ? kDeg : 1.0);
+  s.options.value_unit = surrogateValueUnit(r, rotational);
+  if (s.options.value_unit.empty()) {
+    s.options.gain = coordinateValue(r, "gain", rotational, rotational ? kDeg : 1.0);
+  } else {
+    // The unit converts the signal; the gain is left a plain factor (calibration, sign).
+    if (r.has("gain_deg"))
+      fail(r.at("gain_deg"), "with value_unit the gain is a plain factor", *r.optional("gain_deg"), "\"gain\"");
+    s.options.gain = r.number("gain", 1.0, anyNumber());
+  }
   s.options.offset = coordinateValue(r, "offset", rotational, 0.0);
   static constexpr std::array<std::string_view, 2> kTime{"s", "ms"};
   s.options.time_unit = r.choice("time_unit", "s", kTime);
+  parseSurrogateColumns(r, s.options.columns);
+  parseTraceTable(r, s.options.columns);
   return s;
 }
 

@@ -264,6 +264,98 @@ TEST(TrajectoryParser, Issue14Case08_SourcesThatWouldNeverFinishAreRefused) {
               HasSubstr("p.json: /trajectories/0: "));
 }
 
+TEST(TrajectoryParser, TraceColumnsUnitsAndHeaderRowsMapToTheReaderOptions) {
+  const Project p = withTrajectories(json::parse(R"([
+      {"name": "s", "type": "surrogate", "file": "belt.csv", "axis": "z", "time_column": 3, "value_column": 1,
+       "value_unit": "cm", "gain": -1, "time_unit": "ms", "header_rows": 0, "delimiter": "comma"},
+      {"name": "r", "type": "surrogate", "file": "belt.csv", "axis": "roll", "value_unit": "deg", "offset_deg": 2},
+      {"name": "t", "type": "pose_trace", "file": "trace.txt", "time_column": 2, "columns": [5, 4, 1],
+       "length_unit": "cm", "delimiter": "semicolon"},
+      {"name": "d", "type": "surrogate", "file": "belt.csv"},
+      {"name": "e", "type": "pose_trace", "file": "trace.txt"}])"));
+  const SurrogateOptions& s = std::get<SurrogateSourceSpec>(p.trajectories[0].source).options;
+  EXPECT_EQ(s.columns.time, 3);
+  EXPECT_EQ(s.columns.values, std::vector<int>{1});
+  EXPECT_EQ(s.columns.row_width, 0);
+  EXPECT_EQ(s.columns.header_rows, 0);
+  EXPECT_EQ(s.columns.delimiter, TraceDelimiter::Comma);
+  EXPECT_EQ(s.value_unit, "cm");
+  EXPECT_DOUBLE_EQ(s.gain, -1.0);  // a plain factor beside a declared unit
+  const SurrogateOptions& r = std::get<SurrogateSourceSpec>(p.trajectories[1].source).options;
+  EXPECT_EQ(r.value_unit, "deg");
+  EXPECT_DOUBLE_EQ(r.gain, 1.0);
+  EXPECT_NEAR(r.offset, 2 * kDeg, 1e-15);
+  const PoseTraceOptions& t = std::get<PoseTraceSourceSpec>(p.trajectories[2].source).options;
+  EXPECT_EQ(t.columns.time, 2);
+  EXPECT_EQ(t.columns.values, (std::vector<int>{5, 4, 1}));
+  EXPECT_EQ(t.columns.row_width, 0);
+  EXPECT_FALSE(t.columns.header_rows.has_value());
+  EXPECT_EQ(t.columns.delimiter, TraceDelimiter::Semicolon);
+  // Without the new keys the classic layouts, exactly as before.
+  const SurrogateOptions& d = std::get<SurrogateSourceSpec>(p.trajectories[3].source).options;
+  EXPECT_EQ(d.columns.time, 1);
+  EXPECT_EQ(d.columns.values, std::vector<int>{2});
+  EXPECT_EQ(d.columns.row_width, 2);
+  EXPECT_FALSE(d.columns.header_rows.has_value());
+  EXPECT_EQ(d.columns.delimiter, TraceDelimiter::Auto);
+  EXPECT_EQ(d.value_unit, "");
+  const PoseTraceOptions& e = std::get<PoseTraceSourceSpec>(p.trajectories[4].source).options;
+  EXPECT_EQ(e.columns.values, (std::vector<int>{2, 3, 4, 5, 6, 7}));
+  EXPECT_EQ(e.columns.row_width, 7);
+}
+
+TEST(TrajectoryParser, TraceColumnMistakesAreNamedByPointerValueAndExpectation) {
+  struct Case {
+    const char* what;
+    const char* trajectories;
+    const char* expected;
+  };
+  const Case cases[] = {
+      {"value column is the time column",
+       R"([{"name": "a", "type": "surrogate", "file": "b.csv", "time_column": 3, "value_column": 3}])",
+       "p.json: /trajectories/0/value_column: is also the time column: got 3, expected different columns for time "
+       "and value"},
+      {"time column on the default value column", R"([{"name": "a", "type": "surrogate", "file": "b.csv",
+          "time_column": 2}])",
+       "p.json: /trajectories/0/time_column: is also the value column (value_column defaults to 2): got 2"},
+      {"column zero", R"([{"name": "a", "type": "surrogate", "file": "b.csv", "value_column": 0}])",
+       "p.json: /trajectories/0/value_column: out of range: got 0, expected an integer in [1, 1000000]"},
+      {"column chosen twice", R"([{"name": "a", "type": "pose_trace", "file": "t.txt", "columns": [2, 3, 2]}])",
+       "p.json: /trajectories/0/columns/2: column chosen twice (also at /trajectories/0/columns/0): got 2"},
+      {"time column among the values", R"([{"name": "a", "type": "pose_trace", "file": "t.txt", "time_column": 4,
+          "columns": [2, 3, 4]}])",
+       "p.json: /trajectories/0/columns/2: is the time column: got 4, expected a column other than time_column 4"},
+      {"time column among the default values", R"([{"name": "a", "type": "pose_trace", "file": "t.txt",
+          "time_column": 5}])",
+       "p.json: /trajectories/0/time_column: is also a value column"},
+      {"four columns", R"([{"name": "a", "type": "pose_trace", "file": "t.txt", "columns": [2, 3, 4, 5]}])",
+       "p.json: /trajectories/0/columns: wrong number of columns: got [2,3,4,5], expected 3 column numbers"},
+      {"a fractional column", R"([{"name": "a", "type": "pose_trace", "file": "t.txt", "columns": [2, 3.5, 4]}])",
+       "p.json: /trajectories/0/columns/1: wrong type"},
+      {"angles of a translation-only trace", R"([{"name": "a", "type": "pose_trace", "file": "t.txt",
+          "columns": [2, 3, 4], "angle_unit": "deg"}])",
+       "p.json: /trajectories/0/angle_unit: has no effect: three columns are x y z"},
+      {"negative header rows", R"([{"name": "a", "type": "surrogate", "file": "b.csv", "header_rows": -1}])",
+       "p.json: /trajectories/0/header_rows: out of range: got -1"},
+      {"unknown delimiter", R"([{"name": "a", "type": "pose_trace", "file": "t.txt", "delimiter": "|"}])",
+       "p.json: /trajectories/0/delimiter: "},
+      {"angle unit on a translation", R"([{"name": "a", "type": "surrogate", "file": "b.csv", "axis": "z",
+          "value_unit": "deg"}])",
+       "p.json: /trajectories/0/value_unit: a translational axis takes a length unit: got \"deg\", expected one of "
+       "\"m\", \"cm\", \"mm\""},
+      {"length unit on a rotation", R"([{"name": "a", "type": "surrogate", "file": "b.csv", "axis": "yaw",
+          "value_unit": "mm"}])",
+       "p.json: /trajectories/0/value_unit: a rotational axis takes an angle unit: got \"mm\""},
+      {"degree gain beside a declared unit", R"([{"name": "a", "type": "surrogate", "file": "b.csv",
+          "axis": "roll", "value_unit": "deg", "gain_deg": 2}])",
+       "p.json: /trajectories/0/gain_deg: with value_unit the gain is a plain factor: got 2, expected \"gain\""},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    EXPECT_THAT(errorFor(json::parse(c.trajectories)), HasSubstr(c.expected));
+  }
+}
+
 TEST(TrajectoryParser, TrajectoryJobsMustNameAnExistingTrajectory) {
   json doc = exampleDocument("organ_breathing.json");
   doc["jobs"] = json::parse(R"([{"name": "j", "kind": "trajectory", "trajectory": "breathin"}])");
