@@ -157,6 +157,7 @@ nlohmann::json trajectorySummaryJson(const Model& model, const TrajectorySpec& s
                             {"actuators", actuatorsJson(model, analysis)},
                             {"limits", limitsJson(model, analysis)}};
   if (built.fit_scale) summary["fit_scale"] = *built.fit_scale;
+  if (!built.fit_binding.empty()) summary["fit_binding"] = built.fit_binding;
   return summary;
 }
 

@@ -3,8 +3,10 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -265,6 +267,110 @@ class ScaledMotion {
   std::vector<Vec6> offsets_;  // position offset, then rotation vector (or rpy offset)
 };
 
+// The first limit one sample crosses.
+struct SampleFailure {
+  TrajectoryViolation::Kind kind = TrajectoryViolation::Kind::Position;  // Position: an IK limit
+  int actuator = 0;
+  double value = 0.0, limit = 0.0;  // Velocity, Acceleration: the signed rate and the bound on its side
+};
+
+// Checks a sampled motion against the limits scaleToFit keeps: every IK limit
+// at each sample and, with three samples or more, the actuators' velocity and
+// acceleration limits on the three-point differences actuatorTrajectory takes
+// (the same weights, so a fitted result passes the limit check of the built
+// trajectory). A sample's rates need its stencil, the neighbours at both
+// sides (two on one side at the ends), so a check in time order judges sample
+// k once the IK of sample k + 1 is known.
+class FitCheck {
+ public:
+  using PoseAt = std::function<Pose(int)>;
+
+  FitCheck(const Model& model, const std::vector<double>& times, int& ik_evaluations)
+      : model_(model), times_(times), ik_evaluations_(ik_evaluations) {
+    for (const ActuatorLimits& l : model.actuator_limits)
+      rates_limited_ = rates_limited_ || l.max_velocity > 0.0 || l.max_acceleration > 0.0;
+    rates_limited_ = rates_limited_ && times.size() >= 3;
+  }
+
+  // What fails at sample k of the motion, or nullopt if it fits.
+  std::optional<SampleFailure> failureAt(const PoseAt& pose_at, int k) {
+    const IkResult ik = solve(pose_at(k));
+    if (!ik.withinLimits()) return SampleFailure{};
+    if (!rates_limited_) return std::nullopt;
+    const int c = threePointWeights(times_, k).centre;
+    std::array<VecN, 3> q;
+    for (int j = c - 1; j <= c + 1; ++j) q[slot(j)] = j == k ? ik.actuators : solve(pose_at(j)).actuators;
+    return rateFailure(k, q);
+  }
+
+  // The earliest failing sample, or -1 if every sample fits.
+  int firstFailure(const PoseAt& pose_at) {
+    const int n = static_cast<int>(times_.size());
+    std::array<VecN, 3> q;       // IK values of the last three samples, by slot()
+    std::array<bool, 3> fits{};  // their IK limits
+    for (int k = 0; k < n; ++k) {
+      const IkResult ik = solve(pose_at(k));
+      q[slot(k)] = ik.actuators;
+      fits[slot(k)] = ik.withinLimits();
+      if (!rates_limited_) {
+        if (!fits[slot(k)]) return k;
+        continue;
+      }
+      // Samples whose stencil is complete now: 0 and 1 at k = 2, then k - 1, and the last one at the end.
+      for (int j = k == 2 ? 0 : k - 1; j <= (k == n - 1 ? k : k - 1); ++j) {
+        if (j < 0 || k < 2) continue;
+        if (!fits[slot(j)] || rateFailure(j, q)) return j;
+      }
+    }
+    return -1;
+  }
+
+ private:
+  static int slot(int k) { return k % 3; }
+
+  IkResult solve(const Pose& pose) {
+    ++ik_evaluations_;
+    return inverseKinematics(model_, pose);
+  }
+
+  // The first actuator whose velocity, then acceleration, at sample k exceeds
+  // its limit; q holds the stencil's IK values by slot(). NaN rates (a leg that
+  // cannot close nearby, reported by its own sample) never fail here.
+  std::optional<SampleFailure> rateFailure(int k, const std::array<VecN, 3>& q) const {
+    const ThreePointWeights w = threePointWeights(times_, k);
+    const VecN& a = q[slot(w.centre - 1)];
+    const VecN& b = q[slot(w.centre)];
+    const VecN& c = q[slot(w.centre + 1)];
+    for (const auto kind : {TrajectoryViolation::Kind::Velocity, TrajectoryViolation::Kind::Acceleration}) {
+      const double* weights = kind == TrajectoryViolation::Kind::Velocity ? w.first : w.second;
+      for (int i = 0; i < model_.legCount(); ++i) {
+        const ActuatorLimits& l = model_.actuator_limits[i];
+        const double bound = kind == TrajectoryViolation::Kind::Velocity ? l.max_velocity : l.max_acceleration;
+        if (!(bound > 0.0)) continue;
+        const double rate = weights[0] * a[i] + weights[1] * b[i] + weights[2] * c[i];
+        if (std::abs(rate) > bound) return SampleFailure{kind, i, rate, std::copysign(bound, rate)};
+      }
+    }
+    return std::nullopt;
+  }
+
+  const Model& model_;
+  const std::vector<double>& times_;
+  int& ik_evaluations_;
+  bool rates_limited_ = false;
+};
+
+// "%.6f" with the unit, and degrees beside radians.
+std::string rateText(double value, const std::string& unit, bool rotary) {
+  char buf[96];
+  if (rotary)
+    std::snprintf(buf, sizeof buf, "%.4f %s (%.3f deg%s)", value, unit.c_str(), value * 180.0 / kPi,
+                  unit.substr(3).c_str());
+  else
+    std::snprintf(buf, sizeof buf, "%.6f %s", value, unit.c_str());
+  return buf;
+}
+
 }  // namespace
 
 PoseTrajectory resample(const PoseTrajectory& trajectory, double rate_hz) {
@@ -406,6 +512,48 @@ PoseTrajectory crop(const PoseTrajectory& trajectory, double t_begin, double t_e
   return out;
 }
 
+std::string ScaleToFitResult::bindingKind() const {
+  if (binding) return "position";
+  if (rate_binding) return trajectoryViolationKindName(rate_binding->kind);
+  return "";
+}
+
+std::string ScaleToFitResult::describeBinding() const {
+  if (binding) return binding->describe();
+  if (!rate_binding) return "";
+  const TrajectoryViolation& v = *rate_binding;
+  const bool rotary = v.unit.rfind("rad", 0) == 0;
+  return "leg " + std::to_string(v.actuator + 1) + " " + trajectoryViolationKindName(v.kind) + " " +
+         rateText(v.value, v.unit, rotary) + " beyond +-" + rateText(std::abs(v.limit), v.unit, rotary);
+}
+
+namespace {
+
+// Fills the binding of `result` from what fails at sample k of the motion scaled by u.
+void describeBindingAt(const Model& model, const ScaledMotion& motion, const std::vector<double>& times, double u,
+                       int k, const SampleFailure& failure, ScaleToFitResult& result) {
+  result.binding_sample = k;
+  result.binding_time = times[k];
+  if (failure.kind == TrajectoryViolation::Kind::Position) {
+    const IkResult ik = inverseKinematics(model, motion.at(k, u));
+    ++result.ik_evaluations;
+    if (!ik.violations.empty()) result.binding = ik.violations.front();
+    return;
+  }
+  TrajectoryViolation v;
+  v.time = v.end_time = times[k];
+  v.actuator = failure.actuator;
+  v.kind = failure.kind;
+  v.value = failure.value;
+  v.limit = failure.limit;
+  v.margin = std::abs(failure.limit) - std::abs(failure.value);
+  v.samples = 1;
+  v.unit = std::string(model.actuatorUnit()) + (failure.kind == TrajectoryViolation::Kind::Velocity ? "/s" : "/s^2");
+  result.rate_binding = v;
+}
+
+}  // namespace
+
 ScaleToFitResult scaleToFit(const Model& model, const PoseTrajectory& trajectory, const Pose& centre, double margin,
                             double tolerance) {
   if (!std::isfinite(margin) || margin < 0.0)
@@ -425,29 +573,27 @@ ScaleToFitResult scaleToFit(const Model& model, const PoseTrajectory& trajectory
   ScaleToFitResult result;
   const ScaledMotion motion(model, trajectory, centre);
   const int n = motion.size();
+  FitCheck check(model, trajectory.times, result.ik_evaluations);
   int hint = 0;  // the sample that failed last: checked first, as it most likely fails again
   auto firstFailure = [&](double u, bool in_time_order) -> int {
-    if (!in_time_order) {
-      ++result.ik_evaluations;
-      if (!inverseKinematics(model, motion.at(hint, u)).withinLimits()) return hint;
-    }
-    for (int k = 0; k < n; ++k) {
-      ++result.ik_evaluations;
-      if (!inverseKinematics(model, motion.at(k, u)).withinLimits()) {
-        hint = k;
-        return k;
-      }
-    }
-    return -1;
+    const FitCheck::PoseAt scaled = [&](int k) { return motion.at(k, u); };
+    if (!in_time_order && check.failureAt(scaled, hint)) return hint;
+    const int k = check.firstFailure(scaled);
+    if (k >= 0) hint = k;
+    return k;
+  };
+  // The binding limit: what fails first at a scale just above the fit.
+  auto bind = [&](double u) {
+    const int k = firstFailure(u, true);
+    if (k < 0) return;  // u is known to fail, so a sample does; kept safe all the same
+    const FitCheck::PoseAt scaled = [&](int j) { return motion.at(j, u); };
+    describeBindingAt(model, motion, trajectory.times, u, k, check.failureAt(scaled, k).value_or(SampleFailure{}),
+                      result);
   };
 
   const double u_max = 1.0 + margin;
   // s = 1 when the input itself and the motion enlarged by (1 + margin) fit.
-  bool input_fits = true;
-  for (int k = 0; k < n && input_fits; ++k) {
-    ++result.ik_evaluations;
-    input_fits = inverseKinematics(model, trajectory.poses[k]).withinLimits();
-  }
+  const bool input_fits = check.firstFailure([&](int k) { return trajectory.poses[k]; }) < 0;
   if (input_fits && firstFailure(u_max, false) < 0) {
     result.trajectory = trajectory;
     result.scale = 1.0;
@@ -466,23 +612,17 @@ ScaleToFitResult scaleToFit(const Model& model, const PoseTrajectory& trajectory
         hi = mid;
     }
     if (lo <= 0.0) {
-      const int k = firstFailure(hi, true);
-      const IkResult ik = inverseKinematics(model, motion.at(k, hi));
+      bind(hi);
       fault("scaleToFit", "",
             "no positive scale fits " + named(trajectory) + " about centre " + poseText(centre) +
-                " (the centre lies on a limit): sample " + std::to_string(k) + ": " +
-                (ik.violations.empty() ? std::string("a leg cannot close") : ik.violations.front().describe()));
+                " (the centre lies on a limit): sample " + std::to_string(result.binding_sample) + ": " +
+                (result.bindingKind().empty() ? std::string("a leg cannot close") : result.describeBinding()));
     }
     const double s = lo / u_max;
     // Verification of the monotone assumption: the result itself must fit too
     // (lo was verified over every sample when the bisection accepted it).
     if (margin == 0.0 || firstFailure(s, true) < 0) {
-      const int k = firstFailure(hi, true);
-      const IkResult ik = inverseKinematics(model, motion.at(k, hi));
-      ++result.ik_evaluations;
-      if (!ik.violations.empty()) result.binding = ik.violations.front();
-      result.binding_sample = k;
-      result.binding_time = trajectory.times[k];
+      bind(hi);
       result.scale = s;
       result.samples_checked = n;
       break;

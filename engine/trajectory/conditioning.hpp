@@ -31,6 +31,7 @@
 #include "engine/kinematics/kinematics.hpp"
 #include "engine/model/model.hpp"
 #include "engine/trajectory/pose_trajectory.hpp"
+#include "engine/trajectory/trajectory_limits.hpp"
 
 namespace stewart {
 
@@ -103,27 +104,50 @@ struct ScaleToFitResult {
   double scale = 1.0;         // s in (0, 1]
   int samples_checked = 0;    // samples verified within limits at s and at s (1 + margin): every sample
   int ik_evaluations = 0;     // IK solves spent in total (bisection and verification)
-  // The limit that stops a larger scale: the first (in time) violation of the
-  // first failing sample at the bisection's upper bound, within `tolerance` of
-  // s (1 + margin). Empty when scale == 1.
+  // The limit that stops a larger scale: the first violated limit of the
+  // first (in time) failing sample at the bisection's upper bound, within
+  // `tolerance` of s (1 + margin). Either an IK limit (`binding`: stroke or
+  // crank range, a joint cone, a leg that cannot close, ...; a "position"
+  // limit) or an actuator's velocity or acceleration limit (`rate_binding`,
+  // kind Velocity or Acceleration, value and bound signed, one sample). Both
+  // empty when scale == 1.
   std::optional<LimitViolation> binding;
+  std::optional<TrajectoryViolation> rate_binding;
   int binding_sample = -1;                                         // index of that sample
   double binding_time = std::numeric_limits<double>::quiet_NaN();  // s
+
+  // "position" (an IK limit), "velocity" or "acceleration"; "" when nothing binds.
+  std::string bindingKind() const;
+  // The binding limit in words, e.g. "leg 1 lower joint cone angle 0.6981 rad
+  // (40.000 deg) above max ..." or "leg 2 velocity -0.600000 m/s beyond
+  // +-0.600000 m/s"; "" when nothing binds.
+  std::string describeBinding() const;
 };
 
-// Largest s in (0, 1] such that the motion scaled by s about `centre` is within
-// every IK limit (inverseKinematics().withinLimits()) at every sample, with a
-// margin: the motion must stay within the limits even when scaled by
-// s (1 + margin). Scaling by u: positions c + u (p - c); rotations R_c exp(u r)
+// Largest s in (0, 1] such that the motion scaled by s about `centre` is
+// within the limits at every sample, with a margin: the motion must stay
+// within the limits even when scaled by s (1 + margin). The limits are every
+// IK limit (inverseKinematics().withinLimits(): stroke or crank range, joint
+// cones, closure, ...) and, for three samples or more, each actuator's
+// velocity and acceleration limit (ActuatorLimits; 0 = not limited), on the
+// rates that actuatorTrajectory computes from the scaled poses (three-point
+// differences of the IK values, as the limit check of a built trajectory
+// sees them). Velocities and accelerations grow about linearly with the
+// scale, so a rate-bound result moves at about limit / (1 + margin); exactly,
+// the result enlarged by (1 + margin) reaches the limit.
+//
+// Scaling by u: positions c + u (p - c); rotations R_c exp(u r)
 // with r the rotation vector of R_c^T R (the rotation relative to the centre
 // orientation, in the centre's frame). For families that hold a rotational
 // coordinate fixed (the 3-RSS lift's yaw) rotations are scaled linearly in
-// unwrapped rpy instead, so held coordinates stay exactly zero.
+// unwrapped rpy instead, so held coordinates stay exactly zero. Times are
+// never changed: only the amplitude is scaled.
 //
 // Search: bisection on the scale u = s (1 + margin) over (0, 1 + margin],
 // assuming the set of fitting scales is an interval [0, u*] (true when every
 // limit value moves monotonically away from the centre along the scaled
-// motion, which holds for the limits of all three families in practice). The
+// motion, which holds for the limits of all three families in practice;
+// actuator rates are nearly proportional to u). The
 // assumption is checked: the trajectory is verified at s and at s (1 + margin)
 // over every sample; if a sample fails, the search continues below it. Stops
 // when the bracket is narrower than `tolerance` (absolute, in scale). If the

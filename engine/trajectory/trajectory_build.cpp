@@ -164,8 +164,11 @@ PoseTrajectory condition(const Model& model, const PoseTrajectory& in, const Con
             ScaleToFitResult fit = scaleToFit(model, in, model.home, s.margin);
             built.fit_scale = fit.scale;
             std::string note = "scaled to fit with margin " + number(s.margin) + ": scale " + number(fit.scale);
-            if (fit.binding)
-              note += ", limited by " + fit.binding->describe() + " at t = " + number(fit.binding_time) + " s";
+            built.fit_binding = fit.bindingKind();
+            if (!built.fit_binding.empty()) {
+              note += ", limited by " + fit.describeBinding() + " at t = " + number(fit.binding_time) + " s";
+              note += " (" + built.fit_binding + " limit)";
+            }
             built.notes.push_back(note);
             return std::move(fit.trajectory);
           },

@@ -10,6 +10,7 @@
 
 #include "engine/core/error.hpp"
 #include "engine/kinematics/kinematics.hpp"
+#include "engine/trajectory/trajectory_limits.hpp"
 #include "tests/engine/test_models.hpp"
 
 namespace stewart {
@@ -419,6 +420,13 @@ bool allWithinLimits(const Model& m, const PoseTrajectory& t) {
   return true;
 }
 
+// The model with its actuator velocity and acceleration limits removed, for
+// tests of the IK limits alone (motions faster than the test models allow).
+Model ikLimitsOnly(Model m) {
+  for (ActuatorLimits& l : m.actuator_limits) l.max_velocity = l.max_acceleration = 0.0;
+  return m;
+}
+
 TEST(ConditioningScaleToFit, HeaveTwiceTheStrokeScalesToHalf) {
   const Model m = test::regularHexapod();
   const Pose centre = m.home;
@@ -454,7 +462,7 @@ TEST(ConditioningScaleToFit, HeaveTwiceTheStrokeScalesToHalf) {
 }
 
 TEST(ConditioningScaleToFit, SixAxisMotionFitsAtBoundary) {
-  const Model m = test::irregularHexapod();
+  const Model m = ikLimitsOnly(test::irregularHexapod());
   const Pose centre = m.home + makePose(0.02, -0.01, 0.05, 0.01, 0, 0.02);
   const SineMotion motion;
   Vec6 big = 2.5 * test::motionAmplitude(m);
@@ -487,7 +495,7 @@ TEST(ConditioningScaleToFit, SixAxisMotionFitsAtBoundary) {
 }
 
 TEST(ConditioningScaleToFit, FittingMotionIsUnchanged) {
-  const Model m = test::regularHexapod();
+  const Model m = ikLimitsOnly(test::regularHexapod());
   const SineMotion motion;
   const Vec6 small = 0.3 * test::motionAmplitude(m);
   const PoseTrajectory in = sampled(uniformTimes(20.0, 101), [&](double t) {
@@ -507,7 +515,7 @@ TEST(ConditioningScaleToFit, FittingMotionIsUnchanged) {
 
 TEST(ConditioningScaleToFit, MarginCanForceScaling) {
   // Fits as given, but not when enlarged by 50 %.
-  const Model m = test::regularHexapod();
+  const Model m = ikLimitsOnly(test::regularHexapod());
   const double l0 = inverseKinematics(m, m.home).actuators[0];
   const double reach = std::sqrt(2.6 * 2.6 - (l0 * l0 - 4.0)) - 2.0;
   const PoseTrajectory in = sampled(uniformTimes(10.0, 11), [&](double t) {
@@ -558,6 +566,152 @@ TEST(ConditioningScaleToFit, CentreOutsideLimitsThrows) {
   EXPECT_THROW(scaleToFit(m, in, m.home, std::nan("")), InputError);
   EXPECT_THROW(scaleToFit(m, in, m.home, 0.1, 0.0), InputError);
   EXPECT_THROW(scaleToFit(m, PoseTrajectory{}, m.home, 0.1), InputError);
+}
+
+// --- scaleToFit with actuator velocity and acceleration limits -----------------
+
+// Peak |velocity| or |acceleration| over all actuators, as the limit check of a built trajectory computes them.
+double peakRate(const Model& m, const PoseTrajectory& t, TrajectoryViolation::Kind kind) {
+  const ActuatorTrajectory a = actuatorTrajectory(m, t.times, t.poses);
+  return (kind == TrajectoryViolation::Kind::Velocity ? a.velocity : a.acceleration).cwiseAbs().maxCoeff();
+}
+
+// The input scaled by u about the centre (scaledPose at every sample).
+PoseTrajectory scaledBy(const PoseTrajectory& t, const Pose& centre, double u) {
+  PoseTrajectory out = t;
+  for (Pose& p : out.poses) p = scaledPose(centre, p, u);
+  return out;
+}
+
+// A heave sine about home: z = home z + amplitude sin(2 pi f t), `rate_hz` for `duration` s.
+PoseTrajectory heaveSine(const Model& m, double amplitude, double frequency_hz, double rate_hz, double duration) {
+  return sampled(uniformTimes(rate_hz, static_cast<int>(std::lround(duration * rate_hz)) + 1), [&](double t) {
+    Pose p = m.home;
+    p[kZ] += amplitude * std::sin(2 * kPi * frequency_hz * t);
+    return p;
+  });
+}
+
+// A heave sine whose peak actuator rate of `kind` is `factor` times the test hexapod's limit.
+PoseTrajectory heaveOverRateLimit(const Model& m, TrajectoryViolation::Kind kind, double frequency_hz, double factor) {
+  const double limit = kind == TrajectoryViolation::Kind::Velocity ? m.actuator_limits[0].max_velocity
+                                                                   : m.actuator_limits[0].max_acceleration;
+  const double probe = 0.01;
+  const double rate = peakRate(m, heaveSine(m, probe, frequency_hz, 200.0, 2.0), kind);
+  return heaveSine(m, probe * factor * limit / rate, frequency_hz, 200.0, 2.0);
+}
+
+TEST(ConditioningScaleToFit, VelocityLimitBindsBeforeTheStrokeAndIsMetExactly) {
+  const Model m = test::regularHexapod();  // 0.6 m/s, 6 m/s^2 per leg
+  const PoseTrajectory in = heaveOverRateLimit(m, TrajectoryViolation::Kind::Velocity, 0.8, 1.5);
+  const ScaleToFitResult ik_only = scaleToFit(ikLimitsOnly(m), in, m.home, 0.0);
+  ASSERT_EQ(ik_only.scale, 1.0);  // the stroke alone would keep the motion as it is
+  const ScaleToFitResult r = scaleToFit(m, in, m.home, 0.0);
+  EXPECT_LT(r.scale, 0.75);
+  EXPECT_GT(r.scale, 0.6);
+  EXPECT_EQ(r.bindingKind(), "velocity");
+  EXPECT_FALSE(r.binding.has_value());
+  ASSERT_TRUE(r.rate_binding.has_value());
+  EXPECT_EQ(r.rate_binding->kind, TrajectoryViolation::Kind::Velocity);
+  EXPECT_EQ(r.rate_binding->unit, "m/s");
+  EXPECT_NEAR(std::abs(r.rate_binding->value), 0.6, 1e-8);
+  EXPECT_GT(std::abs(r.rate_binding->value), 0.6);
+  EXPECT_EQ(std::abs(r.rate_binding->limit), 0.6);
+  EXPECT_EQ(r.binding_time, in.times[r.binding_sample]);
+  EXPECT_THAT(r.describeBinding(),
+              ::testing::MatchesRegex("leg [1-6] velocity -?0\\.60000[0-9] m/s beyond \\+-0\\.600000 m/s"));
+  // The scaled motion's fastest leg moves at the limit, to the bisection's tolerance.
+  const double peak = peakRate(m, r.trajectory, TrajectoryViolation::Kind::Velocity);
+  EXPECT_LE(peak, 0.6);
+  EXPECT_NEAR(peak, 0.6, 1e-8);
+  EXPECT_LT(peakRate(m, r.trajectory, TrajectoryViolation::Kind::Acceleration), 6.0);
+  // The limit check of the result agrees: within every limit.
+  LimitSummary summary;
+  checkPoseTrajectoryLimits(m, r.trajectory.times, r.trajectory.poses, 8, &summary);
+  EXPECT_TRUE(summary.withinLimits());
+}
+
+TEST(ConditioningScaleToFit, VelocityMarginMeansTheEnlargedMotionMeetsTheLimit) {
+  const Model m = test::regularHexapod();
+  const PoseTrajectory in = heaveOverRateLimit(m, TrajectoryViolation::Kind::Velocity, 0.8, 1.5);
+  const double margin = 0.1;
+  const ScaleToFitResult r = scaleToFit(m, in, m.home, margin);
+  EXPECT_EQ(r.bindingKind(), "velocity");
+  const double u = r.scale * (1 + margin);
+  EXPECT_NEAR(peakRate(m, scaledBy(in, m.home, u), TrajectoryViolation::Kind::Velocity), 0.6, 1e-8);
+  EXPECT_GT(peakRate(m, scaledBy(in, m.home, u * (1 + 1e-6)), TrajectoryViolation::Kind::Velocity), 0.6);
+  // Leg rates grow almost linearly with a heave amplitude: the result moves at limit / (1 + margin).
+  EXPECT_NEAR(peakRate(m, r.trajectory, TrajectoryViolation::Kind::Velocity), 0.6 / (1 + margin), 0.6 * 2e-3);
+  EXPECT_NEAR(r.scale, scaleToFit(m, in, m.home, 0.0).scale / (1 + margin), 2e-3);
+}
+
+TEST(ConditioningScaleToFit, AccelerationLimitBindsAFastSmallMotion) {
+  const Model m = test::regularHexapod();
+  // At 3 Hz a sine's acceleration / velocity is 2 pi 3 = 18.8 1/s, above 6 / 0.6: acceleration binds first.
+  const PoseTrajectory in = heaveOverRateLimit(m, TrajectoryViolation::Kind::Acceleration, 3.0, 1.4);
+  ASSERT_EQ(scaleToFit(ikLimitsOnly(m), in, m.home, 0.0).scale, 1.0);
+  const ScaleToFitResult r = scaleToFit(m, in, m.home, 0.0);
+  EXPECT_NEAR(r.scale, 1.0 / 1.4, 0.01);
+  EXPECT_EQ(r.bindingKind(), "acceleration");
+  ASSERT_TRUE(r.rate_binding.has_value());
+  EXPECT_EQ(r.rate_binding->unit, "m/s^2");
+  EXPECT_NEAR(std::abs(r.rate_binding->value), 6.0, 1e-7);
+  const double peak = peakRate(m, r.trajectory, TrajectoryViolation::Kind::Acceleration);
+  EXPECT_LE(peak, 6.0);
+  EXPECT_NEAR(peak, 6.0, 1e-7);
+  EXPECT_LT(peakRate(m, r.trajectory, TrajectoryViolation::Kind::Velocity), 0.6);
+  const double margin = 0.2;
+  const ScaleToFitResult with_margin = scaleToFit(m, in, m.home, margin);
+  EXPECT_NEAR(
+      peakRate(m, scaledBy(in, m.home, with_margin.scale * (1 + margin)), TrajectoryViolation::Kind::Acceleration), 6.0,
+      1e-7);
+}
+
+TEST(ConditioningScaleToFit, SlowMotionIsBoundByTheStrokeAsWithoutRateLimits) {
+  const Model m = test::regularHexapod();
+  // Twice the heave the stroke allows, over 20 s: far below the rate limits.
+  const PoseTrajectory in = heaveSine(m, 1.2, 0.05, 20.0, 20.0);
+  ASSERT_FALSE(allWithinLimits(m, in));
+  const ScaleToFitResult with_rates = scaleToFit(m, in, m.home, 0.1);
+  const ScaleToFitResult ik_only = scaleToFit(ikLimitsOnly(m), in, m.home, 0.1);
+  EXPECT_LT(with_rates.scale, 0.6);
+  EXPECT_EQ(with_rates.scale, ik_only.scale);
+  EXPECT_EQ(with_rates.bindingKind(), "position");
+  ASSERT_TRUE(with_rates.binding.has_value());
+  EXPECT_EQ(with_rates.binding->kind, LimitViolation::Kind::Stroke);
+  EXPECT_FALSE(with_rates.rate_binding.has_value());
+  EXPECT_EQ(with_rates.binding_sample, ik_only.binding_sample);
+  EXPECT_EQ(with_rates.trajectory.poses, ik_only.trajectory.poses);
+  EXPECT_EQ(with_rates.describeBinding(), ik_only.binding->describe());
+}
+
+TEST(ConditioningScaleToFit, RatesNeedThreeSamples) {
+  // Two samples a millisecond apart, a 10 mm step: 10 m/s if differenced, but no rate is defined.
+  const Model m = test::regularHexapod();
+  PoseTrajectory in;
+  in.times = {0.0, 0.001};
+  in.poses = {m.home, m.home + makePose(0, 0, 0.01, 0, 0, 0)};
+  const ScaleToFitResult r = scaleToFit(m, in, m.home, 0.1);
+  EXPECT_EQ(r.scale, 1.0);
+  EXPECT_EQ(r.bindingKind(), "");
+  EXPECT_EQ(r.describeBinding(), "");
+}
+
+TEST(ConditioningScaleToFit, RotaryAccelerationBindingIsReportedInRadiansAndDegrees) {
+  const Model m = test::rss6();  // 6 rad/s, 60 rad/s^2 per crank
+  // At 3 Hz acceleration / velocity is 2 pi 3 = 18.8 1/s, above 60 / 6: the acceleration limit binds.
+  const PoseTrajectory in = heaveOverRateLimit(m, TrajectoryViolation::Kind::Acceleration, 3.0, 1.3);
+  ASSERT_EQ(scaleToFit(ikLimitsOnly(m), in, m.home, 0.0).scale, 1.0);
+  const ScaleToFitResult r = scaleToFit(m, in, m.home, 0.0);
+  EXPECT_GT(r.scale, 0.7);  // crank angles are far from linear in heave: not 1 / 1.3
+  EXPECT_LT(r.scale, 0.9);
+  EXPECT_EQ(r.bindingKind(), "acceleration");
+  ASSERT_TRUE(r.rate_binding.has_value());
+  EXPECT_EQ(r.rate_binding->unit, "rad/s^2");
+  EXPECT_THAT(r.describeBinding(),
+              ::testing::MatchesRegex("leg [1-6] acceleration -?60\\.0000 rad/s\\^2 \\(-?3437\\.747 deg/s\\^2\\) "
+                                      "beyond \\+-60\\.0000 rad/s\\^2 \\(3437\\.747 deg/s\\^2\\)"));
+  EXPECT_NEAR(peakRate(m, r.trajectory, TrajectoryViolation::Kind::Acceleration), 60.0, 1e-6);
 }
 
 }  // namespace
