@@ -6,9 +6,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -26,9 +30,10 @@ void writeText(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-// The organ example's platform with the given trajectories, one job per trajectory.
-fs::path writeProject(const fs::path& dir, const json& trajectories) {
-  json doc = json::parse(readFile(project("organ_breathing.json")));
+// The organ example's platform (or another example's) with the given trajectories, one job per trajectory.
+fs::path writeProject(const fs::path& dir, const json& trajectories,
+                      const std::string& example = "organ_breathing.json") {
+  json doc = json::parse(readFile(project(example)));
   doc["trajectories"] = trajectories;
   doc["jobs"] = json::array();
   for (const json& t : trajectories)
@@ -247,6 +252,89 @@ TEST(CliTrajectory, RunStopsAtAMalformedRecordingButKeepsTheResultsSoFar) {
   EXPECT_THAT(results["jobs"][1]["message"].get<std::string>(), HasSubstr("bad input: trajectory 'bad'"));
   EXPECT_EQ(results["status"], "failed");
   EXPECT_TRUE(fs::exists(dir / "out" / "good_trajectory.csv"));
+}
+
+// A 7-column export without a header: amplitude [cm] in column 1, time [ms] in
+// column 3, other channels elsewhere; 30 cm of heave at 0.6 Hz, 200 Hz for 5 s.
+// `bad_line` (1-based) gets "x" as its time.
+std::string sevenColumnBelt(int bad_line = -1) {
+  std::string text;
+  for (int k = 0; k <= 1000; ++k) {
+    const double t_ms = 5.0 * k;
+    const double amplitude_cm = 30.0 * std::sin(2.0 * std::numbers::pi * 0.6 * t_ms / 1000.0);
+    text += std::to_string(amplitude_cm) + "," + std::to_string(k % 7) + "," +
+            (k + 1 == bad_line ? std::string("x") : std::to_string(t_ms)) + ",1,2,3,4\n";
+  }
+  return text;
+}
+
+json sevenColumnSource() {
+  return {{"name", "belt"},     {"type", "surrogate"},
+          {"file", "belt.csv"}, {"axis", "z"},
+          {"time_column", 3},   {"value_column", 1},
+          {"value_unit", "cm"}, {"time_unit", "ms"},
+          {"header_rows", 0},   {"conditioning", json::array({{{"step", "scale_to_fit"}, {"margin", 0.0}}})}};
+}
+
+// Issue 15 part 6: a recording read by its columns and units, scaled until the
+// fastest leg of the 8-DOF simulator moves at its 0.6 m/s limit (the stroke alone would keep it whole).
+TEST(CliTrajectory, SevenColumnSurrogateIsReadByItsColumnsAndScaledToTheVelocityLimit) {
+  const fs::path dir = scratchDir();
+  writeText(dir / "belt.csv", sevenColumnBelt());
+  const fs::path p = writeProject(dir, json::array({sevenColumnSource()}), "dlr_8dof.json");
+  const fs::path csv = dir / "belt_trajectory.csv";
+  const CliResult r = runCli({"trajectory", p.string(), "--json", "--out", csv.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json s = parseOut(r);
+  EXPECT_EQ(s["fit_binding"], "velocity");
+  const double scale = s["fit_scale"].get<double>();
+  EXPECT_GT(scale, 0.5);
+  EXPECT_LT(scale, 0.65);
+  EXPECT_EQ(s["samples"], 1001);
+  EXPECT_DOUBLE_EQ(s["duration_s"].get<double>(), 5.0);
+  EXPECT_THAT(s["notes"].dump(), HasSubstr("velocity 0.600000 m/s beyond +-0.600000 m/s at t = "));
+  EXPECT_THAT(s["notes"].dump(), HasSubstr("(velocity limit)"));
+  EXPECT_EQ(s["limits"]["within_limits"], true);
+
+  // The CSV: seconds from the millisecond column, metres from the centimetre column, legs at the limit.
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  const json doc = json::parse(readFile(p));
+  const double home_z = doc["platform"]["home"]["position"][2].get<double>();
+  double peak_velocity = 0.0;
+  for (int k = 0; std::getline(in, line); ++k) {
+    std::vector<double> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(std::stod(cell));
+    ASSERT_EQ(cells.size(), 7u + 18u) << line;  // t, pose, then q, qd, qdd of 6 legs
+    EXPECT_NEAR(cells[0], 0.005 * k, 1e-12);
+    EXPECT_NEAR(cells[3], home_z + scale * 0.30 * std::sin(2.0 * std::numbers::pi * 0.6 * 0.005 * k), 1e-6) << k;
+    for (int leg = 0; leg < 6; ++leg) peak_velocity = std::max(peak_velocity, std::abs(cells[13 + leg]));
+  }
+  EXPECT_LE(peak_velocity, 0.6 + 1e-9);
+  EXPECT_NEAR(peak_velocity, 0.6, 1e-6);
+
+  // Without rate limits only the stroke counts, and the motion fits as it is.
+  const CliResult ik_only = runCli({"trajectory", p.string(), "--json", "--set", "platform.actuators.max_velocity=0",
+                                    "--set", "platform.actuators.max_acceleration=0"});
+  ASSERT_EQ(ik_only.exit_code, 0) << ik_only.err;
+  EXPECT_EQ(parseOut(ik_only)["fit_scale"], 1.0);
+}
+
+TEST(CliTrajectory, BadCellOfAChosenColumnNamesTheFileLineAndColumn) {
+  const fs::path dir = scratchDir();
+  writeText(dir / "belt.csv", sevenColumnBelt(4));
+  const fs::path p = writeProject(dir, json::array({sevenColumnSource()}), "dlr_8dof.json");
+  const CliResult r = runCli({"trajectory", p.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("trajectory 'belt': " + (dir / "belt.csv").string() +
+                               ":4: column 3 (t): not a number: got \"x\", expected a finite decimal number"));
+  json source = sevenColumnSource();
+  source["value_column"] = 3;
+  const CliResult same = runCli({"validate", writeProject(dir, json::array({source}), "dlr_8dof.json").string()});
+  EXPECT_EQ(same.exit_code, 2);
+  EXPECT_THAT(same.err, HasSubstr("/trajectories/0/value_column: is also the time column: got 3"));
 }
 
 }  // namespace
