@@ -12,13 +12,15 @@
 #include "engine/simulation/simulate.hpp"
 #include "engine/trajectory/trajectory_build.hpp"
 #include "engine/tuning/tuning.hpp"
+#include "tests/engine/simulation/simulation_test_support.hpp"
 
 namespace stewart {
 namespace {
 
 Project exampleProject(const std::string& name) {
-  return loadProject(std::filesystem::path(STEWART_SOURCE_DIR) / "projects" / (name + ".json"));
+  return test::loadExampleProject(name);
 }
+using test::projectTrajectory;
 
 // The example's default gains without the integral: a PD, whose static
 // stiffness is Kp (an integral would make it infinite).
@@ -138,16 +140,6 @@ TEST(ClosedLoop, AutoPicksTheStablePdWhereTheExplicitLoopWouldBeUnstable) {
   const Project dlr = exampleProject("dlr_8dof");
   EXPECT_FALSE(usesStablePd(dlr.model, defaultGains(dlr.model), 1e-3, FeedbackDiscretisation::Auto));
   EXPECT_TRUE(usesStablePd(dlr.model, defaultGains(dlr.model), 1e-3, FeedbackDiscretisation::StablePd));
-}
-
-// The first `seconds` of a project trajectory.
-PoseTrajectory projectTrajectory(const Project& project, const std::string& name, double seconds) {
-  PoseTrajectory t = buildTrajectory(project.model, findTrajectory(project, name)).trajectory;
-  int keep = 0;
-  while (keep < t.sampleCount() && t.times[keep] - t.times.front() <= seconds + 1e-9) ++keep;
-  t.times.resize(keep);
-  t.poses.resize(keep);
-  return t;
 }
 
 double worstCrankRmsError(const SimulationResult& run, double from_s) {

@@ -11,23 +11,15 @@
 #include "engine/dynamics/inverse_dynamics.hpp"
 #include "engine/project/project.hpp"
 #include "engine/trajectory/trajectory_build.hpp"
+#include "tests/engine/simulation/simulation_test_support.hpp"
 
 namespace stewart {
 namespace {
 
 Project exampleProject(const std::string& name) {
-  return loadProject(std::filesystem::path(STEWART_SOURCE_DIR) / "projects" / (name + ".json"));
+  return test::loadExampleProject(name);
 }
-
-// The first `seconds` of a project trajectory.
-PoseTrajectory projectTrajectory(const Project& project, const std::string& name, double seconds) {
-  PoseTrajectory t = buildTrajectory(project.model, findTrajectory(project, name)).trajectory;
-  int keep = 0;
-  while (keep < t.sampleCount() && t.times[keep] - t.times.front() <= seconds + 1e-9) ++keep;
-  t.times.resize(keep);
-  t.poses.resize(keep);
-  return t;
-}
+using test::projectTrajectory;
 
 // A smooth motion in all six coordinates of the hexapod, at rest at t = 0:
 // home + a_i (1 - cos w_i t), 1 kHz samples.
