@@ -288,7 +288,7 @@ SimulationOptions simulationOptionsFor(const Project& project, const std::string
   if (const SimulationOptions* from = simulationSettingsFor(project, trajectory).options) options = *from;
   options.physics.step_s = step_s;
   options.control.feedforward = feedforward;
-  if (ideal_plant) options.plant = Plant{};
+  if (ideal_plant) options = onIdealPlant(options);
   // The panel plots and plays the result: samples finer than 1 ms add memory, not information.
   options.record_every = std::max(1, static_cast<int>(std::floor(1e-3 / step_s + 1e-9)));
   return options;

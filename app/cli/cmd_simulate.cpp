@@ -49,6 +49,7 @@ struct SimulateOptions {
          delay = -1.0;
   std::string sensor_at;
   std::string servo, cylinder;
+  std::string servo_loop;  // "kp,ki,kd" of the outer loop over the servos
   int seed = -1;
   bool json = false;
   std::vector<std::string> overrides;
@@ -93,9 +94,25 @@ const SimulateJobSpec& simulateJob(const Project& project, const std::string& na
                                names.empty() ? "none" : names));
 }
 
+// The outer loop over hobby servos: --servo-loop, else the --plant-of job's
+// (its crank sensors serve that loop only).
+std::optional<PidGains> servoLoopOption(const SimulateOptions& o, const Project& project) {
+  if (o.servo_loop.empty())
+    return o.plant_of.empty() ? std::nullopt : simulateJob(project, o.plant_of).options.control.servo_loop;
+  const std::vector<double> g =
+      parseNumbers(o.servo_loop, "--servo-loop", 3, "kp [rad/rad], ki [1/s], kd [s] of the outer loop");
+  for (double v : g)
+    if (!(v >= 0.0)) throw InputError(fmt::format("--servo-loop {}: gains must be >= 0", o.servo_loop));
+  PidGains gains;
+  gains.kp = g[0];
+  gains.ki = g[1];
+  gains.kd = g[2];
+  return gains;
+}
+
 // The plant of --plant-of JOB (or ideal), with the single-value options on
 // top, validated for this model and step.
-Plant plantOptions(const SimulateOptions& o, const Project& project) {
+Plant plantOptions(const SimulateOptions& o, const Project& project, bool servo_loop) {
   Plant plant;
   if (!o.plant_of.empty()) plant = simulateJob(project, o.plant_of).options.plant;
   if (o.plant_payload_mass >= 0.0) plant.payload_mass = o.plant_payload_mass;
@@ -122,7 +139,11 @@ Plant plantOptions(const SimulateOptions& o, const Project& project) {
     if (!plant.ideal())
       throw InputError("--ideal-plant cannot be combined with --plant-of or the plant options (it means none of them)");
   }
-  validatePlant(project.model, plant, o.step);
+  if (servo_loop && !plant.servo)
+    throw InputError(
+        "--servo-loop: an outer loop over hobby servos needs servos (--servo mg995, or --plant-of a job "
+        "with a \"servo\" plant)");
+  validatePlant(project.model, plant, o.step, servo_loop);
   return plant;
 }
 
@@ -140,7 +161,9 @@ std::string textSummary(const Model& model, const nlohmann::json& s) {
   text += fmt::format("  feedback   {}\n", feedback == "stable_pd"
                                                ? "stable PD (Tan et al. 2011; README, Forward simulation)"
                                            : feedback == "hobby_servo" ? "the hobby servos' own loops (pulse commands)"
-                                                                       : "explicit PID");
+                                           : feedback == "servo_cascade"
+                                               ? "cascaded: a PID on the measured cranks sets the servos' setpoints"
+                                               : "explicit PID");
   if (s.contains("plant")) text += fmt::format("  plant      {}\n", s["plant"].get<std::string>());
   const bool compared = s.contains("ideal_plant");
   text += compared ? "  pose       axis    RMS error   max error  unit        R^2   ideal plant: RMS error   R^2\n"
@@ -193,7 +216,8 @@ int runSimulate(const SimulateOptions& o) {
   Model model = project.model;
   if (o.payload_mass >= 0.0) model.payload.mass = o.payload_mass;
   SimulationOptions options = simulationOptions(o);
-  options.plant = plantOptions(o, project);
+  options.control.servo_loop = servoLoopOption(o, project);
+  options.plant = plantOptions(o, project, options.control.servo_loop.has_value());
   if (o.compare_ideal && options.plant.ideal())
     throw InputError("--compare-ideal needs a plant that differs from the model (--plant-of JOB or a plant option)");
   ProgressLine line("simulate '" + spec.name + "'");
@@ -203,8 +227,7 @@ int runSimulate(const SimulateOptions& o) {
       simulateTrajectory(model, built.trajectory, options, [&](double f) { line.update(share * f); });
   std::optional<SimulationResult> ideal;
   if (o.compare_ideal) {
-    SimulationOptions ideal_options = options;
-    ideal_options.plant = Plant{};
+    const SimulationOptions ideal_options = onIdealPlant(options);
     ideal = simulateTrajectory(model, built.trajectory, ideal_options, [&](double f) { line.update(0.5 + 0.5 * f); });
   }
   line.finish();
@@ -307,6 +330,11 @@ Command addSimulateCommand(CLI::App& root) {
   app->add_option("--servo", options->servo,
                   "Drive every crank of a 6-RSS platform by a hobby servo (its own position loop; pulse commands)")
       ->check(CLI::IsMember({"mg995"}));
+  app->add_option("--servo-loop", options->servo_loop,
+                  "Paper 001's cascaded scheme over the servos: a PID on the measured crank angle whose output is "
+                  "the servo's setpoint, kp [rad/rad], ki [1/s], kd [s] (default: the --plant-of job's, else none: "
+                  "the pulse of the commanded angle)")
+      ->type_name("KP,KI,KD");
   app->add_option("--cylinder", options->cylinder,
                   "Drive every leg of a hexapod by an electric cylinder (current and speed limits, the rotor and "
                   "screw's reflected mass)")

@@ -41,8 +41,7 @@ void compareWithReference(const TrackingMetrics& m, const std::array<double, 3>&
 // figures under "ideal_plant" and in the message: what the mismatch costs.
 void compareWithIdealPlant(const Model& model, const PoseTrajectory& trajectory, const SimulateJobSpec& spec,
                            const JobContext& context, JobOutcome& outcome) {
-  SimulationOptions ideal = spec.options;
-  ideal.plant = Plant{};
+  const SimulationOptions ideal = onIdealPlant(spec.options);
   const SimulationResult run =
       simulateTrajectory(model, trajectory, ideal, [&](double f) { context.report(0.47 + 0.45 * f); });
   const TrackingMetrics metrics = trackingMetrics(model, run, spec.metrics_from);

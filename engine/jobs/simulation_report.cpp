@@ -91,7 +91,10 @@ void simulationMetrics(const Model& model, const SimulationResult& run, const Tr
   put(out, units, "real_time_factor", run.real_time_factor, "");
   put(out, units, "simulation_wall_time_s", run.wall_time_s, "s");
   put(out, units, "max_loop_drift_m", run.max_loop_drift_m, "m");
-  out["feedback"] = run.hobby_servos ? "hobby_servo" : run.stable_pd ? "stable_pd" : "explicit";
+  out["feedback"] = run.servo_loop     ? "servo_cascade"
+                    : run.hobby_servos ? "hobby_servo"
+                    : run.stable_pd    ? "stable_pd"
+                                       : "explicit";
   for (int c = 0; c < 6; ++c) {
     if (!model.free_coordinates[c]) continue;
     const std::string name = kPoseNames[c], unit = isAngle(c) ? "rad" : "m";

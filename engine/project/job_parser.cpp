@@ -222,6 +222,18 @@ PidGains parseGains(ObjectReader g) {
   return gains;
 }
 
+// "servo_loop": the cascaded outer loop over hobby servos, whose output is
+// the servos' setpoint angle (ControllerSettings::servo_loop).
+PidGains parseServoLoopGains(ObjectReader g) {
+  PidGains gains;
+  gains.kp = g.number("kp", 0.0, closedRange(0.0, 100.0, "rad of setpoint per rad of error"));
+  gains.ki = g.number("ki", 0.0, closedRange(0.0, 1e4, "1/s"));
+  gains.kd = g.number("kd", 0.0, closedRange(0.0, 10.0, "s"));
+  gains.derivative_cutoff_hz = g.number("derivative_cutoff", 0.0, nonNegative("Hz"));
+  g.finish();
+  return gains;
+}
+
 // "gains": one object for every actuator, or an array of one per actuator.
 std::vector<PidGains> parseGainList(const json& value, const Location& at, int actuators) {
   if (value.is_object()) return {parseGains(ObjectReader(value, at))};
@@ -248,6 +260,13 @@ SimulationOptions parseSimulationOptions(ObjectReader& job, const Model& model) 
     static constexpr std::array<std::string_view, 3> kDiscretisations{"auto", "explicit", "stable_pd"};
     o.control.discretisation =
         *feedbackDiscretisationFromName(control->choice("discretisation", "auto", kDiscretisations));
+    if (auto loop = control->optionalObject("servo_loop")) {
+      if (model.family != Family::Rss6)
+        fail(control->at("servo_loop"), "an outer loop over hobby servos, which drive 6-RSS cranks only",
+             *control->optional("servo_loop"),
+             "no servo_loop on a " + std::string(familyName(model.family)) + " platform");
+      o.control.servo_loop = parseServoLoopGains(*loop);
+    }
     if (auto axis = control->optionalObject("axis_gains")) {
       if (model.serial_axes.empty())
         fail(control->at("axis_gains"), "the platform has no serial axes", *control->optional("axis_gains"),
@@ -262,7 +281,7 @@ SimulationOptions parseSimulationOptions(ObjectReader& job, const Model& model) 
 // "plant": how the simulated machine differs from the platform the
 // controller's model describes (engine/simulation/plant.hpp). Position units
 // are the actuators' (m or rad), efforts N or N m.
-Plant parsePlant(ObjectReader p, const Model& model, double step_s) {
+Plant parsePlant(ObjectReader p, const Model& model, double step_s, bool servo_loop) {
   const std::string position = model.isRotary() ? "rad" : "m";
   const std::string effort = model.isRotary() ? "N m" : "N";
   Plant plant;
@@ -327,7 +346,7 @@ Plant parsePlant(ObjectReader p, const Model& model, double step_s) {
   plant.seed = static_cast<std::uint64_t>(p.integer("seed", 1, 0, std::numeric_limits<int>::max()));
   p.finish();
   try {
-    validatePlant(model, plant, step_s);
+    validatePlant(model, plant, step_s, servo_loop);
   } catch (const InputError& e) {
     throw InputError(p.location().place() + ": " + e.what());
   }
@@ -338,8 +357,12 @@ JobVariant parseSimulateJob(ObjectReader& job, const JobContext& context) {
   SimulateJobSpec spec;
   spec.trajectory = trajectoryName(job, context);
   spec.options = parseSimulationOptions(job, context.model);
+  const bool servo_loop = spec.options.control.servo_loop.has_value();
   if (auto plant = job.optionalObject("plant"))
-    spec.options.plant = parsePlant(*plant, context.model, spec.options.physics.step_s);
+    spec.options.plant = parsePlant(*plant, context.model, spec.options.physics.step_s, servo_loop);
+  if (servo_loop && !spec.options.plant.servo)
+    failWithout(job.at("control").child("servo_loop"), "an outer loop over hobby servos without servos",
+                "a \"plant\" with a \"servo\" (e.g. {\"servo\": {\"model\": \"mg995\"}})");
   spec.compare_ideal = job.boolean("compare_ideal", spec.compare_ideal);
   if (auto payload = job.optionalObject("payload"))
     spec.payload = parseRigidBody(*payload, context.model.characteristic_length);

@@ -163,7 +163,9 @@ ClosedLoop::ClosedLoop(const Model& model, const LoopSettings& settings, const P
   for (const SerialAxis& a : model.serial_axes)
     axis_limit_.push_back(a.max_torque > 0.0 ? a.max_torque * a.gear_ratio : kInf);
   stable_pd_ = settings.actuated && usesStablePd(model, gains_, dt_, settings.control.discretisation);
-  validatePlant(model, settings.plant, dt_);
+  validatePlant(model, settings.plant, dt_, settings.control.servo_loop.has_value());
+  if (settings.control.servo_loop && !settings.plant.servo)
+    throw InputError("control.servo_loop: an outer loop over hobby servos needs a hobby-servo plant (plant.servo)");
   if (settings.plant.servo) {
     VecN home;
     if (!actuatorCoordinates(model, model.home, home))
@@ -211,7 +213,7 @@ void ClosedLoop::controlActuators(double t, const LoopReference& r) {
     }
     return;
   }
-  if (!servo_.empty()) {  // the servos close the loops: no feed-forward or feedback of ours
+  if (!servo_.empty()) {  // the servos close the inner loops: no feed-forward or effort feedback of ours
     controlServos(t, r);
     return;
   }
@@ -228,13 +230,14 @@ void ClosedLoop::controlActuators(double t, const LoopReference& r) {
 }
 
 // The hobby-servo plant (plant.hpp): each servo gets the pulse of its
-// commanded angle (a relay's open-loop command is taken as a pulse) and
-// closes its own loop on the crank angle; its torque reaches the crank
-// through the play, if any. No feedback or feed-forward of ours.
+// setpoint (the commanded angle, or the outer loop's output; a relay's
+// open-loop command is taken as a pulse) and closes its own loop on the
+// crank angle; its torque reaches the crank through the play, if any. No
+// feed-forward of ours.
 void ClosedLoop::controlServos(double t, const LoopReference& r) {
   VecN pulses(n_);
   for (int i = 0; i < n_; ++i)
-    pulses[i] = openLoop(r, i) ? r.open_loop_command[i] : pulseForAngle(servo_params_[i], entry(r.position, i)).value;
+    pulses[i] = openLoop(r, i) ? r.open_loop_command[i] : pulseForAngle(servo_params_[i], servoSetpoint(r, i)).value;
   output_.feedforward.setZero(n_);
   output_.command = pulses;
   VecN delayed_pulses;
@@ -256,6 +259,21 @@ void ClosedLoop::controlServos(double t, const LoopReference& r) {
     output_.any_saturated = output_.any_saturated || d.saturated;
     plant_efforts_[i] = d.delivered + entry(r.external_effort, i) + entry(r.disturbance_effort, i);
   }
+}
+
+// The angle crank i's servo is sent: the reference, or the cascaded outer
+// loop's output (ControllerSettings::servo_loop) on the measured crank.
+double ClosedLoop::servoSetpoint(const LoopReference& r, int i) {
+  const double reference = entry(r.position, i);
+  if (!settings_.control.servo_loop) return reference;
+  const HobbyServoParams& params = servo_params_[i];
+  const double a = angleForPulse(params, params.pulse_min_us).value;
+  const double b = angleForPulse(params, params.pulse_max_us).value;
+  const double error = reference - measured_position_[i];
+  const double error_rate = entry(r.velocity, i) - measured_velocity_[i];
+  return pidUpdateWithRate(*settings_.control.servo_loop, pid_[i], error, error_rate, dt_, reference, std::min(a, b),
+                           std::max(a, b))
+      .output;
 }
 
 void ClosedLoop::controlExplicit(double t, const LoopReference& r) {

@@ -61,6 +61,15 @@ struct ControllerSettings {
   bool feedforward = true;      // add the inverse dynamics effort (through the drive model) to the PID output
   PidGains axis_gains;          // serial axes (hexapod); zero = defaultAxisGains(model)
   FeedbackDiscretisation discretisation = FeedbackDiscretisation::Auto;
+  // Paper 001's cascaded position/velocity scheme on its hardware: over a
+  // hobby-servo plant (Plant::servo), a PID per crank whose output is the
+  // servo's position setpoint, closed on the plant's sensor:
+  //   setpoint = q_ref + Kp e + Ki int(e) + Kd e',  e = q_ref - q, e' = qd_ref - qd
+  // (kp in rad of setpoint per rad of error, ki in 1/s, kd in s), clamped to
+  // the angles of the pulse range (anti-windup as the PID's). The servo's
+  // inner loop turns the setpoint's pulse into torque. Unset: the pulse of
+  // q_ref itself (the servos alone, as paper 001's rig ran).
+  std::optional<PidGains> servo_loop;
 };
 
 // What the loop is asked to do in one step. Vectors have one entry per
@@ -154,6 +163,7 @@ class ClosedLoop {
   void controlActuators(double t, const LoopReference& r);
   void controlExplicit(double t, const LoopReference& r);
   void controlServos(double t, const LoopReference& r);
+  double servoSetpoint(const LoopReference& r, int i);
   void controlStablePd(double t, const LoopReference& r);
   void deliver(double t, const LoopReference& r, const VecN& command);
   void controlAxes(const LoopReference& r);

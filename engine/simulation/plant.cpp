@@ -50,7 +50,7 @@ double playCrossingSpeed(const Model& model, int actuator) {
   return 0.0;
 }
 
-void validatePlant(const Model& model, const Plant& plant, double step_s) {
+void validatePlant(const Model& model, const Plant& plant, double step_s, bool servo_outer_loop) {
   const bool rotary = model.isRotary();
   const char* position = rotary ? "rad" : "m";
   if (plant.payload_mass) requireNonNegative("plant.payload.mass", *plant.payload_mass, "kg");
@@ -87,10 +87,14 @@ void validatePlant(const Model& model, const Plant& plant, double step_s) {
     if (plant.dead_band > 0.0)
       throw InputError("plant.dead_band is " + numberText(plant.dead_band) +
                        ": with a hobby servo the servo's own dead band applies (plant.servo.dead_band_us)");
-    if (!plant.sensor.exact() || plant.sensor.side != SensorSide::Joint)
+    if (plant.sensor.side != SensorSide::Joint)
       throw InputError(
-          "plant.sensor: a hobby servo closes its own loop on its potentiometer; the controller "
-          "measures nothing, so a sensor model would not be used");
+          "plant.sensor.at is \"drive\": a hobby servo has no sensor at its motor that a controller could read; "
+          "expected \"joint\" (an encoder on the crank)");
+    if (!plant.sensor.exact() && !servo_outer_loop)
+      throw InputError(
+          "plant.sensor: a hobby servo closes its own loop on its potentiometer; without an outer loop "
+          "(control.servo_loop) the controller measures nothing, so a sensor model would not be used");
   }
   if (plant.cylinder) {
     if (model.family != Family::Hexapod)

@@ -39,7 +39,9 @@
 // its potentiometer: PWM quantisation, the 20 ms frame, the dead band, the
 // proportional band and the motor's torque-speed line; its rotor's reflected
 // inertia J N^2 is added to each crank. The workbench's PID, the
-// feed-forward, the sensor and the dead band above play no part.
+// feed-forward and the dead band above play no part; the sensor only serves
+// the controller's optional outer loop (paper 001's cascaded scheme,
+// ControllerSettings::servo_loop), whose output is the servo's setpoint.
 //
 // An electric cylinder as the drive (hexapod only): the controller's force
 // command becomes the motor current i = F L / (2 pi eta k_t) of a drive in
@@ -94,8 +96,9 @@ Model plantModel(const Model& model, const Plant& plant);
 // value and what was expected: negative or non-finite values, a delay that is
 // not a whole number of steps, a velocity filter above the Nyquist rate, a
 // backlash on an actuator without a speed limit, a viscous friction whose
-// explicit term would go unstable at this step.
-void validatePlant(const Model& model, const Plant& plant, double step_s);
+// explicit term would go unstable at this step, a sensor on hobby servos
+// without an outer loop of the controller's (`servo_outer_loop`) to use it.
+void validatePlant(const Model& model, const Plant& plant, double step_s, bool servo_outer_loop = false);
 
 // One line for reports, e.g. "payload 1.2 kg, Coulomb 0.02 N m, ..."; "ideal"
 // for an ideal plant.

@@ -166,6 +166,7 @@ class Simulation {
     SimulationResult result;
     result.stable_pd = loop_.stablePd();
     result.hobby_servos = options_.plant.servo.has_value();
+    result.servo_loop = options_.control.servo_loop.has_value();
     Recorder rec(result, capacity, n_, axes_);
     const long progress_every = std::max(1L, steps / 100);
     const auto wall_start = std::chrono::steady_clock::now();
@@ -276,6 +277,12 @@ class Simulation {
 };
 
 }  // namespace
+
+SimulationOptions onIdealPlant(SimulationOptions options) {
+  options.plant = Plant{};
+  options.control.servo_loop.reset();
+  return options;
+}
 
 const char* simulationStatusName(SimulationStatus s) {
   switch (s) {

@@ -39,6 +39,11 @@ struct SimulationOptions {
   Plant plant;                           // the simulated machine's differences from the model (plant.hpp)
 };
 
+// The same run on the ideal plant (the controller's model itself): the plant
+// reset, and with it the outer loop over hobby servos, which only exists for
+// a servo plant (the model's own actuators are then under the PID).
+SimulationOptions onIdealPlant(SimulationOptions options);
+
 enum class SimulationStatus { Completed, Diverged, Cancelled };
 const char* simulationStatusName(SimulationStatus s);  // "completed", "diverged", "cancelled"
 
@@ -74,6 +79,7 @@ struct SimulationResult {
   double real_time_factor = 0.0;  // simulated seconds per wall second
   bool stable_pd = false;         // which feedback discretisation ran (ControllerSettings::discretisation)
   bool hobby_servos = false;      // the plant's servos closed the loops (Plant::servo), not our controller
+  bool servo_loop = false;        // with the cascaded outer loop over them (ControllerSettings::servo_loop)
 
   bool completed() const { return status == SimulationStatus::Completed; }
   int samples() const { return static_cast<int>(time.size()); }

@@ -4,6 +4,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 #include "tests/app/cli_support.hpp"
 
 namespace stewart::test::cli {
@@ -101,6 +104,38 @@ TEST(CliSimulate, PlantMistakesExitTwoNamingWhatIsWrong) {
   const CliResult friction = runCli({"simulate", dlr, "--friction", "1"});
   EXPECT_EQ(friction.exit_code, 2);
   EXPECT_THAT(friction.err, HasSubstr("--friction"));
+}
+
+// Paper 001's cascaded scheme from the command line: --plant-of a servo job
+// brings its outer loop (the crank sensors serve it), --servo-loop sets one;
+// a loop without servos, or crank sensors without a loop, exit 2.
+TEST(CliSimulate, ServoLoopOverTheServos) {
+  const std::string organ = project("organ_breathing.json").string();
+  const std::vector<std::string> short_run = {"simulate",        organ,   "--source",
+                                              "breathing_model", "--set", "trajectories.0.duration=0.2"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = short_run;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return runCli(args);
+  };
+  const CliResult job = with({"--plant-of", "breathing_on_the_servos", "--json"});
+  ASSERT_EQ(job.exit_code, 0) << job.err;
+  EXPECT_EQ(json::parse(job.out)["metrics"]["feedback"], "servo_cascade");
+  const CliResult set = with({"--servo", "mg995", "--servo-loop", "1,20,0"});
+  ASSERT_EQ(set.exit_code, 0) << set.err;
+  EXPECT_THAT(set.out, HasSubstr("  feedback   cascaded: a PID on the measured cranks sets the servos' setpoints\n"));
+  const CliResult alone = with({"--servo", "mg995", "--json"});
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  EXPECT_EQ(json::parse(alone.out)["metrics"]["feedback"], "hobby_servo");
+  const CliResult no_servo = with({"--servo-loop", "1,20,0"});
+  EXPECT_EQ(no_servo.exit_code, 2);
+  EXPECT_THAT(no_servo.err, HasSubstr("--servo-loop: an outer loop over hobby servos needs servos"));
+  const CliResult sensor = with({"--servo", "mg995", "--sensor-resolution", "0.0015"});
+  EXPECT_EQ(sensor.exit_code, 2);
+  EXPECT_THAT(sensor.err, HasSubstr("without an outer loop (control.servo_loop) the controller measures nothing"));
+  const CliResult negative = with({"--servo", "mg995", "--servo-loop", "1,-2,0"});
+  EXPECT_EQ(negative.exit_code, 2);
+  EXPECT_THAT(negative.err, HasSubstr("--servo-loop 1,-2,0: gains must be >= 0"));
 }
 
 }  // namespace

@@ -139,6 +139,34 @@ TEST(SimulateJob, Issue14Case12_OrganStudiesMatchTheReadmeFigures) {
   }
 }
 
+// The README's figures for paper 001's hardware (`stewart simulate
+// projects/organ_breathing.json --source breathing_model --set
+// trajectories.0.duration=20 --plant-of breathing_on_the_servos`, and the
+// servos alone with `--servo-loop 0,0,0`): the cascade tracks z to 42 um
+// RMS, the worst crank to 0.13 deg; the servos alone 402 um and 1.05 deg.
+TEST(SimulateJob, ServoCascadeOnPaper001sHardwareMatchesTheReadmeFigures) {
+  test::TempDir dir;
+  const Project p = organWithBreathing(20.0);
+  const JobOutcome cascade = runJob(p, jobNamed(p, "breathing_on_the_servos"), dir.path());
+  ASSERT_EQ(cascade.status, "ok") << cascade.message;
+  const nlohmann::json& c = cascade.metrics;
+  EXPECT_EQ(c["feedback"], "servo_cascade");
+  EXPECT_FALSE(c.contains("ideal_plant_rms_error_z_m"));
+  EXPECT_NEAR(c["rms_error_z_m"].get<double>(), 42e-6, 0.5e-6) << c.dump();
+  EXPECT_NEAR(c["max_rms_error_rad"].get<double>() * 180.0 / std::numbers::pi, 0.13, 0.005);
+  nlohmann::json doc = exampleDocument("organ_breathing.json");
+  doc["trajectories"][0]["duration"] = 20.0;
+  for (nlohmann::json& job : doc["jobs"])
+    if (job["name"] == "breathing_on_the_servos")
+      job["control"]["servo_loop"] = {{"kp", 0.0}, {"ki", 0.0}, {"kd", 0.0}};
+  const Project alone_project =
+      parseProject(doc, test::sourceDir() / "projects" / "organ_breathing.json", test::sourceDir() / "projects");
+  const JobOutcome alone = runJob(alone_project, jobNamed(alone_project, "breathing_on_the_servos"), dir.path());
+  ASSERT_EQ(alone.status, "ok") << alone.message;
+  EXPECT_NEAR(alone.metrics["rms_error_z_m"].get<double>(), 402e-6, 0.5e-6) << alone.metrics.dump();
+  EXPECT_NEAR(alone.metrics["max_rms_error_rad"].get<double>() * 180.0 / std::numbers::pi, 1.05, 0.005);
+}
+
 // The README's plant table for the hexapod and the lift (`stewart run
 // projects/dlr_8dof.json --jobs heave_sine_on_the_machine`, `stewart run
 // projects/stewart_lift.json --jobs heave_and_tilt_simulation`): realistic

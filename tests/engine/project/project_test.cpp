@@ -519,8 +519,10 @@ TEST(Project, ApplyOverrideRejectsBadPaths) {
   json doc = exampleDocument("organ_breathing.json");
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "platform.nothing.here=1"); }),
               HasSubstr("override \"platform.nothing.here=1\": the parent /platform/nothing does not exist"));
-  EXPECT_THAT(errorOf([&] { applyOverride(doc, "jobs.9=x"); }),
-              HasSubstr("\"9\" is not an index of the array /jobs (size 8)"));
+  const std::string jobs = std::to_string(doc["jobs"].size());
+  const std::string past_end = "jobs." + jobs + "=x";
+  const std::string expected = "\"" + jobs + "\" is not an index of the array /jobs (size " + jobs + ")";
+  EXPECT_THAT(errorOf([&] { applyOverride(doc, past_end); }), HasSubstr(expected));
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "name.first=x"); }), HasSubstr("not an object or array"));
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "no_equals_sign"); }), HasSubstr("expected PATH=VALUE"));
   EXPECT_THAT(errorOf([&] { applyOverride(doc, "platform..family=x"); }), HasSubstr("empty path component"));
@@ -584,8 +586,9 @@ TEST(Project, WorkspaceJobWithExplicitGrids) {
   EXPECT_NEAR(orient.fixed[2], 0.125, 1e-15);  // defaults to the home position
 
   doc["jobs"].back()["grid"]["upper_deg"][1] = -30;
+  const std::string last = std::to_string(doc["jobs"].size() - 1);
   EXPECT_THAT(errorOf([&] { parseProject(doc, "x.json", projectsDir()); }),
-              HasSubstr("/jobs/8/grid/upper_deg/1: must not be below the lower bound"));
+              HasSubstr("/jobs/" + last + "/grid/upper_deg/1: must not be below the lower bound"));
 }
 
 }  // namespace

@@ -106,6 +106,32 @@ TEST(SimulateJobParser, PlantDrivesAreCataloguePartsWithSingleValuesChanged) {
               HasSubstr("/jobs/0/plant/servo/model: "));
 }
 
+// Paper 001's cascaded scheme: an outer loop over the servos, closed on
+// crank encoders, which only that loop reads.
+TEST(SimulateJobParser, ServoLoopSitsOverServosAndReadsTheCrankSensors) {
+  const Project organ = withJobs("organ_breathing.json", R"([{"name": "a", "kind": "simulate",
+    "trajectory": "breathing_model", "control": {"servo_loop": {"kp": 1, "ki": 20, "kd": 0.01}},
+    "plant": {"servo": {"model": "mg995"}, "sensor": {"resolution": 0.0015}}}])");
+  const SimulationOptions& options = std::get<SimulateJobSpec>(organ.jobs[0].spec).options;
+  ASSERT_TRUE(options.control.servo_loop);
+  EXPECT_DOUBLE_EQ(options.control.servo_loop->ki, 20.0);
+  EXPECT_DOUBLE_EQ(options.control.servo_loop->kd, 0.01);
+  EXPECT_DOUBLE_EQ(options.plant.sensor.resolution, 0.0015);
+  EXPECT_THAT(errorFor("organ_breathing.json", R"([{"name": "a", "kind": "simulate", "trajectory": "breathing_model",
+    "control": {"servo_loop": {"kp": 1}}}])"),
+              HasSubstr("p.json: /jobs/0/control/servo_loop: an outer loop over hobby servos without servos"));
+  EXPECT_THAT(errorFor("organ_breathing.json", R"([{"name": "a", "kind": "simulate", "trajectory": "breathing_model",
+    "plant": {"servo": {"model": "mg995"}, "sensor": {"resolution": 0.0015}}}])"),
+              HasSubstr("/jobs/0/plant: plant.sensor: a hobby servo closes its own loop on its potentiometer; "
+                        "without an outer loop (control.servo_loop)"));
+  EXPECT_THAT(errorFor("organ_breathing.json", R"([{"name": "a", "kind": "simulate", "trajectory": "breathing_model",
+    "control": {"servo_loop": {"kp": 1, "ki": -2}}, "plant": {"servo": {"model": "mg995"}}}])"),
+              HasSubstr("/jobs/0/control/servo_loop/ki: "));
+  EXPECT_THAT(errorFor("dlr_8dof.json", R"([{"name": "a", "kind": "simulate", "trajectory": "heave_sine",
+    "control": {"servo_loop": {"kp": 1}}}])"),
+              HasSubstr("/jobs/0/control/servo_loop: an outer loop over hobby servos, which drive 6-RSS cranks only"));
+}
+
 TEST(SimulateJobParser, PlantMistakesNameTheirField) {
   EXPECT_THAT(errorFor("organ_breathing.json", R"([{"name": "a", "kind": "simulate", "trajectory": "breathing_model",
     "plant": {"friction": {"coulomb": -1}}}])"),

@@ -4,13 +4,17 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/core/error.hpp"
 #include "engine/dynamics/inverse_dynamics.hpp"
 #include "engine/kinematics/kinematics.hpp"
 #include "engine/simulation/closed_loop.hpp"
+#include "engine/simulation/simulate.hpp"
+#include "engine/simulation/tracking_metrics.hpp"
 #include "tests/engine/simulation/simulation_test_support.hpp"
 
 namespace stewart {
@@ -317,6 +321,85 @@ TEST(Plant, HobbyServosHoldHomeAtTheEdgeOfTheirDeadBand) {
   EXPECT_NEAR(plantModel(model, settings.plant).leg_inertia[0].drive_inertia, hobbyServoReflectedInertia(servo), 1e-15);
 }
 
+// Paper 001's cascaded scheme on the servos (ControllerSettings::servo_loop):
+// a load of 0.3 N m on every crank makes a servo alone sag by its
+// proportional band times load over stall torque (10 deg x 0.3 / 1.275 =
+// 2.4 deg, give or take the held pulse's tick and the gravity load's share);
+// the outer PI on the crank angle moves the setpoint until the crank sits
+// where it is told, to well within the 0.44 deg the pulse generator's
+// 4.88 us tick can express (it dithers between ticks).
+TEST(Plant, ServoCascadeRemovesTheSagOfALoadedServo) {
+  const Project organ = test::loadExampleProject("organ_breathing");
+  const Model& model = organ.model;
+  VecN home;
+  ASSERT_TRUE(actuatorCoordinates(model, model.home, home));
+  const HobbyServoParams servo = mg995ServoParams();
+  const double tick_angle = servo.pwm_resolution_us * servo.travel_rad / (servo.pulse_max_us - servo.pulse_min_us);
+  const double load = 0.3;
+  const double alone_sag = servo.proportional_band_rad * load / servo.stall_torque_nm;
+  // Mean and RMS of the crank errors over the last second of 4 s held at home.
+  const auto hold = [&](std::optional<PidGains> loop_gains) {
+    LoopSettings settings;
+    settings.plant.servo = servo;
+    settings.control.servo_loop = loop_gains;
+    ClosedLoop loop(model, settings, model.home);
+    LoopReference r;
+    r.position = home;
+    r.disturbance_effort = VecN::Constant(6, load);
+    std::vector<double> mean(6, 0.0), square(6, 0.0);
+    const int steps = 4000, from = 3000;
+    for (int k = 0; k < steps; ++k) {
+      loop.step(k * 1e-3, r);
+      if (k < from) continue;
+      for (int i = 0; i < 6; ++i) {
+        const double e = loop.state().actuator_positions[i] - home[i];
+        mean[i] += e / (steps - from);
+        square[i] += e * e / (steps - from);
+      }
+    }
+    EXPECT_TRUE(loop.state().finite);
+    for (double& v : square) v = std::sqrt(v);
+    return std::pair{mean, square};
+  };
+  PidGains pi;
+  pi.kp = 1.0;
+  pi.ki = 20.0;
+  const auto [alone_mean, alone_rms] = hold(std::nullopt);
+  const auto [cascade_mean, cascade_rms] = hold(pi);
+  for (int i = 0; i < 6; ++i) {
+    SCOPED_TRACE("crank " + std::to_string(i + 1));
+    // The load turns the crank the way the torque pushes, by the servo's droop.
+    EXPECT_NEAR(alone_mean[i], alone_sag, tick_angle);
+    EXPECT_LT(std::abs(cascade_mean[i]), 0.5 * tick_angle);
+    EXPECT_LT(cascade_rms[i], tick_angle);
+  }
+}
+
+// On breathing, the cascade's integral removes the servos' lag (their
+// proportional band over their speed, about 33 ms, and half the 20 ms
+// frame): the crank errors fall at least fourfold.
+TEST(Plant, ServoCascadeCutsTheServosBreathingLag) {
+  const Project organ = test::loadExampleProject("organ_breathing");
+  const PoseTrajectory breathing = test::projectTrajectory(organ, "breathing_model", 6.0);
+  const auto worstCrankRms = [&](std::optional<PidGains> loop_gains) {
+    SimulationOptions options;
+    options.plant.servo = mg995ServoParams();
+    options.control.servo_loop = loop_gains;
+    const SimulationResult run = simulateTrajectory(organ.model, breathing, options);
+    EXPECT_TRUE(run.completed());
+    EXPECT_EQ(run.servo_loop, loop_gains.has_value());
+    double worst = 0.0;
+    for (const ErrorStats& e : trackingMetrics(organ.model, run, 1.0).position_error) worst = std::max(worst, e.rms);
+    return worst;
+  };
+  PidGains pi;
+  pi.kp = 1.0;
+  pi.ki = 20.0;
+  const double alone = worstCrankRms(std::nullopt), cascade = worstCrankRms(pi);
+  EXPECT_GT(alone, 0.005);  // about 0.5 deg: what the servos alone leave
+  EXPECT_LT(cascade, alone / 4.0) << alone << " rad alone, " << cascade << " rad cascaded";
+}
+
 // Electric cylinders on the hexapod's legs: the work their forces (and the
 // serial axes' torques) do equals the kinetic energy of the bodies Bullet
 // moves plus that of the rotors and screws, 1/2 m_r v^2 per leg, which only
@@ -398,7 +481,11 @@ TEST(Plant, BadValuesAreRefusedNamingTheField) {
   const Project organ = test::loadExampleProject("organ_breathing");
   p.sensor.resolution = 0.001;
   expectRefused(organ.model, p, 1e-3, "plant.sensor: a hobby servo closes its own loop");
+  EXPECT_NO_THROW(validatePlant(organ.model, p, 1e-3, true));  // the outer loop reads it
   p.sensor.resolution = 0.0;
+  p.sensor.side = SensorSide::Drive;
+  expectRefused(organ.model, p, 1e-3, "plant.sensor.at is \"drive\": a hobby servo has no sensor at its motor");
+  p.sensor.side = SensorSide::Joint;
   p.servo->stall_torque_nm = -1.0;
   expectRefused(organ.model, p, 1e-3, "plant.servo/stall_torque_nm");
   p = Plant{};
