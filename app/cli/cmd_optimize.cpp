@@ -4,7 +4,7 @@
 // a serial axis's torque or a load case, both signs, K starts each. Writes
 // what `stewart run` writes for that job (results.json, report.md, CSVs,
 // PNG figures) and prints the peaks beside the static estimate.
-// Exit 1 when a sign's best solve did not converge or is infeasible.
+// Exit 1 when a sign has no converged start or no feasible motion.
 
 #include <fmt/format.h>
 
@@ -33,6 +33,7 @@ struct OptimizeOptions {
   std::string sign = "both";
   std::vector<std::string> move;  // empty: every motor
   int max_iterations = 1000;
+  int stall_iterations = 50;
   std::string out;
   bool json = false;
   std::vector<std::string> overrides;
@@ -81,6 +82,7 @@ JobSpec jobFromOptions(const Project& project, const OptimizeOptions& o) {
   spec.options.seed = static_cast<std::uint64_t>(o.seed);
   spec.options.signs = signsOf(o.sign);
   spec.options.max_iterations = o.max_iterations;
+  spec.options.stall_iterations = o.stall_iterations;
   applyMove(project.model, o.move, spec.options);
   return {jobNameFor(o.objective), "optimize", spec};
 }
@@ -236,6 +238,11 @@ Command addOptimizeCommand(CLI::App& root) {
   app->add_option("--max-iterations", options->max_iterations, "Ipopt iterations per solve, 1..100000 (default 1000)")
       ->check(wholeIn(1, 100000, "Ipopt iterations per solve"))
       ->type_name("N");
+  app->add_option("--stall-iterations", options->stall_iterations,
+                  "Stop a solve once its best feasible value has gained under 1e-5 (relative) over this many "
+                  "iterations and no iterate went beyond it (status STALLED); 0 = off (default 50)")
+      ->check(wholeIn(0, 100000, "iterations"))
+      ->type_name("N");
   app->add_option("--out", options->out, "Output folder (created if needed)")->required()->type_name("DIR");
   app->add_flag("--json", options->json, "Print the job's results.json entry instead of the table");
   addOverrideOption(*app, options->overrides);
@@ -243,8 +250,8 @@ Command addOptimizeCommand(CLI::App& root) {
       "Writes DIR/results.json and DIR/report.md (as `stewart run` does for an \"optimize\" job named "
       "optimize_<objective>), the trajectory, runs and history CSVs and the figures (PNG). Peaks are the largest "
       "values on a dense verification grid; the static estimate is alpha I + M_L (paper 000, eq. 1).\n"
-      "Exit codes: 0 converged, 1 a sign's best solve did not converge or is infeasible (files still written), 2 "
-      "bad input.");
+      "Exit codes: 0 every sign has a converged start (its best feasible motion is reported, converged or not), 1 "
+      "a sign has no converged start or no feasible motion (files still written), 2 bad input.");
   return {app, [options] { return runOptimize(*options); }};
 }
 

@@ -301,7 +301,8 @@ nlohmann::json loadCaseDocument(const WorstCaseObjective& objective, const Worst
   for (const WorstCaseSign& sign : result.signs) {
     nlohmann::json entry;
     const WorstCaseRun* best = bestRun(result, sign);
-    entry["ok"] = best != nullptr && best->ok();
+    entry["ok"] = best != nullptr && sign.converged_runs > 0;
+    entry["converged"] = best != nullptr && best->ok();
     entry["ipopt_status"] = signStatus(result, sign);
     if (best && !sign.motion.time.empty()) {
       const Eigen::Index k = sampleAt(sign.motion, best->peak_time_s);
@@ -369,10 +370,10 @@ std::string worstCaseSummary(const WorstCaseResult& result) {
     std::string failed;
     for (const WorstCaseSign& sign : result.signs) {
       const WorstCaseRun* best = bestRun(result, sign);
-      if (best && best->ok()) continue;
+      if (best && sign.converged_runs > 0) continue;
       failed += failed.empty() ? "" : ", ";
       failed += signWord(sign.sign);
-      failed += best ? ": best run not converged, Ipopt " : ": no feasible run, Ipopt ";
+      failed += best ? ": no start converged, Ipopt " : ": no feasible run, Ipopt ";
       failed += signStatus(result, sign);
     }
     std::string text = "failed (";
@@ -391,6 +392,7 @@ std::string worstCaseSummary(const WorstCaseResult& result) {
     text += " " + result.unit + " at ";
     text += formatValue(best.peak_time_s, 3);
     text += " s";
+    if (!best.ok()) text += " (an unconverged start's verified motion, Ipopt " + best.solve.status + ")";
     if (staticReference(result) > 0.0)
       largest_ratio = std::max(largest_ratio, std::abs(best.peak_value) / staticReference(result));
   }

@@ -2,8 +2,10 @@
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string>
 
 namespace stewart::optimization_detail {
 namespace {
@@ -106,8 +108,9 @@ class WorstCaseTnlp : public Ipopt::TNLP {
   void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number*, const Number*, Index m,
                          const Number* g, const Number*, Number, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
-    out_.statistics.status = solverReturnName(status);
-    out_.statistics.converged = status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT;
+    out_.statistics.status = stalled_ && status == Ipopt::USER_REQUESTED_STOP ? "STALLED" : solverReturnName(status);
+    out_.statistics.converged =
+        status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT || out_.statistics.status == "STALLED";
     out_.x.assign(x, x + n);
     out_.x_violation = m > 0 ? problem_.relativeViolation(g) : 0.0;
     if (m == 0) trackBestFeasible(n, x, m, g);
@@ -121,6 +124,10 @@ class WorstCaseTnlp : public Ipopt::TNLP {
     if (settings_.on_iteration) settings_.on_iteration(iter);
     if (settings_.cancel && settings_.cancel->load()) {
       out_.cancelled = true;
+      return false;
+    }
+    if (hasStalled()) {
+      stalled_ = true;
       return false;
     }
     const double elapsed = std::chrono::duration<double>(Clock::now() - started_).count();
@@ -140,11 +147,32 @@ class WorstCaseTnlp : public Ipopt::TNLP {
     out_.best_feasible_value = value;
   }
 
+  // IpoptSettings::stall_iterations: the best feasible value (sign applied)
+  // after each iteration, and the iterates' values, over the window.
+  bool hasStalled() {
+    const int window = settings_.stall_iterations;
+    if (window <= 0) return false;
+    const double sign = problem_.sign();
+    best_after_.push_back(out_.best_feasible_x.empty() ? std::nan("") : sign * out_.best_feasible_value);
+    const int n = static_cast<int>(best_after_.size());
+    if (n <= window) return false;
+    const double now = best_after_.back(), then = best_after_[n - 1 - window];
+    if (!std::isfinite(now) || !std::isfinite(then)) return false;
+    const double tolerance = settings_.stall_tolerance * std::max(std::abs(now), 1e-12);
+    if (now - then > tolerance) return false;
+    // Ipopt's iterates (history values are the maximised value, sign applied).
+    for (int k = static_cast<int>(out_.history.size()) - window; k < static_cast<int>(out_.history.size()); ++k)
+      if (k >= 0 && out_.history[k].objective > now + tolerance) return false;
+    return true;
+  }
+
   WorstCaseProblem& problem_;
   const std::vector<double>& x0_;
   const IpoptSettings& settings_;
   IpoptOutcome& out_;
   Clock::time_point started_;
+  std::vector<double> best_after_;
+  bool stalled_ = false;
 };
 
 }  // namespace
@@ -173,7 +201,10 @@ IpoptOutcome solveWithIpopt(WorstCaseProblem& problem, const std::vector<double>
     o.SetStringValue("output_file", settings.log.string());
     o.SetIntegerValue("file_print_level", settings.print_level);
   }
-  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+  // No options file: Initialize() would read an ipopt.opt in the working
+  // folder, so a stray file there would change results. The options are the
+  // project's and the CLI's only.
+  if (app->Initialize(std::string()) != Ipopt::Solve_Succeeded) {
     out.statistics.status = "INVALID_OPTION";
     return out;
   }

@@ -18,6 +18,13 @@ struct IpoptSettings {
   double tolerance = 1e-7;
   double max_wall_time_s = 0.0;         // 0 = none
   double feasibility_tolerance = 1e-6;  // relative, for the best feasible point
+  // Stall stop: after stall_iterations iterations, stop ("STALLED", counted
+  // as converged) once the best feasible value has improved by no more than
+  // stall_tolerance (relative) over the last stall_iterations iterations and
+  // no iterate of that window reached beyond it by more than that: the value
+  // has settled although Ipopt's optimality measure has not (0 = off).
+  int stall_iterations = 0;
+  double stall_tolerance = 1e-5;
   bool derivative_test = false;
   std::filesystem::path log;  // Ipopt's output file; empty = none
   int print_level = 5;        // of the log file

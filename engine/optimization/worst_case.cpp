@@ -62,6 +62,8 @@ void checkOptions(const WorstCaseOptions& o) {
   if (o.constraint_samples_per_span < 1) fail("constraint_samples_per_span must be at least 1");
   if (o.verification_density < 1) fail("verification_density must be at least 1");
   if (o.max_iterations < 1) fail("max_iterations must be at least 1");
+  if (o.stall_iterations < 0) fail("stall_iterations must be >= 0 (0 = no stall stop)");
+  if (!(o.stall_tolerance > 0.0)) fail("stall_tolerance must be > 0");
   if (!(o.tolerance > 0.0)) fail("tolerance must be > 0");
 }
 
@@ -481,6 +483,8 @@ WorstCaseRun solveRun(const RunContext& c, int start, int sign, const StartSetup
     settings.max_iterations = c.options.max_iterations;
     settings.tolerance = c.options.tolerance;
     settings.max_wall_time_s = c.options.max_wall_time_s;
+    settings.stall_iterations = c.options.stall_iterations;
+    settings.stall_tolerance = c.options.stall_tolerance;
     settings.feasibility_tolerance = c.options.constraint_tolerance;
     settings.derivative_test = c.options.derivative_test;
     settings.log = c.options.ipopt_log;
@@ -554,12 +558,11 @@ void summariseSign(WorstCaseResult& result, WorstCaseSign& sign, std::vector<Mot
   for (std::size_t r = 0; r < result.runs.size(); ++r) {
     const WorstCaseRun& run = result.runs[r];
     if (run.sign != sign.sign || !run.feasible) continue;
-    const bool better_than = [&] {
-      if (best_feasible < 0) return true;
-      const WorstCaseRun& best = result.runs[best_feasible];
-      if (run.ok() != best.ok()) return run.ok();
-      return sign.sign * run.peak_value > sign.sign * best.peak_value;
-    }();
+    // Any feasible run's motion is verified on the grid, so the largest
+    // wins whatever Ipopt's status (a converged start must not hide a
+    // larger load that an unconverged one found: the unsafe direction).
+    const bool better_than =
+        best_feasible < 0 || sign.sign * run.peak_value > sign.sign * result.runs[best_feasible].peak_value;
     if (better_than) best_feasible = static_cast<int>(r);
     if (run.ok()) peaks.push_back(run.peak_value);
   }
@@ -590,7 +593,7 @@ std::string resultMessage(const WorstCaseResult& result) {
     }
     const WorstCaseRun& best = result.runs[sign.best_run];
     s << ' ' << best.peak_value << ' ' << result.unit << " at " << best.peak_time_s << " s";
-    if (!best.ok()) s << " (best feasible iterate; Ipopt " << best.solve.status << ")";
+    if (!best.ok() || best.best_iterate) s << " (best feasible iterate; Ipopt " << best.solve.status << ")";
     s << " [" << sign.converged_runs << "/" << result.options.starts << " starts converged]";
   }
   s << "; static " << (result.static_estimate.applies ? "estimate alpha I + M_L " : "value at rest ")
@@ -649,7 +652,7 @@ WorstCaseResult solveWorstCase(const Model& model, const WorstCaseObjective& obj
     WorstCaseSign s;
     s.sign = sign;
     summariseSign(result, s, motions);
-    result.ok = result.ok && s.best_run >= 0 && result.runs[s.best_run].ok();
+    result.ok = result.ok && s.best_run >= 0 && s.converged_runs > 0;
     result.signs.push_back(std::move(s));
   }
   result.message = resultMessage(result);

@@ -83,6 +83,12 @@ struct WorstCaseOptions {
   int max_iterations = 1000;           // Ipopt iterations per solve
   double tolerance = 1e-7;             // Ipopt's tol (the objective is scaled by the static estimate)
   double max_wall_time_s = 0.0;        // per solve; 0 = no limit
+  // Stall stop of each solve (status "STALLED", counted as converged): the
+  // best feasible value has improved by at most stall_tolerance (relative)
+  // over the last stall_iterations iterations and no iterate of that window
+  // went beyond it by more. 0 iterations = off (run to tolerance or limit).
+  int stall_iterations = 50;
+  double stall_tolerance = 1e-5;
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);
   // Test support: run Ipopt's first-order derivative checker before each
   // solve and write Ipopt's output (print level ipopt_print_level) to ipopt_log.
@@ -115,8 +121,10 @@ struct IpoptIterate {
 };
 
 struct SolveStatistics {
-  std::string status;      // Ipopt's SolverReturn, e.g. "SUCCESS", "MAXITER_EXCEEDED"
-  bool converged = false;  // SUCCESS or STOP_AT_ACCEPTABLE_POINT
+  // Ipopt's SolverReturn, e.g. "SUCCESS", "MAXITER_EXCEEDED", or "STALLED"
+  // (WorstCaseOptions::stall_iterations)
+  std::string status;
+  bool converged = false;  // SUCCESS, STOP_AT_ACCEPTABLE_POINT or STALLED
   int iterations = 0;
   int objective_evaluations = 0;
   int gradient_evaluations = 0;
@@ -192,7 +200,9 @@ struct WorstCaseRun {
 
 struct WorstCaseSign {
   int sign = 1;
-  int best_run = -1;     // index into WorstCaseResult::runs, -1 if no run is feasible
+  // Index into WorstCaseResult::runs of the feasible run (verified on the
+  // grid) with the most extreme peak, converged or not; -1 if none is feasible.
+  int best_run = -1;
   MotionSamples motion;  // of the best run, on the verification grid
   // Spread of peak_value over the runs that converged to a feasible point.
   int converged_runs = 0;
@@ -206,8 +216,11 @@ struct WorstCaseResult {
   WorstCaseOptions options;
   std::vector<WorstCaseRun> runs;    // sign-major: every start of the first sign, then the second
   std::vector<WorstCaseSign> signs;  // in options.signs order
-  bool ok = false;                   // every sign's best run converged and is feasible
-  std::string message;               // one line: the peaks, or what failed
+  // Every sign has a feasible best run and at least one start that
+  // converged to a feasible point (the best may be another, unconverged one:
+  // its motion is verified, so the worst case is at least that).
+  bool ok = false;
+  std::string message;  // one line: the peaks, or what failed
   double wall_time_s = 0.0;
 };
 

@@ -523,6 +523,8 @@ JobVariant parseOptimizeJob(ObjectReader& job, const JobContext& context) {
   o.max_iterations = job.integer("max_iterations", o.max_iterations, 1, 100000);
   o.tolerance = job.number("tolerance", o.tolerance, positive());
   o.max_wall_time_s = job.number("max_wall_time_s", o.max_wall_time_s, nonNegative("s"));
+  o.stall_iterations = job.integer("stall_iterations", o.stall_iterations, 0, 100000);
+  o.stall_tolerance = job.number("stall_tolerance", o.stall_tolerance, closedRange(1e-12, 0.1, ""));
   return spec;
 }
 

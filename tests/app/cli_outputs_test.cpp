@@ -24,6 +24,7 @@ extern char** environ;
 namespace stewart::test::cli {
 namespace {
 
+using ::testing::AnyOf;
 using ::testing::HasSubstr;
 
 // The 8-DOF example with only quick jobs: an ik job, a workspace and a trajectory (no figures needed).
@@ -211,7 +212,10 @@ TEST(CliOutputs, Issue14Case03_TwoRunsIntoOneFolderNeverCorruptEachOther) {
       const std::string err = readFile(run->err);
       if (code == 0) continue;
       EXPECT_EQ(code, 2) << err;
-      EXPECT_THAT(err, HasSubstr("--out: folder '" + out.string() + "' is in use by stewart run pid"));
+      // The owner's name and pid, or, if the loser looked in the instant
+      // between the owner taking the lock and writing who it is, no name.
+      EXPECT_THAT(err, AnyOf(HasSubstr("--out: folder '" + out.string() + "' is in use by stewart run pid"),
+                             HasSubstr("--out: folder '" + out.string() + "' is in use by another stewart process")));
       EXPECT_THAT(err, HasSubstr("wait for it or choose another --out"));
     }
     EXPECT_TRUE(code_a == 0 || code_b == 0) << "one of the two must have run";

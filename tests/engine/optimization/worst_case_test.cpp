@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -202,6 +203,87 @@ TEST(WorstCase, UnconvergedSolveReturnsTheBestFeasibleIterate) {
   EXPECT_EQ(r.signs[0].converged_runs, 0);
   EXPECT_LE(run.limits.max_relative_violation, 1e-6);
   EXPECT_NE(r.message.find("best feasible iterate; Ipopt MAXITER_EXCEEDED"), std::string::npos) << r.message;
+}
+
+// The example's axial turntable-bearing load with N = 12: start 1 converges
+// (43 iterations, 15.3 kN) and start 2 needs 137 (19.3 kN).
+struct AxialLoad {
+  Project project = loadProject(test::sourceDir() / "projects" / "dlr_8dof.json");
+  WorstCaseObjective objective =
+      parseWorstCaseObjective(project.model, project.load_cases, "load:turntable_bearing_axial", "test");
+  WorstCaseOptions options() const {
+    WorstCaseOptions o;
+    o.control_points = 12;
+    o.t_end = 5.0;
+    o.starts = 2;
+    o.signs = {1};
+    return o;
+  }
+};
+
+// A start cut short by the iteration limit has found a larger load than
+// the start that converged: its feasible motion (verified on the grid) is
+// the one reported, labelled, because reporting the converged start's
+// smaller value would understate the load case.
+TEST(WorstCase, ALargerFeasibleMotionOfAnUnconvergedStartIsReported) {
+  const AxialLoad axial;
+  WorstCaseOptions o = axial.options();
+  o.max_iterations = 60;
+  o.stall_iterations = 0;
+  const WorstCaseResult r = solveWorstCase(axial.project.model, axial.objective, o);
+  ASSERT_EQ(r.runs.size(), 2u);
+  EXPECT_TRUE(r.runs[0].ok()) << r.runs[0].solve.status;
+  EXPECT_EQ(r.runs[1].solve.status, "MAXITER_EXCEEDED");
+  ASSERT_TRUE(r.runs[1].feasible);
+  EXPECT_LE(r.runs[1].limits.max_relative_violation, 1e-6) << r.runs[1].limits.worst;
+  ASSERT_GT(r.runs[1].peak_value, r.runs[0].peak_value * 1.05);
+  EXPECT_EQ(r.signs[0].best_run, 1);
+  EXPECT_EQ(r.signs[0].converged_runs, 1);
+  EXPECT_TRUE(r.ok);  // a start converged; the best is the larger verified motion
+  EXPECT_NE(r.message.find("best feasible iterate; Ipopt MAXITER_EXCEEDED"), std::string::npos) << r.message;
+}
+
+// The stall stop: start 2, stopped once its best feasible value has gained
+// under 0.1 % over 10 iterations, reports that value (its verified peak), a
+// step away from the converged 19.3 kN, in fewer iterations.
+TEST(WorstCase, AStalledSolveReportsItsSettledBestFeasibleValue) {
+  const AxialLoad axial;
+  WorstCaseOptions o = axial.options();
+  o.stall_iterations = 0;
+  const WorstCaseResult full = solveWorstCase(axial.project.model, axial.objective, o);
+  ASSERT_EQ(full.runs[1].solve.status, "SUCCESS");
+  o.stall_iterations = 10;
+  o.stall_tolerance = 1e-3;
+  const WorstCaseResult stalled = solveWorstCase(axial.project.model, axial.objective, o);
+  const WorstCaseRun& run = stalled.runs[1];
+  EXPECT_EQ(run.solve.status, "STALLED");
+  EXPECT_TRUE(run.ok());
+  EXPECT_LT(run.solve.iterations, full.runs[1].solve.iterations);
+  EXPECT_LE(run.limits.max_relative_violation, 1e-6) << run.limits.worst;
+  const double converged = full.runs[1].peak_value;
+  EXPECT_LE(run.peak_value, converged * (1.0 + 1e-6));
+  EXPECT_GT(run.peak_value, converged * (1.0 - 1e-2)) << run.peak_value << " N against " << converged << " N";
+  // What is reported is the run's own best feasible point, re-verified.
+  EXPECT_EQ(stalled.signs[0].best_run, 1);
+  EXPECT_DOUBLE_EQ(stalled.runs[stalled.signs[0].best_run].peak_value, run.peak_value);
+}
+
+// Ipopt's options come from the project and the CLI only: an ipopt.opt in
+// the working folder (Ipopt reads one by default) changes nothing.
+TEST(WorstCase, AnIpoptOptFileInTheWorkingFolderChangesNothing) {
+  const AxialLoad axial;
+  WorstCaseOptions o = axial.options();
+  o.starts = 1;
+  const WorstCaseResult clean = solveWorstCase(axial.project.model, axial.objective, o);
+  test::TempDir dir;
+  std::ofstream(dir.path() / "ipopt.opt") << "max_iter 1\nlinear_solver ma27\n";
+  const std::filesystem::path previous = std::filesystem::current_path();
+  std::filesystem::current_path(dir.path());
+  const WorstCaseResult stray = solveWorstCase(axial.project.model, axial.objective, o);
+  std::filesystem::current_path(previous);
+  EXPECT_EQ(stray.runs[0].solve.status, clean.runs[0].solve.status);
+  EXPECT_EQ(stray.runs[0].solve.iterations, clean.runs[0].solve.iterations);
+  EXPECT_DOUBLE_EQ(stray.runs[0].peak_value, clean.runs[0].peak_value);
 }
 
 TEST(WorstCase, CancelStopsBeforeTheNextSolve) {
