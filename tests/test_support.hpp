@@ -28,6 +28,23 @@ inline nlohmann::json exampleDocument(const std::string& file) {
   return readJsonFile(exampleProject(file));
 }
 
+// The 8-DOF example with its earlier, steeper hexapod (joint circles 1.2 and
+// 0.9 m, pairs 20 deg apart, home at 2.0 m, stroke 1.75-2.45 m; the project
+// notes give the same as --set options): a fixed general geometry for tests
+// whose figures do not depend on the example being a realistic machine.
+inline Project steepHexapodExample() {
+  nlohmann::json doc = exampleDocument("dlr_8dof.json");
+  nlohmann::json& platform = doc["platform"];
+  platform["geometry"]["base_radius"] = 1.2;
+  platform["geometry"]["platform_radius"] = 0.9;
+  platform["geometry"]["base_pair_angle_deg"] = 20.0;
+  platform["geometry"]["platform_pair_angle_deg"] = 20.0;
+  platform["home"]["position"] = {0.0, 0.0, 2.0};
+  platform["actuators"]["min"] = 1.75;
+  platform["actuators"]["max"] = 2.45;
+  return parseProject(doc, exampleProject("dlr_8dof.json").string(), exampleProject("dlr_8dof.json").parent_path());
+}
+
 // An empty folder under the build's test output, one per test (group/name):
 // ctest runs tests in parallel processes, so no two tests share one.
 inline std::filesystem::path freshTestDir(const std::string& group, const std::string& name) {

@@ -158,7 +158,9 @@ class WorstCaseTnlp : public Ipopt::TNLP {
     if (n <= window) return false;
     const double now = best_after_.back(), then = best_after_[n - 1 - window];
     if (!std::isfinite(now) || !std::isfinite(then)) return false;
-    const double tolerance = settings_.stall_tolerance * std::max(std::abs(now), 1e-12);
+    // Relative to the larger of the value and the problem's scale (the static
+    // estimate), so a value passing near zero does not demand absolute stillness.
+    const double tolerance = settings_.stall_tolerance * std::max(std::abs(now), problem_.scale());
     if (now - then > tolerance) return false;
     // Ipopt's iterates (history values are the maximised value, sign applied).
     for (int k = static_cast<int>(out_.history.size()) - window; k < static_cast<int>(out_.history.size()); ++k)

@@ -20,7 +20,8 @@ struct IpoptSettings {
   double feasibility_tolerance = 1e-6;  // relative, for the best feasible point
   // Stall stop: after stall_iterations iterations, stop ("STALLED", counted
   // as converged) once the best feasible value has improved by no more than
-  // stall_tolerance (relative) over the last stall_iterations iterations and
+  // stall_tolerance (relative to the larger of the value and the problem's
+  // scale) over the last stall_iterations iterations and
   // no iterate of that window reached beyond it by more than that: the value
   // has settled although Ipopt's optimality measure has not (0 = off).
   int stall_iterations = 0;

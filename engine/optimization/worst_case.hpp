@@ -84,7 +84,8 @@ struct WorstCaseOptions {
   double tolerance = 1e-7;             // Ipopt's tol (the objective is scaled by the static estimate)
   double max_wall_time_s = 0.0;        // per solve; 0 = no limit
   // Stall stop of each solve (status "STALLED", counted as converged): the
-  // best feasible value has improved by at most stall_tolerance (relative)
+  // best feasible value has improved by at most stall_tolerance (relative to
+  // the larger of the value and the static estimate)
   // over the last stall_iterations iterations and no iterate of that window
   // went beyond it by more. 0 iterations = off (run to tolerance or limit).
   int stall_iterations = 50;

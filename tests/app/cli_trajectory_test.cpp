@@ -288,8 +288,9 @@ TEST(CliTrajectory, SevenColumnSurrogateIsReadByItsColumnsAndScaledToTheVelocity
   const json s = parseOut(r);
   EXPECT_EQ(s["fit_binding"], "velocity");
   const double scale = s["fit_scale"].get<double>();
-  EXPECT_GT(scale, 0.5);
-  EXPECT_LT(scale, 0.65);
+  // 0.6 m/s over the 1.13 m/s peak heave times the legs' 0.76 share of it at home.
+  EXPECT_GT(scale, 0.65);
+  EXPECT_LT(scale, 0.75);
   EXPECT_EQ(s["samples"], 1001);
   EXPECT_DOUBLE_EQ(s["duration_s"].get<double>(), 5.0);
   EXPECT_THAT(s["notes"].dump(), HasSubstr("velocity 0.600000 m/s beyond +-0.600000 m/s at t = "));

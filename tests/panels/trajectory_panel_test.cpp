@@ -98,7 +98,7 @@ TEST(TrajectoryPanel, BuildStoresTheRunShowsItsMotionAndLogs) {
   EXPECT_TRUE(panel.feedback->error.empty());
 }
 
-TEST(TrajectoryPanel, TheChirpReportsItsVelocityViolationsFromAbout13point8s) {
+TEST(TrajectoryPanel, TheChirpReportsItsVelocityViolationsFromAbout12point7s) {
   workbench::AppState state(freshDir("chirp"));
   ASSERT_TRUE(state.openProject(example()));
   TrajectoryPanelState panel;
@@ -107,7 +107,7 @@ TEST(TrajectoryPanel, TheChirpReportsItsVelocityViolationsFromAbout13point8s) {
   ASSERT_FALSE(run.analysis.violations.empty());
   const TrajectoryViolation& first = run.analysis.violations.front();
   EXPECT_EQ(first.kind, TrajectoryViolation::Kind::Velocity);
-  EXPECT_NEAR(first.time, 13.83, 0.05);  // as the project's note says
+  EXPECT_NEAR(first.time, 12.73, 0.05);  // as the project's note says
   EXPECT_FALSE(run.analysis.summary.withinLimits());
 }
 

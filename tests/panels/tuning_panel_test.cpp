@@ -43,16 +43,24 @@ TEST(TuningHelpers, GainListsExpandToOnePerActuator) {
 }
 
 TEST(TuningHelpers, InitialGainsComeFromTheTuneJobElseTheDefaults) {
-  // The DLR hexapod has no tune job; its simulate job on the realistic plant
-  // sets 8 Hz gains for every leg.
+  // The DLR hexapod has no tune job; a simulate job that sets gains gives
+  // them for every leg.
   const Project dlr = loadProject(projectFile("dlr_8dof"));
+  Project with_gains = dlr;
+  PidGains set;
+  set.kp = 6.3e6;
+  for (JobSpec& job : with_gains.jobs)
+    if (auto* simulate = std::get_if<SimulateJobSpec>(&job.spec); simulate && job.name == "heave_sine_on_the_machine")
+      simulate->options.control.gains = {set};
   std::string source;
   int actuator = -1;
-  const std::vector<PidGains> dlr_gains = initialGains(dlr, &source, &actuator);
+  const std::vector<PidGains> dlr_gains = initialGains(with_gains, &source, &actuator);
   ASSERT_EQ(dlr_gains.size(), 6u);
   for (const PidGains& g : dlr_gains) EXPECT_DOUBLE_EQ(g.kp, 6.3e6);
   EXPECT_EQ(source, "simulate job 'heave_sine_on_the_machine'");
   EXPECT_EQ(actuator, 0);
+  // The example itself sets none: its simulate jobs use the defaults.
+  EXPECT_TRUE(sameGains(initialGains(dlr, &source), defaultGains(dlr.model)));
   // A project without any job that sets gains starts from defaultGains.
   Project bare = dlr;
   bare.jobs.clear();
@@ -145,7 +153,7 @@ TEST_F(TuningPanelTest, ShowsTheGainsAndRegistersItsWidgets) {
   frame();
   ASSERT_EQ(panel_.data->gains.size(), 6u);
   EXPECT_TRUE(sameGains(panel_.data->gains, initialGains(*state_->document.project())));
-  EXPECT_DOUBLE_EQ(panel_.data->gains[0].kp, 6.3e6);  // the simulate job's
+  EXPECT_DOUBLE_EQ(panel_.data->gains[0].kp, defaultGains(state_->document.project()->model)[0].kp);  // no job sets any
   for (const char* name :
        {"PID tuning/Step response", "PID tuning/Auto-tune", "PID tuning/Keep as set", "PID tuning/kp1",
         "PID tuning/kd6", "PID tuning/actuator3", "PID tuning/set_name", "PID tuning/tab Compare gain sets"})

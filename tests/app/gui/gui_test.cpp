@@ -99,18 +99,18 @@ TEST_P(PanelGolden, MatchesTheGoldenScreenshot) {
 }
 
 // Issue 14, case 11: a panel showing one changed limit value (the stroke's
-// maximum 2.45 m -> 2.46 m, drawn in the limit table and the parameter field)
+// maximum 2.32 m -> 2.33 m, drawn in the limit table and the parameter field)
 // must fail the panel's golden; the old 0.5 % allowance let it pass. The
 // project is a copy under the same file name, so only the value differs.
 TEST_F(GuiRun, Issue14Case11_APanelShowingAChangedLimitValueFailsTheGolden) {
   nlohmann::json doc = readJsonFile(source("projects/dlr_8dof.json"));
-  ASSERT_DOUBLE_EQ(doc["platform"]["actuators"]["max"].get<double>(), 2.45);
-  doc["platform"]["actuators"]["max"] = 2.46;
+  ASSERT_DOUBLE_EQ(doc["platform"]["actuators"]["max"].get<double>(), 2.32);
+  doc["platform"]["actuators"]["max"] = 2.33;
   const fs::path project = dir_ / "dlr_8dof.json";
   std::ofstream(project) << doc.dump(2);
   const std::string file = out("panel.png");
   ASSERT_EQ(run("tab Geometry\nframes 3\nscreenshot " + file + "\n", project), 0);
-  test::expectDiffersFromGolden(render::readPng(file), panelGolden("panel_Geometry"), dir_, "panel_Geometry_max_2.46");
+  test::expectDiffersFromGolden(render::readPng(file), panelGolden("panel_Geometry"), dir_, "panel_Geometry_max_2.33");
 }
 
 std::vector<std::string> panelNames() {
@@ -276,8 +276,8 @@ expect_log "opened"
 TEST_F(GuiRun, TunedGainsGoIntoTheSimulateJobsAsOneUndoableEdit) {
   const std::string script = R"script(tab "PID tuning"
 click "PID tuning/Write to simulate jobs"
-expect_value /jobs/6/control/gains/0/kp 6300000 1
-expect_value /jobs/13/control/gains/0/kp 6300000 1
+expect_value /jobs/6/control/gains/0/kp 9037549 1
+expect_value /jobs/13/control/gains/0/kp 9037549 1
 expect_log "wrote the tuned gains to 2 simulate job(s)"
 expect_dirty true
 key ctrl+z
@@ -299,7 +299,7 @@ TEST_F(GuiRun, SaveAsWritesTheEditedProjectAtomically) {
   EXPECT_TRUE(stewart::test::temporaryFilesIn(copy.parent_path()).empty());
   // The original is untouched.
   EXPECT_DOUBLE_EQ(
-      readJsonFile(source("projects/dlr_8dof.json"))["platform"]["geometry"]["platform_radius"].get<double>(), 0.9);
+      readJsonFile(source("projects/dlr_8dof.json"))["platform"]["geometry"]["platform_radius"].get<double>(), 1.2);
 }
 
 TEST_F(GuiRun, AnAutosaveLeftByACrashIsOfferedAndRecovered) {

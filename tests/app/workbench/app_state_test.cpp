@@ -31,14 +31,14 @@ fs::path freshDir(const std::string& name) {
 TEST(AppState, QueuedEditsApplyOnlyWhenTheFrameAppliesThem) {
   AppState s(freshDir("queue"));
   ASSERT_TRUE(s.openProject(example()));
-  s.queueSetValue("/platform/geometry/base_radius", 1.3);
-  EXPECT_DOUBLE_EQ(s.document.json()["platform"]["geometry"]["base_radius"].get<double>(), 1.2);
+  s.queueSetValue("/platform/geometry/base_radius", 1.9);
+  EXPECT_DOUBLE_EQ(s.document.json()["platform"]["geometry"]["base_radius"].get<double>(), 1.8);
   EXPECT_EQ(s.queuedCount(), 1u);
   s.applyQueued();
-  EXPECT_DOUBLE_EQ(s.document.json()["platform"]["geometry"]["base_radius"].get<double>(), 1.3);
+  EXPECT_DOUBLE_EQ(s.document.json()["platform"]["geometry"]["base_radius"].get<double>(), 1.9);
   s.queueUndo();
   s.applyQueued();
-  EXPECT_DOUBLE_EQ(s.document.json()["platform"]["geometry"]["base_radius"].get<double>(), 1.2);
+  EXPECT_DOUBLE_EQ(s.document.json()["platform"]["geometry"]["base_radius"].get<double>(), 1.8);
   EXPECT_TRUE(s.log.contains("undo: set /platform/geometry/base_radius"));
 }
 

@@ -40,34 +40,34 @@ TEST(ProjectDocument, OpensCompilesAndIsClean) {
 
 TEST(ProjectDocument, UndoAndRedoRestoreEveryEditAndTheCleanState) {
   ProjectDocument d = ProjectDocument::open(example());
-  d.setValue(kRadius, 1.3);
+  d.setValue(kRadius, 1.9);
   d.endMerge();
-  d.setValue("/platform/geometry/platform_radius", 0.8);
+  d.setValue("/platform/geometry/platform_radius", 1.1);
   EXPECT_TRUE(d.dirty());
-  EXPECT_DOUBLE_EQ(radius(d), 1.3);
-  EXPECT_DOUBLE_EQ(d.project()->model.legs[0].base.head<2>().norm(), 1.3);
+  EXPECT_DOUBLE_EQ(radius(d), 1.9);
+  EXPECT_DOUBLE_EQ(d.project()->model.legs[0].base.head<2>().norm(), 1.9);
   d.undo();
-  EXPECT_DOUBLE_EQ(d.json()["platform"]["geometry"]["platform_radius"].get<double>(), 0.9);
+  EXPECT_DOUBLE_EQ(d.json()["platform"]["geometry"]["platform_radius"].get<double>(), 1.2);
   d.undo();
-  EXPECT_DOUBLE_EQ(radius(d), 1.2);
+  EXPECT_DOUBLE_EQ(radius(d), 1.8);
   EXPECT_FALSE(d.dirty()) << "back at the saved document";
   EXPECT_FALSE(d.canUndo());
-  EXPECT_DOUBLE_EQ(d.project()->model.legs[0].base.head<2>().norm(), 1.2);
+  EXPECT_DOUBLE_EQ(d.project()->model.legs[0].base.head<2>().norm(), 1.8);
   d.redo();
-  EXPECT_DOUBLE_EQ(radius(d), 1.3);
+  EXPECT_DOUBLE_EQ(radius(d), 1.9);
   EXPECT_TRUE(d.dirty());
   EXPECT_TRUE(d.canRedo());
-  d.setValue(kRadius, 1.4);  // a new edit drops the redo branch
+  d.setValue(kRadius, 2.0);  // a new edit drops the redo branch
   EXPECT_FALSE(d.canRedo());
 }
 
 TEST(ProjectDocument, TypingIntoOneFieldIsOneUndoStep) {
   ProjectDocument d = ProjectDocument::open(example());
-  for (double v : {1.0, 1.02, 1.025}) d.setValue(kRadius, v);
+  for (double v : {1.7, 1.72, 1.725}) d.setValue(kRadius, v);
   d.endMerge();
-  EXPECT_DOUBLE_EQ(radius(d), 1.025);
+  EXPECT_DOUBLE_EQ(radius(d), 1.725);
   d.undo();
-  EXPECT_DOUBLE_EQ(radius(d), 1.2);
+  EXPECT_DOUBLE_EQ(radius(d), 1.8);
   EXPECT_FALSE(d.canUndo());
 }
 
@@ -77,7 +77,7 @@ TEST(ProjectDocument, AnInvalidEditKeepsTheValueTheMessageAndTheLastValidModel) 
   EXPECT_DOUBLE_EQ(radius(d), -1.0);
   EXPECT_NE(d.validationError().find("base_radius"), std::string::npos) << d.validationError();
   ASSERT_TRUE(d.project());
-  EXPECT_DOUBLE_EQ(d.project()->model.legs[0].base.head<2>().norm(), 1.2);
+  EXPECT_DOUBLE_EQ(d.project()->model.legs[0].base.head<2>().norm(), 1.8);
   EXPECT_LT(d.compiledRevision(), d.revision());
   d.undo();
   EXPECT_TRUE(d.validationError().empty());

@@ -383,9 +383,9 @@ std::string largerSign(const json& metrics) {
 // The README's figures for the example's worst cases (`stewart run
 // projects/dlr_8dof.json --jobs worst_case_axis7,worst_case_axis8`, section
 // "Worst-case motor torque"), each to the precision it is printed with:
-// axis 7 35.2 kN m, 31 times alpha I = 1134 N m, at 3.52 s, its three starts
-// within 0.15 %; axis 8 5.37 kN m, 4.2 times alpha I + M_L = 1275 N m, its
-// starts from 4.97 kN m.
+// axis 7 7.36 kN m, 6.5 times alpha I = 1134 N m, at 3.70 s, its three starts
+// within 1.0 %; axis 8 5.55 kN m, 4.3 times alpha I + M_L = 1275 N m, its
+// starts from 4.42 kN m.
 TEST(OptimizeJobExample, Issue14Case12_WorstCasesOfTheExampleMatchTheReadmeFigures) {
   const Project p = loadProject(test::sourceDir() / "projects" / "dlr_8dof.json");
   test::TempDir dir;
@@ -393,25 +393,27 @@ TEST(OptimizeJobExample, Issue14Case12_WorstCasesOfTheExampleMatchTheReadmeFigur
   ASSERT_EQ(axis7.status, "ok") << axis7.message;
   const json& m7 = axis7.metrics;
   const std::string s7 = largerSign(m7);
-  EXPECT_NEAR(std::abs(m7[s7 + "_peak_N_m"].get<double>()), 35.2e3, 0.05e3) << m7.dump();
-  EXPECT_NEAR(m7[s7 + "_ratio_to_static"].get<double>(), 31.0, 0.5);
+  EXPECT_NEAR(std::abs(m7[s7 + "_peak_N_m"].get<double>()), 7.36e3, 0.005e3) << m7.dump();
+  EXPECT_NEAR(m7[s7 + "_ratio_to_static"].get<double>(), 6.5, 0.05);
   EXPECT_NEAR(m7["static_estimate_N_m"].get<double>(), 1134.0, 0.5);
-  EXPECT_NEAR(m7[s7 + "_peak_time_s"].get<double>(), 3.52, 0.005);
+  EXPECT_NEAR(m7[s7 + "_peak_time_s"].get<double>(), 3.70, 0.005);
   for (const char* sign : {"positive", "negative"}) {
     SCOPED_TRACE(sign);
     const double best = std::abs(m7[std::string(sign) + "_best_N_m"].get<double>());
     const double worst = std::abs(m7[std::string(sign) + "_worst_N_m"].get<double>());
-    EXPECT_LE((best - worst) / best, 0.0015);
+    EXPECT_LE((best - worst) / best, 0.0105);
   }
 
   const JobOutcome axis8 = runJob(p, jobNamed(p, "worst_case_axis8"), dir.path());
   ASSERT_EQ(axis8.status, "ok") << axis8.message;
   const json& m8 = axis8.metrics;
   const std::string s8 = largerSign(m8);
-  EXPECT_NEAR(std::abs(m8[s8 + "_peak_N_m"].get<double>()), 5.37e3, 0.005e3) << m8.dump();
-  EXPECT_NEAR(m8[s8 + "_ratio_to_static"].get<double>(), 4.2, 0.05);
+  EXPECT_NEAR(std::abs(m8[s8 + "_peak_N_m"].get<double>()), 5.55e3, 0.005e3) << m8.dump();
+  EXPECT_NEAR(m8[s8 + "_ratio_to_static"].get<double>(), 4.3, 0.05);
   EXPECT_NEAR(m8["static_estimate_N_m"].get<double>(), 1275.0, 0.5);
-  EXPECT_NEAR(std::abs(m8[s8 + "_worst_N_m"].get<double>()), 4.97e3, 0.005e3);
+  const double lowest =
+      std::min(std::abs(m8["positive_worst_N_m"].get<double>()), std::abs(m8["negative_worst_N_m"].get<double>()));
+  EXPECT_NEAR(lowest, 4.42e3, 0.005e3);
 }
 
 TEST(OptimizeJobReport, RoundOffAtRestGivesNoRatio) {

@@ -170,15 +170,15 @@ TEST(SimulateJob, ServoCascadeOnPaper001sHardwareMatchesTheReadmeFigures) {
 // The README's plant table for the hexapod and the lift (`stewart run
 // projects/dlr_8dof.json --jobs heave_sine_on_the_machine`, `stewart run
 // projects/stewart_lift.json --jobs heave_and_tilt_simulation`): realistic
-// plant z 94 um and 4.1 mm RMS, the ideal plant beside 19 um and 2.0 um.
+// plant z 75 um and 4.1 mm RMS, the ideal plant beside 10 um and 2.0 um.
 TEST(SimulateJob, RealisticPlantsOfTheHexapodAndTheLiftMatchTheReadmeTable) {
   test::TempDir dir;
   const Project dlr = loadProject(test::sourceDir() / "projects" / "dlr_8dof.json");
   const JobOutcome hexapod = runJob(dlr, jobNamed(dlr, "heave_sine_on_the_machine"), dir.path());
   ASSERT_EQ(hexapod.status, "ok") << hexapod.message;
-  EXPECT_NEAR(hexapod.metrics["rms_error_z_m"].get<double>(), 94e-6, 0.5e-6);
-  EXPECT_NEAR(hexapod.metrics["ideal_plant_rms_error_z_m"].get<double>(), 19e-6, 0.5e-6);
-  EXPECT_LT(hexapod.metrics["max_saturated_fraction"].get<double>(), 0.01);  // the 8 Hz gains do not limit-cycle
+  EXPECT_NEAR(hexapod.metrics["rms_error_z_m"].get<double>(), 75e-6, 0.5e-6);
+  EXPECT_NEAR(hexapod.metrics["ideal_plant_rms_error_z_m"].get<double>(), 10e-6, 0.5e-6);
+  EXPECT_LT(hexapod.metrics["max_saturated_fraction"].get<double>(), 0.01);  // the default gains do not limit-cycle
   const Project lift = loadProject(test::sourceDir() / "projects" / "stewart_lift.json");
   const JobOutcome rig = runJob(lift, jobNamed(lift, "heave_and_tilt_simulation"), dir.path());
   ASSERT_EQ(rig.status, "ok") << rig.message;

@@ -9,6 +9,7 @@
 #include "engine/project/project.hpp"
 #include "tests/engine/test_models.hpp"
 #include "tests/test_data.hpp"
+#include "tests/test_support.hpp"
 
 namespace stewart {
 namespace {
@@ -332,11 +333,11 @@ TEST(Fk, AllModesOfIrregularHexapodRecoverTheTruePose) {
 }
 
 // The README's figure (section Kinematics, and BM_AllAssemblyModesGeneral66):
-// the general 6-6 platform made from the 8-DOF example's hexapod by moving
-// every joint up to 3 cm (seed 2024) has 16 real assembly modes, 8 mirror
-// pairs through the base plane.
+// the general 6-6 platform made from the 8-DOF example's earlier, steeper
+// hexapod by moving every joint up to 3 cm (seed 2024) has 16 real assembly
+// modes, 8 mirror pairs through the base plane.
 TEST(Fk, Issue14Case12_TheReadmesGeneral66PlatformHas16ModesIn8MirrorPairs) {
-  Model m = loadProject(test::sourceDir() / "projects" / "dlr_8dof.json").model;
+  Model m = test::steepHexapodExample().model;
   m.serial_axes.clear();
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> offset(-0.03, 0.03);

@@ -205,10 +205,11 @@ TEST(WorstCase, UnconvergedSolveReturnsTheBestFeasibleIterate) {
   EXPECT_NE(r.message.find("best feasible iterate; Ipopt MAXITER_EXCEEDED"), std::string::npos) << r.message;
 }
 
-// The example's axial turntable-bearing load with N = 12: start 1 converges
-// (43 iterations, 15.3 kN) and start 2 needs 137 (19.3 kN).
+// The axial turntable-bearing load on the example's earlier, steeper
+// hexapod with N = 12: start 1 converges (43 iterations, 15.3 kN) and start
+// 2 needs 137 (19.3 kN).
 struct AxialLoad {
-  Project project = loadProject(test::sourceDir() / "projects" / "dlr_8dof.json");
+  Project project = test::steepHexapodExample();
   WorstCaseObjective objective =
       parseWorstCaseObjective(project.model, project.load_cases, "load:turntable_bearing_axial", "test");
   WorstCaseOptions options() const {

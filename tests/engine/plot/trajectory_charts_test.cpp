@@ -74,7 +74,7 @@ TEST(TrajectoryFigures, PrismaticLegsInMillimetres) {
   EXPECT_EQ(figures[0].chart.series.size(), 6u);
   EXPECT_EQ(figures[0].chart.series[0].name, "leg 1");
   EXPECT_LE(figures[0].chart.series[0].x.size(), 600u);  // 10001 samples reduced
-  EXPECT_NEAR(figures[0].chart.limits[1].y, 2450.0, 1e-9);
+  EXPECT_NEAR(figures[0].chart.limits[1].y, 2320.0, 1e-9);
 }
 
 }  // namespace

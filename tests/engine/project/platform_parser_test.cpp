@@ -55,11 +55,12 @@ TEST(PlatformParser, ExampleProjectsArePlausible) {
 TEST(PlatformParser, Issue14Case09_PlatformBelowTheBaseIsRefused) {
   expectRefused({
       // The mirror image of home: every leg has its home length, inside the stroke.
-      {"hexapod home below the base", "dlr_8dof.json", [](json& d) { d["platform"]["home"]["position"][2] = -2.0; },
-       "/platform/home", "leg 1's platform joint is at z = -2 m at the home pose, not above its base joint (z = 0 m)"},
+      {"hexapod home below the base", "dlr_8dof.json", [](json& d) { d["platform"]["home"]["position"][2] = -1.5; },
+       "/platform/home",
+       "leg 1's platform joint is at z = -1.5 m at the home pose, not above its base joint (z = 0 m)"},
       {"platform joints hanging below the base", "dlr_8dof.json",
-       [](json& d) { d["platform"]["geometry"]["platform_joint_height"] = -4.0; }, "/platform/home",
-       "leg 1's platform joint is at z = -2 m at the home pose, not above its base joint"},
+       [](json& d) { d["platform"]["geometry"]["platform_joint_height"] = -3.0; }, "/platform/home",
+       "leg 1's platform joint is at z = -1.5 m at the home pose, not above its base joint"},
   });
 }
 
@@ -82,9 +83,9 @@ TEST(PlatformParser, Issue14Case09_CoincidentJointsAreRefused) {
 
 TEST(PlatformParser, Issue14Case09_CentresOfMassOutsideTheirPartsAreRefused) {
   expectRefused({
-      {"piston com 50 m along a 2.45 m leg", "dlr_8dof.json",
+      {"piston com 50 m along a 2.32 m leg", "dlr_8dof.json",
        [](json& d) { d["platform"]["masses"]["piston"]["com_distance"] = 50.0; },
-       "/platform/masses/piston/com_distance", "beyond the part, which reaches at most 2.45 m from its joint"},
+       "/platform/masses/piston/com_distance", "beyond the part, which reaches at most 2.32 m from its joint"},
       {"crank com beyond the crank", "organ_breathing.json",
        [](json& d) { d["platform"]["masses"]["crank"]["com_distance"] = 0.5; }, "/platform/masses/crank/com_distance",
        "at most 0.03 m"},
@@ -117,8 +118,8 @@ TEST(PlatformParser, Issue14Case09_LegPartWithoutInertiaIsASlenderRod) {
   json doc = exampleDocument("dlr_8dof.json");
   doc["platform"]["masses"]["piston"].erase("inertia");
   const Model m = parsed(doc).model;
-  // Half the home leg length of the 8-DOF example (2.144 m) as the piston's nominal length.
-  const double half_leg = 0.5 * 2.1441;
+  // Half the home leg length of the 8-DOF example (1.969 m) as the piston's nominal length.
+  const double half_leg = 0.5 * 1.9686;
   EXPECT_NEAR(m.leg_inertia[0].upper_inertia, 20.0 * half_leg * half_leg / 12.0, 0.01);
   EXPECT_DOUBLE_EQ(m.leg_inertia[0].lower_inertia, 8.0);  // given values are kept
 }

@@ -93,18 +93,21 @@ TEST(Project, HexapodExampleCompilesWithSerialAxes) {
   const Model& m = p.model;
   EXPECT_EQ(m.family, Family::Hexapod);
   ASSERT_EQ(m.legCount(), 6);
-  // Leg 1: base at -10 deg on 1.2 m, platform at -50 deg on 0.9 m.
-  EXPECT_NEAR((m.legs[0].base - Vec3(1.2 * std::cos(-10 * kDeg), 1.2 * std::sin(-10 * kDeg), 0)).norm(), 0, 1e-12);
-  EXPECT_NEAR((m.legs[0].platform - Vec3(0.9 * std::cos(-50 * kDeg), 0.9 * std::sin(-50 * kDeg), 0)).norm(), 0, 1e-12);
-  EXPECT_NEAR((m.legs[5].platform - Vec3(0.9 * std::cos(290 * kDeg), 0.9 * std::sin(290 * kDeg), 0)).norm(), 0, 1e-12);
-  EXPECT_NEAR(m.characteristic_length, 0.9, 1e-12);
+  // Leg 1: base at -7.5 deg on 1.8 m, platform at -52.5 deg on 1.2 m.
+  EXPECT_NEAR((m.legs[0].base - Vec3(1.8 * std::cos(-7.5 * kDeg), 1.8 * std::sin(-7.5 * kDeg), 0)).norm(), 0, 1e-12);
+  EXPECT_NEAR((m.legs[0].platform - Vec3(1.2 * std::cos(-52.5 * kDeg), 1.2 * std::sin(-52.5 * kDeg), 0)).norm(), 0,
+              1e-12);
+  EXPECT_NEAR((m.legs[5].platform - Vec3(1.2 * std::cos(292.5 * kDeg), 1.2 * std::sin(292.5 * kDeg), 0)).norm(), 0,
+              1e-12);
+  EXPECT_NEAR(m.characteristic_length, 1.2, 1e-12);
   VecN q;
   ASSERT_TRUE(actuatorCoordinates(m, m.home, q));
   const double horizontal = (m.legs[0].base - m.legs[0].platform).head<2>().norm();
   for (int i = 0; i < 6; ++i) {
-    EXPECT_NEAR(q[i], std::hypot(2.0, horizontal), 1e-12);
-    EXPECT_GT(q[i], 1.75 + 0.3);  // near mid-stroke
-    EXPECT_LT(q[i], 2.45 - 0.3);
+    EXPECT_NEAR(q[i], std::hypot(1.5, horizontal), 1e-12);
+    EXPECT_NEAR(q[i], 0.5 * (1.62 + 2.32), 0.002);  // mid-stroke
+    // The legs lean 40 deg from vertical at home (the project's notes).
+    EXPECT_NEAR(std::acos(1.5 / q[i]) / kDeg, 40.4, 0.05);
   }
   ASSERT_EQ(m.serial_axes.size(), 2u);
   EXPECT_NEAR(m.serial_axes[0].max_velocity, 230 * kDeg, 1e-12);
@@ -390,7 +393,7 @@ TEST(Project, MalformedDocumentsNameTheField) {
       {"max below min", "organ_breathing.json", [](json& d) { d["platform"]["actuators"]["max_deg"] = -70.0; },
        "/platform/actuators/max_deg", "must exceed min (-60 deg): got -70.0, expected a number > -60"},
       {"stroke max below min", "dlr_8dof.json", [](json& d) { d["platform"]["actuators"]["max"] = 1.5; },
-       "/platform/actuators/max", "must exceed min (1.75 m): got 1.5, expected a number > 1.75"},
+       "/platform/actuators/max", "must exceed min (1.62 m): got 1.5, expected a number > 1.62"},
       {"home outside the stroke", "dlr_8dof.json", [](json& d) { d["platform"]["home"]["position"][2] = 3.0; },
        "/platform/home", "outside its actuator range"},
       {"per-leg override of the wrong size", "dlr_8dof.json",

@@ -100,9 +100,9 @@ TEST(SceneBuilder, ColoursShowTheRemainingStroke) {
   const Scene home = buildScene(p.model, SceneState{p.model.home, {}, {}, {}, std::nullopt});
   for (int i = 1; i <= 6; ++i)
     EXPECT_TRUE(isGreen(shapeLabelled(home, "leg " + std::to_string(i) + " cylinder").colour)) << i;
-  // Raised beyond the top of the stroke (legs at 2.57 m > 2.45 m, see the example's ik job): red.
+  // Raised beyond the top of the stroke (legs at 2.37 m > 2.32 m, see the example's ik job): red.
   Pose high = p.model.home;
-  high[kZ] = 2.45;
+  high[kZ] = 2.0;
   const Scene top = buildScene(p.model, SceneState{high, {}, {}, {}, std::nullopt});
   const IkResult ik = inverseKinematics(p.model, high);
   for (int i = 0; i < 6; ++i) {
@@ -111,7 +111,7 @@ TEST(SceneBuilder, ColoursShowTheRemainingStroke) {
   }
   // Halfway between mid-stroke and the top the legs are yellow: neither green nor red.
   Pose middle = p.model.home;
-  middle[kZ] = 2.2;
+  middle[kZ] = 1.79;  // legs at 2.20 m, between mid-stroke (1.97 m) and the top (2.32 m)
   const Scene between = buildScene(p.model, SceneState{middle, {}, {}, {}, std::nullopt});
   const Rgba c = shapeLabelled(between, "leg 1 piston").colour;
   const double fraction =

@@ -200,6 +200,9 @@ TEST(Simulate, AbsurdGainsDivergeWithAStatusNotACrash) {
   absurd.kp = 1e12;
   absurd.kd = 1e10;
   options.control.gains = {absurd};
+  // The explicit PID (the stable PD stays stable for any gains): Kd dt is
+  // ten million times the legs' inertia.
+  options.control.discretisation = FeedbackDiscretisation::Explicit;
   const SimulationResult run = simulateTrajectory(model, heave, options);
   EXPECT_EQ(run.status, SimulationStatus::Diverged) << run.message;
   EXPECT_NE(run.message.find("t = "), std::string::npos) << run.message;
