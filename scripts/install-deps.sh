@@ -22,6 +22,8 @@ packages=(
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libswresample-dev
   # Tests and benchmarks (python3 runs CI's benchmark guard, scripts/check_bench_targets.py)
   libgtest-dev libgmock-dev libbenchmark-dev python3
+  # CalculiX (ccx), which loads the worst-case load cases' FE includes in a test
+  calculix-ccx
   # CLI
   libcli11-dev libfmt-dev
   # A display for GUI tests on machines without one (xvfb-run needs xauth)

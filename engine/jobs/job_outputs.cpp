@@ -49,7 +49,10 @@ std::vector<std::string> optimizeFiles(const std::string& stem, const OptimizeJo
   std::vector<std::string> files;
   for (int sign : spec.options.signs) files.push_back(stem + "_" + word(sign) + "_trajectory.csv");
   addAll(files, stem, {"_runs.csv", "_history.csv"});
-  if (spec.resolved.kind == WorstCaseObjective::Kind::Load) files.push_back(stem + "_load_case.json");
+  if (spec.resolved.kind == WorstCaseObjective::Kind::Load) {
+    files.push_back(stem + "_load_case.json");
+    for (int sign : spec.options.signs) files.push_back(stem + "_" + word(sign) + "_load_case.inp");
+  }
   files.push_back(stem + "_value.png");
   for (int sign : spec.options.signs)
     for (const char* d : {"_position.png", "_velocity.png", "_acceleration.png"})

@@ -18,6 +18,10 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
   const std::filesystem::path runs_csv = context.outputFile(stem + "_runs.csv");
   const std::filesystem::path history_csv = context.outputFile(stem + "_history.csv");
   const std::filesystem::path load_json = load_case ? context.outputFile(stem + "_load_case.json") : "";
+  std::map<int, std::filesystem::path> load_inp;
+  if (load_case)
+    for (int sign : spec.options.signs)
+      load_inp[sign] = context.outputFile(stem + "_" + signWord(sign) + "_load_case.inp");
   context.report(0.0);
   const WorstCaseResult result =
       solveWorstCase(model, spec.resolved, spec.options, [&](double f) { context.report(0.95 * f); });
@@ -36,10 +40,25 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
   if (load_case) {
     writeJsonFileAtomically(loadCaseDocument(spec.resolved, result), load_json);
     outcome.files.push_back(load_json.filename().string());
+    for (const auto& [sign, path] : load_inp) {
+      const std::string include = loadCaseInclude(spec.resolved, result, sign);
+      if (include.empty()) continue;  // nothing feasible for this sign
+      writeTextFileAtomically(include, path);
+      outcome.files.push_back(path.filename().string());
+    }
   }
 
   worstCaseMetrics(result, outcome.metrics, outcome.units);
   outcome.tables = {{"runs", worstCaseRunsTable(result)}, {"active_limits", worstCaseActiveLimits(result)}};
+  if (load_case) {
+    // The report's load-case table: the load case at each sign's peak and its FE include.
+    nlohmann::json table = loadCaseDocument(spec.resolved, result);
+    table.erase("software");
+    for (const auto& [sign, path] : load_inp)
+      if (table["signs"].contains(signWord(sign)) && std::filesystem::exists(path))
+        table["signs"][signWord(sign)]["fe_include"] = path.filename().string();
+    outcome.tables["load_case"] = table;
+  }
   outcome.figures = worstCaseFigures(inputs, result, stem);
   for (const Figure& figure : outcome.figures) context.outputFile(figure.file);
   outcome.message = worstCaseSummary(result);

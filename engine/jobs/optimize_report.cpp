@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <sstream>
 #include <vector>
@@ -284,6 +285,68 @@ void writeWorstCaseHistoryCsv(const WorstCaseResult& result, const std::filesyst
                       formatShortest(it.objective), formatShortest(it.primal_infeasibility),
                       formatShortest(it.dual_infeasibility), formatShortest(it.barrier), formatShortest(it.step)});
   writeTextFileAtomically(out, path);
+}
+
+// Comment lines of an input deck, wrapped at spaces to at most 100
+// characters (CalculiX reads at most 132 per line).
+std::string deckComment(const std::string& text) {
+  std::string out, line = "**";
+  std::istringstream words(text);
+  for (std::string word; words >> word;) {
+    if (line.size() + 1 + word.size() > 100 && line != "**") {
+      out += line + "\n";
+      line = "**";
+    }
+    line += " " + word;
+  }
+  return out + line + "\n";
+}
+
+std::string loadCaseInclude(const WorstCaseObjective& objective, const WorstCaseResult& result, int sign_value) {
+  const WorstCaseSign* sign = nullptr;
+  for (const WorstCaseSign& s : result.signs) sign = s.sign == sign_value ? &s : sign;
+  const WorstCaseRun* best = sign ? bestRun(result, *sign) : nullptr;
+  if (!best || sign->motion.load_wrench.rows() == 0) return "";
+  const Eigen::Index k = sampleAt(sign->motion, best->peak_time_s);
+  const LoadCase& load = objective.load;
+  const auto number = [](double v) { return formatShortest(v); };
+  const auto vector = [&](const Eigen::MatrixXd& m) {
+    return number(m(k, 0)) + ", " + number(m(k, 1)) + ", " + number(m(k, 2));
+  };
+  const Eigen::MatrixXd& wrench = sign->motion.load_wrench;
+  std::string text;
+  text += deckComment("Stewart Workbench load case '" + load.name + "' (" + result.objective + "), " +
+                      signWord(sign_value) + " sign: " + loadComponentName(load.component) + " " +
+                      number(best->peak_value) + " " + result.unit + " at t = " + number(best->peak_time_s) +
+                      " s of the worst-case motion; " + describeLoadCase(load) + ".");
+  if (!load.note.empty()) text += deckComment(load.note);
+  text +=
+      deckComment("Loads on the structure that supports the cut (" + serialAxisId(load.cut_axis) +
+                  "): the carried body's reaction, minus the wrench of <job>_load_case.json, in the axes of frame " +
+                  loadFrameName(load.frame) + ", about the point (" + number(load.point.x()) + ", " +
+                  number(load.point.y()) + ", " + number(load.point.z()) + ") m of that frame.");
+  text += deckComment(
+      "The including model defines the node sets LOAD_POINT (one node at that point: the forces, dofs 1-3) and "
+      "LOAD_ROTATION (the ROT NODE of a *RIGID BODY with REF NODE LOAD_POINT: the moments, dofs 1-3; in Abaqus use "
+      "dofs 4-6 of the reference point instead), in the axes of the load frame.");
+  text += deckComment("Wrench on the carried body [N; N m]: " + vector(wrench.leftCols(3)) + "; " +
+                      vector(wrench.rightCols(3)) + ".");
+  text += deckComment("Carried body at the peak, in the load frame: point acceleration [m/s^2] " +
+                      vector(sign->motion.point_acceleration) + "; angular acceleration [rad/s^2] " +
+                      vector(sign->motion.angular_acceleration) + "; gravity [m/s^2] " + vector(sign->motion.gravity) +
+                      ".");
+  // Data fields of at most 20 characters (CalculiX reads them so): 11 digits.
+  const auto field = [](double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.10E", v);
+    return std::string(buffer);
+  };
+  text += "*CLOAD\n";
+  for (int c = 0; c < 3; ++c) text += "LOAD_POINT, " + std::to_string(c + 1) + ", " + field(-wrench(k, c)) + "\n";
+  text += "*CLOAD\n";
+  for (int c = 0; c < 3; ++c)
+    text += "LOAD_ROTATION, " + std::to_string(c + 1) + ", " + field(-wrench(k, 3 + c)) + "\n";
+  return text;
 }
 
 nlohmann::json loadCaseDocument(const WorstCaseObjective& objective, const WorstCaseResult& result) {

@@ -56,6 +56,17 @@ void writeWorstCaseHistoryCsv(const WorstCaseResult& result, const std::filesyst
 // the load frame at the peak. Only for a load-case objective.
 nlohmann::json loadCaseDocument(const WorstCaseObjective& objective, const WorstCaseResult& result);
 
+// The same load case at one sign's peak as an Abaqus/CalculiX include of
+// concentrated loads on the structure that supports the cut (the platform
+// under the turntable, the turntable under the roll axis): the reaction of the
+// carried body, minus the wrench, in the load frame's axes. Forces go on the
+// node set LOAD_POINT (dofs 1-3; the model puts that node at the load point)
+// and moments on LOAD_ROTATION (dofs 1-3: the ROT NODE of a CalculiX *RIGID
+// BODY whose REF NODE is LOAD_POINT; in Abaqus dofs 4-6 of the reference
+// point); the peak's time, the wrench and the part's accelerations are in the
+// comment lines. Empty if the sign found no feasible motion.
+std::string loadCaseInclude(const WorstCaseObjective& objective, const WorstCaseResult& result, int sign);
+
 // Flat metrics with unit-suffixed keys and their units: the static estimate,
 // per sign the peak, its time, the ratio to the static estimate, the spread
 // over the starts and Ipopt's status of the best run, and totals over runs.

@@ -71,6 +71,41 @@ void writeStale(const ProjectRun& run, std::ostringstream& md) {
   md << "\n";
 }
 
+// One row per sign of every load-case job: the wrench at the peak, ready for
+// a finite-element analysis (the include file beside it).
+void writeLoadCases(const ProjectRun& run, std::ostringstream& md) {
+  bool any = false;
+  for (const JobOutcome& job : run.jobs) {
+    if (!job.tables.is_object() || !job.tables.contains("load_case")) continue;
+    const nlohmann::json& lc = job.tables["load_case"];
+    const nlohmann::json& load = lc["load_case"];
+    if (!any) {
+      md << "## Load cases\n\nThe wrench through each cut on the body it carries at the worst instant, in the load "
+            "frame, moments about the point; the FE include applies its reaction to the supporting structure.\n\n"
+            "| load case | cut, frame, point [m] | sign | value | t [s] | fx, fy, fz [N] | mx, my, mz [N m] | FE "
+            "include |\n|---|---|---|---|---|---|---|---|\n";
+      any = true;
+    }
+    for (const auto& [sign, entry] : lc["signs"].items()) {
+      if (!entry.contains("wrench")) continue;
+      const nlohmann::json& w = entry["wrench"];
+      const std::string value_key = "peak_" + std::string(load["unit"] == "N" ? "N" : "N_m");
+      md << "| " << cell(load["name"].get<std::string>()) << " | " << cell(load["cut"].get<std::string>()) << ", "
+         << cell(load["frame"].get<std::string>()) << ", " << cell(load["point_m"].dump()) << " | " << sign << " | "
+         << valueText(entry.value(value_key, nlohmann::json())) << " " << cell(load["unit"].get<std::string>()) << " | "
+         << valueText(entry["peak_time_s"]) << " | " << valueText(w["fx_N"]) << ", " << valueText(w["fy_N"]) << ", "
+         << valueText(w["fz_N"]) << " | " << valueText(w["mx_N_m"]) << ", " << valueText(w["my_N_m"]) << ", "
+         << valueText(w["mz_N_m"]) << " | ";
+      if (entry.contains("fe_include")) {
+        const std::string file = entry["fe_include"].get<std::string>();
+        md << "[" << cell(file) << "](" << file << ")";
+      }
+      md << " |\n";
+    }
+  }
+  if (any) md << "\n";
+}
+
 }  // namespace
 
 std::string runReportMarkdown(const ProjectRun& run) {
@@ -92,6 +127,7 @@ std::string runReportMarkdown(const ProjectRun& run) {
   if (!run.finished)
     md << "The run is still going, or it was interrupted if no stewart process (pid " << run.pid
        << ") is working on it.\n\n";
+  writeLoadCases(run, md);
   for (const JobOutcome& job : run.jobs) writeJob(job, md);
   writeStale(run, md);
   return md.str();

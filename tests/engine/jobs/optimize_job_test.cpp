@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "engine/jobs/optimize_report.hpp"
+#include "engine/jobs/report_markdown.hpp"
 #include "engine/jobs/run.hpp"
 #include "engine/project/project.hpp"
 #include "tests/engine/jobs/job_test_support.hpp"
@@ -272,8 +273,9 @@ TEST_F(OptimizeJob, Axis8TablesAndFigures) {
 TEST_F(OptimizeJob, LoadCaseWritesTheFiniteElementLoadCase) {
   const JobOutcome& o = load();
   ASSERT_EQ(o.status, "ok") << o.message;
-  EXPECT_EQ(o.files, (std::vector<std::string>{"bearing_positive_trajectory.csv", "bearing_runs.csv",
-                                               "bearing_history.csv", "bearing_load_case.json"}));
+  EXPECT_EQ(o.files,
+            (std::vector<std::string>{"bearing_positive_trajectory.csv", "bearing_runs.csv", "bearing_history.csv",
+                                      "bearing_load_case.json", "bearing_positive_load_case.inp"}));
   EXPECT_FALSE(o.metrics.contains("static_estimate_N_m"));
   EXPECT_FALSE(o.metrics.contains("negative_peak_N_m"));
   // At rest the cabin hangs below the axis: no moment about it, so no ratio.
@@ -330,6 +332,75 @@ TEST_F(OptimizeJob, LoadCaseWritesTheFiniteElementLoadCase) {
   const std::size_t columns = cells(rows[0]).size();
   EXPECT_EQ(columns, 1u + 8u * 3u + 2u + 1u + 6u + 9u);
   for (std::size_t r = 1; r < rows.size(); ++r) ASSERT_EQ(cells(rows[r]).size(), columns) << "row " << r;
+}
+
+// The report's load-case table: one row per sign with the wrench at the
+// peak and a link to the FE include.
+TEST_F(OptimizeJob, TheReportListsTheLoadCaseWithItsInclude) {
+  const JobOutcome& o = load();
+  ASSERT_TRUE(o.tables.contains("load_case"));
+  EXPECT_EQ(o.tables["load_case"]["signs"]["positive"]["fe_include"], "bearing_positive_load_case.inp");
+  ProjectRun run;
+  run.jobs = {o};
+  const std::string md = runReportMarkdown(run);
+  EXPECT_THAT(md, HasSubstr("## Load cases\n"));
+  EXPECT_THAT(md, HasSubstr("| roll_drive | axis8, axis8, [0.0,0.0,0.0] | positive | "));
+  EXPECT_THAT(md, HasSubstr("[bearing_positive_load_case.inp](bearing_positive_load_case.inp) |\n"));
+  EXPECT_LT(md.find("## Load cases"), md.find("## " + o.name)) << "the table before the jobs' details";
+}
+
+// The load case's CalculiX include, loaded into CalculiX itself (Debian's
+// calculix-ccx): a steel cube fixed at its base carries it through a rigid top
+// face whose reference node is the load point (the origin). The reactions must
+// balance it: the base takes the carried body's wrench, the forces summed and
+// the moments of the base nodes' reactions about the load point, to the 7
+// digits CalculiX prints.
+TEST_F(OptimizeJob, TheLoadCaseIncludeLoadsIntoCalculixInEquilibriumWithTheWrench) {
+  ASSERT_EQ(load().status, "ok") << load().message;
+  const std::filesystem::path fe = dir() / "calculix";
+  std::filesystem::create_directories(fe);
+  const std::vector<Vec3> base{{-0.5, -0.5, -1.0}, {0.5, -0.5, -1.0}, {0.5, 0.5, -1.0}, {-0.5, 0.5, -1.0}};
+  std::ofstream model(fe / "model.inp");
+  model << "*NODE\n";
+  for (int i = 0; i < 4; ++i) model << i + 1 << ", " << base[i].x() << ", " << base[i].y() << ", -1.0\n";
+  for (int i = 0; i < 4; ++i) model << i + 5 << ", " << base[i].x() << ", " << base[i].y() << ", 0.0\n";
+  model << "9, 0.0, 0.0, 0.0\n10, 0.0, 0.0, 0.0\n"
+        << "*ELEMENT, TYPE=C3D8, ELSET=EALL\n1, 1, 2, 3, 4, 5, 6, 7, 8\n"
+        << "*NSET, NSET=FIXED\n1, 2, 3, 4\n*NSET, NSET=TOP\n5, 6, 7, 8\n"
+        << "*NSET, NSET=LOAD_POINT\n9\n*NSET, NSET=LOAD_ROTATION\n10\n"
+        << "*MATERIAL, NAME=STEEL\n*ELASTIC\n2.1E11, 0.3\n*SOLID SECTION, ELSET=EALL, MATERIAL=STEEL\n"
+        << "*RIGID BODY, NSET=TOP, REF NODE=9, ROT NODE=10\n*BOUNDARY\nFIXED, 1, 3\n*STEP\n*STATIC\n"
+        << "*INCLUDE, INPUT=" << (dir() / "bearing_positive_load_case.inp").string() << "\n"
+        << "*NODE PRINT, NSET=FIXED\nRF\n*END STEP\n";
+  model.close();
+  const std::string command = "cd '" + fe.string() + "' && OMP_NUM_THREADS=1 ccx -i model > ccx.log 2>&1";
+  if (std::system(command.c_str()) != 0) {
+    std::ifstream log(fe / "ccx.log");
+    FAIL() << "ccx (Debian calculix-ccx, scripts/install-deps.sh) failed:\n" << log.rdbuf();
+  }
+  Vec3 force = Vec3::Zero(), moment = Vec3::Zero();
+  int nodes = 0;
+  std::ifstream dat(fe / "model.dat");
+  for (std::string line; std::getline(dat, line);) {
+    std::istringstream row(line);
+    int node = 0;
+    Vec3 f;
+    if (!(row >> node >> f.x() >> f.y() >> f.z()) || node < 1 || node > 4) continue;
+    force += f;
+    moment += base[node - 1].cross(f);
+    ++nodes;
+  }
+  ASSERT_EQ(nodes, 4) << "no reactions in " << (fe / "model.dat");
+  std::ifstream in(dir() / "bearing_load_case.json");
+  const json doc = json::parse(in);
+  const json& wrench = doc["signs"]["positive"]["wrench"];
+  const Vec3 f(wrench["fx_N"].get<double>(), wrench["fy_N"].get<double>(), wrench["fz_N"].get<double>());
+  const Vec3 m(wrench["mx_N_m"].get<double>(), wrench["my_N_m"].get<double>(), wrench["mz_N_m"].get<double>());
+  const double scale = std::max(f.norm(), m.norm());
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(force[c], f[c], 1e-6 * scale) << c;
+    EXPECT_NEAR(moment[c], m[c], 1e-6 * scale) << c;
+  }
 }
 
 TEST_F(OptimizeJob, UnconvergedSolveFailsTheJobButKeepsItsFiles) {
