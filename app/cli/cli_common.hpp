@@ -33,6 +33,7 @@ Command addDescribeCommand(CLI::App& root);
 Command addIkCommand(CLI::App& root);
 Command addFkCommand(CLI::App& root);
 Command addWorkspaceCommand(CLI::App& root);
+Command addEnvelopeCommand(CLI::App& root);
 Command addRunCommand(CLI::App& root);
 Command addTrajectoryCommand(CLI::App& root);
 Command addRenderCommand(CLI::App& root);

@@ -30,10 +30,10 @@ int runCli(int argc, char** argv) {
       "Exit codes: 0 success, 1 a job failed or FK did not converge, 2 bad usage or bad input.\n"
       "Run `stewart SUBCOMMAND --help` for the options of a subcommand.");
 
-  const std::vector<Command> commands = {addValidateCommand(app), addDescribeCommand(app),  addIkCommand(app),
-                                         addFkCommand(app),       addWorkspaceCommand(app), addTrajectoryCommand(app),
-                                         addSimulateCommand(app), addRenderCommand(app),    addRunCommand(app),
-                                         addOptimizeCommand(app), addGuiCommand(app)};
+  const std::vector<Command> commands = {addValidateCommand(app),   addDescribeCommand(app),  addIkCommand(app),
+                                         addFkCommand(app),         addWorkspaceCommand(app), addEnvelopeCommand(app),
+                                         addTrajectoryCommand(app), addSimulateCommand(app),  addRenderCommand(app),
+                                         addRunCommand(app),        addOptimizeCommand(app),  addGuiCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

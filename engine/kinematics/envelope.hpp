@@ -1,0 +1,42 @@
+#pragma once
+// The platform's motion envelope about home, as motion-system vendors state
+// it per degree of freedom, singly (the other coordinates at home):
+//   excursion     the largest move of one pose coordinate from home, each way,
+//                 within every limit inverseKinematics checks (stroke or
+//                 actuator angle, joint cones, reachability), found by marching
+//                 out from home and bisecting the first step that fails;
+//   velocity      the largest rate of that coordinate at home that keeps every
+//                 actuator within its velocity limit: min_i v_i / |J_ic|, J the
+//                 Jacobian of actuator coordinates by pose coordinates;
+//   acceleration  the same with the acceleration limits, from rest (at zero
+//                 velocity the actuators' accelerations are J times the pose's).
+// Units: m, m/s, m/s^2 for x y z; rad, rad/s, rad/s^2 for roll pitch yaw
+// (Euler-angle rates; at home they are the angular velocity's components).
+
+#include <string>
+#include <vector>
+
+#include "engine/model/model.hpp"
+
+namespace stewart {
+
+struct DofEnvelope {
+  int coordinate = 0;                // 0..5: x y z roll pitch yaw
+  double min = 0.0, max = 0.0;       // excursion from home (min <= 0 <= max)
+  std::string min_limit, max_limit;  // what ends it, e.g. "leg 3 stroke max"; "search bound" if nothing did
+  double max_velocity = 0.0;         // at home; infinity if no actuator limits it
+  int velocity_actuator = -1;        // 0-based, the actuator that limits it (-1: none)
+  double max_acceleration = 0.0;     // at home, from rest
+  int acceleration_actuator = -1;
+};
+
+struct MotionEnvelope {
+  std::vector<DofEnvelope> dofs;  // the model's free coordinates, in order
+  double condition_number = 0.0;  // of the homogenised Jacobian at home
+};
+
+// Throws InputError if the home pose is not within the limits (there is no
+// envelope to speak of). `tolerance` is the bisection's width (m and rad).
+MotionEnvelope motionEnvelope(const Model& model, double tolerance = 1e-7);
+
+}  // namespace stewart
