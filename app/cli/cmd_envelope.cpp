@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "app/cli/cli_common.hpp"
+#include "engine/jobs/report.hpp"
 #include "engine/kinematics/envelope.hpp"
 
 namespace stewart::cli {
@@ -22,35 +23,6 @@ struct EnvelopeOptions {
 };
 
 constexpr const char* kNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
-
-std::string actuatorName(const Model& model, int i) {
-  return i < 0 ? "none" : (model.isRotary() ? "crank " : "leg ") + std::to_string(i + 1);
-}
-
-nlohmann::json finiteOrNull(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
-
-nlohmann::json envelopeJson(const Project& project, const MotionEnvelope& e) {
-  nlohmann::json dofs = nlohmann::json::array();
-  for (const DofEnvelope& d : e.dofs) {
-    const bool angle = d.coordinate >= 3;
-    const std::string u = angle ? "rad" : "m";
-    dofs.push_back({{"dof", kNames[d.coordinate]},
-                    {"min_" + u, d.min},
-                    {"max_" + u, d.max},
-                    {"min_limited_by", d.min_limit},
-                    {"max_limited_by", d.max_limit},
-                    {"max_velocity_" + u + "_per_s", finiteOrNull(d.max_velocity)},
-                    {"velocity_limited_by", actuatorName(project.model, d.velocity_actuator)},
-                    {"max_acceleration_" + u + "_per_s2", finiteOrNull(d.max_acceleration)},
-                    {"acceleration_limited_by", actuatorName(project.model, d.acceleration_actuator)}});
-  }
-  return {{"project", project.name},
-          {"about", "home, one degree of freedom at a time, the others at home"},
-          {"condition_number_at_home", e.condition_number},
-          {"dofs", dofs}};
-}
 
 std::string envelopeText(const Project& project, const MotionEnvelope& e) {
   std::string text = fmt::format(
@@ -79,7 +51,10 @@ int runEnvelope(const EnvelopeOptions& o) {
   const Project project = loadProjectChecked(o.project, o.overrides);
   const MotionEnvelope envelope = motionEnvelope(project.model);
   if (o.json)
-    printJson(envelopeJson(project, envelope));
+    printJson({{"project", project.name},
+               {"about", "home, one degree of freedom at a time, the others at home"},
+               {"condition_number_at_home", envelope.condition_number},
+               {"dofs", envelopeDofsJson(project.model, envelope)}});
   else
     fmt::print("{}", envelopeText(project, envelope));
   return kExitOk;

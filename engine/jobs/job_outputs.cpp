@@ -76,6 +76,7 @@ std::vector<std::string> plannedOutputFiles(const JobSpec& job, const Model& mod
   const std::string stem = fileStemForJob(job.name);
   if (std::holds_alternative<IkJobSpec>(job.spec)) return {stem + "_ik.csv"};
   if (std::holds_alternative<WorkspaceJobSpec>(job.spec)) return {stem + "_workspace.csv"};
+  if (std::holds_alternative<EnvelopeJobSpec>(job.spec)) return {stem + "_envelope.csv"};
   if (std::holds_alternative<TrajectoryJobSpec>(job.spec)) {
     std::vector<std::string> files{stem + "_trajectory.csv"};
     addAll(files, stem,

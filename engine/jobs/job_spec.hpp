@@ -31,6 +31,10 @@ struct WorkspaceJobSpec {
   int samples_per_axis = 41;          // for automatic bounds
 };
 
+// The motion envelope about home per degree of freedom
+// (engine/kinematics/envelope.hpp); no settings.
+struct EnvelopeJobSpec {};
+
 // Builds one of the project's trajectories, checks it against the limits and
 // writes its poses and actuator values.
 struct TrajectoryJobSpec {
@@ -109,9 +113,10 @@ struct OptimizeJobSpec {
 
 struct JobSpec {
   std::string name;  // unique within the project
-  std::string kind;  // "ik", "workspace", "trajectory", "render", "simulate", "lift_study", "tune", "optimize"
-  std::variant<IkJobSpec, WorkspaceJobSpec, TrajectoryJobSpec, RenderJobSpec, SimulateJobSpec, LiftStudyJobSpec,
-               TuneJobSpec, OptimizeJobSpec>
+  // "ik", "workspace", "envelope", "trajectory", "render", "simulate", "lift_study", "tune", "optimize"
+  std::string kind;
+  std::variant<IkJobSpec, WorkspaceJobSpec, EnvelopeJobSpec, TrajectoryJobSpec, RenderJobSpec, SimulateJobSpec,
+               LiftStudyJobSpec, TuneJobSpec, OptimizeJobSpec>
       spec;
 };
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -261,6 +262,30 @@ void runIkJob(const JobContext& context, const IkJobSpec& spec, JobOutcome& outc
   const std::size_t within = poseMetrics(model, spec, run, outcome);
   const bool rates_ok = run.trajectory ? rateMetrics(model, *run.trajectory, outcome) : true;
   summarizeIk(spec, within, rates_ok, outcome);
+  context.report(1.0);
+}
+
+void runEnvelopeJob(const JobContext& context, JobOutcome& outcome) {
+  const Model& model = context.project.model;
+  const std::string file_name = fileStemForJob(context.job.name) + "_envelope.csv";
+  const std::filesystem::path csv = context.outputFile(file_name);
+  const MotionEnvelope envelope = motionEnvelope(model);
+  writeEnvelopeCsv(model, envelope, csv);
+  outcome.files.push_back(file_name);
+  envelopeMetrics(envelope, outcome.metrics, outcome.units);
+  outcome.tables = {{"envelope", envelopeDofsJson(model, envelope)}};
+  std::ostringstream message;
+  message.precision(4);
+  message << "excursions about home";
+  for (const DofEnvelope& d : envelope.dofs) {
+    const bool angle = d.coordinate >= 3;
+    const double scale = angle ? 180.0 / std::numbers::pi : 1000.0;
+    static constexpr const char* kNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+    message << (d.coordinate == envelope.dofs.front().coordinate ? " " : ", ") << kNames[d.coordinate] << ' '
+            << d.min * scale << ".." << d.max * scale << (angle ? " deg" : " mm");
+  }
+  message << "; condition number at home " << envelope.condition_number;
+  outcome.message = message.str();
   context.report(1.0);
 }
 

@@ -218,6 +218,65 @@ void writeWorkspaceCsv(const WorkspaceResult& r, const std::filesystem::path& pa
   file.commit();
 }
 
+namespace {
+constexpr const char* kEnvelopeDofs[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+
+std::string envelopeActuator(const Model& model, int i) {
+  return i < 0 ? "none" : (model.isRotary() ? "crank " : "leg ") + std::to_string(i + 1);
+}
+
+nlohmann::json finiteOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
+}  // namespace
+
+nlohmann::json envelopeDofsJson(const Model& model, const MotionEnvelope& envelope) {
+  nlohmann::json dofs = nlohmann::json::array();
+  for (const DofEnvelope& d : envelope.dofs) {
+    const std::string u = d.coordinate >= 3 ? "rad" : "m";
+    dofs.push_back({{"dof", kEnvelopeDofs[d.coordinate]},
+                    {"min_" + u, d.min},
+                    {"max_" + u, d.max},
+                    {"min_limited_by", d.min_limit},
+                    {"max_limited_by", d.max_limit},
+                    {"max_velocity_" + u + "_per_s", finiteOrNull(d.max_velocity)},
+                    {"velocity_limited_by", envelopeActuator(model, d.velocity_actuator)},
+                    {"max_acceleration_" + u + "_per_s2", finiteOrNull(d.max_acceleration)},
+                    {"acceleration_limited_by", envelopeActuator(model, d.acceleration_actuator)}});
+  }
+  return dofs;
+}
+
+void envelopeMetrics(const MotionEnvelope& envelope, nlohmann::json& metrics, nlohmann::json& units) {
+  for (const DofEnvelope& d : envelope.dofs) {
+    const std::string u = d.coordinate >= 3 ? "rad" : "m";
+    const std::string dof = kEnvelopeDofs[d.coordinate];
+    const auto put = [&](const std::string& key, double value, const std::string& unit) {
+      metrics[key] = finiteOrNull(value);
+      units[key] = unit;
+    };
+    put(dof + "_min_" + u, d.min, u);
+    put(dof + "_max_" + u, d.max, u);
+    put(dof + "_max_velocity_" + u + "_per_s", d.max_velocity, u + "/s");
+    put(dof + "_max_acceleration_" + u + "_per_s2", d.max_acceleration, u + "/s^2");
+  }
+  metrics["condition_number_at_home"] = envelope.condition_number;
+}
+
+void writeEnvelopeCsv(const Model& model, const MotionEnvelope& envelope, const std::filesystem::path& path) {
+  std::string text =
+      "dof,unit,min,max,min_limited_by,max_limited_by,max_velocity_per_s,velocity_limited_by,max_acceleration_per_s2,"
+      "acceleration_limited_by\n";
+  for (const DofEnvelope& d : envelope.dofs) {
+    const auto rate = [](double v) { return std::isfinite(v) ? formatShortest(v) : std::string(); };
+    text += std::string(kEnvelopeDofs[d.coordinate]) + "," + (d.coordinate >= 3 ? "rad" : "m") + "," +
+            formatShortest(d.min) + "," + formatShortest(d.max) + "," + d.min_limit + "," + d.max_limit + "," +
+            rate(d.max_velocity) + "," + envelopeActuator(model, d.velocity_actuator) + "," + rate(d.max_acceleration) +
+            "," + envelopeActuator(model, d.acceleration_actuator) + "\n";
+  }
+  writeTextFileAtomically(text, path);
+}
+
 std::string formatShortest(double value) {
   if (std::isnan(value)) return "nan";
   char buffer[32];

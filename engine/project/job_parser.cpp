@@ -109,6 +109,10 @@ WorkspaceGrid parseGrid(ObjectReader g, bool position) {
   return grid;
 }
 
+JobVariant parseEnvelopeJob(ObjectReader&, const JobContext&) {
+  return EnvelopeJobSpec{};
+}
+
 JobVariant parseWorkspaceJob(ObjectReader& job, const JobContext& context) {
   WorkspaceJobSpec spec;
   static constexpr std::array<std::string_view, 2> kModes{"position", "orientation"};
@@ -533,10 +537,15 @@ JobVariant parseOptimizeJob(ObjectReader& job, const JobContext& context) {
 using JobKindParser = JobVariant (*)(ObjectReader&, const JobContext&);
 
 const std::map<std::string, JobKindParser>& jobKinds() {
-  static const std::map<std::string, JobKindParser> kinds{
-      {"ik", parseIkJob},         {"workspace", parseWorkspaceJob}, {"trajectory", parseTrajectoryJob},
-      {"render", parseRenderJob}, {"simulate", parseSimulateJob},   {"lift_study", parseLiftStudyJob},
-      {"tune", parseTuneJob},     {"optimize", parseOptimizeJob}};
+  static const std::map<std::string, JobKindParser> kinds{{"ik", parseIkJob},
+                                                          {"workspace", parseWorkspaceJob},
+                                                          {"envelope", parseEnvelopeJob},
+                                                          {"trajectory", parseTrajectoryJob},
+                                                          {"render", parseRenderJob},
+                                                          {"simulate", parseSimulateJob},
+                                                          {"lift_study", parseLiftStudyJob},
+                                                          {"tune", parseTuneJob},
+                                                          {"optimize", parseOptimizeJob}};
   return kinds;
 }
 

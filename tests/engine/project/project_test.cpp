@@ -123,13 +123,14 @@ TEST(Project, HexapodExampleCompilesWithSerialAxes) {
   EXPECT_NEAR(m.cabin.mass, 500.0, 0);
 
   // ik, workspace, three trajectory jobs, a render job, a simulation, then paper 000's worst cases: axes 7 and 8
-  // and one job per load case; last the simulation on a realistic plant.
-  ASSERT_EQ(p.jobs.size(), 14u);
+  // and one job per load case; the simulation on a realistic plant; last the motion envelope.
+  ASSERT_EQ(p.jobs.size(), 15u);
+  EXPECT_EQ(p.jobs.back().kind, "envelope");
   EXPECT_EQ(p.jobs[0].kind, "ik");
   EXPECT_EQ(p.jobs[2].kind, "trajectory");
   ASSERT_EQ(p.load_cases.size(), 4u);
-  for (std::size_t k = 7; k + 1 < p.jobs.size(); ++k) EXPECT_EQ(p.jobs[k].kind, "optimize") << p.jobs[k].name;
-  EXPECT_EQ(p.jobs.back().kind, "simulate");
+  for (std::size_t k = 7; k + 2 < p.jobs.size(); ++k) EXPECT_EQ(p.jobs[k].kind, "optimize") << p.jobs[k].name;
+  EXPECT_EQ(p.jobs[p.jobs.size() - 2].kind, "simulate");
   const auto& axis7 = std::get<OptimizeJobSpec>(p.jobs[7].spec);
   EXPECT_EQ(axis7.resolved.kind, WorstCaseObjective::Kind::AxisTorque);
   EXPECT_EQ(axis7.resolved.axis, 0);
@@ -400,7 +401,7 @@ TEST(Project, MalformedDocumentsNameTheField) {
        [](json& d) { d["platform"]["actuators"]["per_leg"] = json::array({json::object()}); },
        "/platform/actuators/per_leg", "an array of 6"},
       {"unknown job kind", "organ_breathing.json", [](json& d) { d["jobs"][0]["kind"] = "teleport"; }, "/jobs/0/kind",
-       "one of \"ik\", \"lift_study\", \"optimize\", \"render\", \"simulate\", \"trajectory\", \"tune\", "
+       "one of \"envelope\", \"ik\", \"lift_study\", \"optimize\", \"render\", \"simulate\", \"trajectory\", \"tune\", "
        "\"workspace\""},
       {"ik job without poses", "organ_breathing.json", [](json& d) { d["jobs"][0].erase("poses"); }, "/jobs/0/poses",
        "exactly one of"},
