@@ -22,8 +22,6 @@ struct EnvelopeOptions {
   std::vector<std::string> overrides;
 };
 
-constexpr const char* kNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
-
 std::string envelopeText(const Project& project, const MotionEnvelope& e) {
   std::string text = fmt::format(
       "motion envelope of '{}' about home (one degree of freedom at a time, the others at home;\n"
@@ -36,9 +34,9 @@ std::string envelopeText(const Project& project, const MotionEnvelope& e) {
     const bool angle = d.coordinate >= 3;
     const double scale = angle ? 180.0 / std::numbers::pi : 1000.0;
     const std::string unit = angle ? "deg" : "mm";
-    text += fmt::format("  {:<8} {:<6} {:>13.4g} {:>10.4g}   {:<42} {:>8.4g} {:>13.4g}\n", kNames[d.coordinate], unit,
-                        d.min * scale, d.max * scale, d.min_limit + " / " + d.max_limit, d.max_velocity * scale,
-                        d.max_acceleration * scale);
+    text += fmt::format("  {:<8} {:<6} {:>13.4g} {:>10.4g}   {:<42} {:>8.4g} {:>13.4g}\n",
+                        poseCoordinateName(d.coordinate), unit, d.min * scale, d.max * scale,
+                        d.min_limit + " / " + d.max_limit, d.max_velocity * scale, d.max_acceleration * scale);
   }
   text += fmt::format(
       "  (velocity in mm/s or deg/s, acceleration in mm/s^2 or deg/s^2; Jacobian condition number at "

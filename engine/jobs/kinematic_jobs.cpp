@@ -280,9 +280,8 @@ void runEnvelopeJob(const JobContext& context, JobOutcome& outcome) {
   for (const DofEnvelope& d : envelope.dofs) {
     const bool angle = d.coordinate >= 3;
     const double scale = angle ? 180.0 / std::numbers::pi : 1000.0;
-    static constexpr const char* kNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
-    message << (d.coordinate == envelope.dofs.front().coordinate ? " " : ", ") << kNames[d.coordinate] << ' '
-            << d.min * scale << ".." << d.max * scale << (angle ? " deg" : " mm");
+    message << (d.coordinate == envelope.dofs.front().coordinate ? " " : ", ") << poseCoordinateName(d.coordinate)
+            << ' ' << d.min * scale << ".." << d.max * scale << (angle ? " deg" : " mm");
   }
   message << "; condition number at home " << envelope.condition_number;
   outcome.message = message.str();

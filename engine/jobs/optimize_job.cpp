@@ -37,28 +37,24 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
   outcome.files.push_back(runs_csv.filename().string());
   writeWorstCaseHistoryCsv(result, history_csv);
   outcome.files.push_back(history_csv.filename().string());
+  nlohmann::json load_table;  // the report's load-case table: the document with each sign's FE include
   if (load_case) {
-    writeJsonFileAtomically(loadCaseDocument(spec.resolved, result), load_json);
+    load_table = loadCaseDocument(spec.resolved, result);
+    writeJsonFileAtomically(load_table, load_json);
     outcome.files.push_back(load_json.filename().string());
+    load_table.erase("software");
     for (const auto& [sign, path] : load_inp) {
       const std::string include = loadCaseInclude(spec.resolved, result, sign);
       if (include.empty()) continue;  // nothing feasible for this sign
       writeTextFileAtomically(include, path);
       outcome.files.push_back(path.filename().string());
+      load_table["signs"][signWord(sign)]["fe_include"] = path.filename().string();
     }
   }
 
   worstCaseMetrics(result, outcome.metrics, outcome.units);
   outcome.tables = {{"runs", worstCaseRunsTable(result)}, {"active_limits", worstCaseActiveLimits(result)}};
-  if (load_case) {
-    // The report's load-case table: the load case at each sign's peak and its FE include.
-    nlohmann::json table = loadCaseDocument(spec.resolved, result);
-    table.erase("software");
-    for (const auto& [sign, path] : load_inp)
-      if (table["signs"].contains(signWord(sign)) && std::filesystem::exists(path))
-        table["signs"][signWord(sign)]["fe_include"] = path.filename().string();
-    outcome.tables["load_case"] = table;
-  }
+  if (load_case) outcome.tables["load_case"] = load_table;
   outcome.figures = worstCaseFigures(inputs, result, stem);
   for (const Figure& figure : outcome.figures) context.outputFile(figure.file);
   outcome.message = worstCaseSummary(result);

@@ -219,7 +219,6 @@ void writeWorkspaceCsv(const WorkspaceResult& r, const std::filesystem::path& pa
 }
 
 namespace {
-constexpr const char* kEnvelopeDofs[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
 
 std::string envelopeActuator(const Model& model, int i) {
   return i < 0 ? "none" : (model.isRotary() ? "crank " : "leg ") + std::to_string(i + 1);
@@ -230,11 +229,15 @@ nlohmann::json finiteOrNull(double v) {
 }
 }  // namespace
 
+const char* poseCoordinateName(int coordinate) {
+  return kPoseNames.at(coordinate);
+}
+
 nlohmann::json envelopeDofsJson(const Model& model, const MotionEnvelope& envelope) {
   nlohmann::json dofs = nlohmann::json::array();
   for (const DofEnvelope& d : envelope.dofs) {
     const std::string u = d.coordinate >= 3 ? "rad" : "m";
-    dofs.push_back({{"dof", kEnvelopeDofs[d.coordinate]},
+    dofs.push_back({{"dof", kPoseNames[d.coordinate]},
                     {"min_" + u, d.min},
                     {"max_" + u, d.max},
                     {"min_limited_by", d.min_limit},
@@ -250,7 +253,7 @@ nlohmann::json envelopeDofsJson(const Model& model, const MotionEnvelope& envelo
 void envelopeMetrics(const MotionEnvelope& envelope, nlohmann::json& metrics, nlohmann::json& units) {
   for (const DofEnvelope& d : envelope.dofs) {
     const std::string u = d.coordinate >= 3 ? "rad" : "m";
-    const std::string dof = kEnvelopeDofs[d.coordinate];
+    const std::string dof = kPoseNames[d.coordinate];
     const auto put = [&](const std::string& key, double value, const std::string& unit) {
       metrics[key] = finiteOrNull(value);
       units[key] = unit;
@@ -269,7 +272,7 @@ void writeEnvelopeCsv(const Model& model, const MotionEnvelope& envelope, const 
       "acceleration_limited_by\n";
   for (const DofEnvelope& d : envelope.dofs) {
     const auto rate = [](double v) { return std::isfinite(v) ? formatShortest(v) : std::string(); };
-    text += std::string(kEnvelopeDofs[d.coordinate]) + "," + (d.coordinate >= 3 ? "rad" : "m") + "," +
+    text += std::string(kPoseNames[d.coordinate]) + "," + (d.coordinate >= 3 ? "rad" : "m") + "," +
             formatShortest(d.min) + "," + formatShortest(d.max) + "," + d.min_limit + "," + d.max_limit + "," +
             rate(d.max_velocity) + "," + envelopeActuator(model, d.velocity_actuator) + "," + rate(d.max_acceleration) +
             "," + envelopeActuator(model, d.acceleration_actuator) + "\n";

@@ -54,6 +54,9 @@ std::string workspaceMeasureKey(const WorkspaceResult& result);
 // Flat metrics of a workspace map (see docs/CLI.md) and the unit of each key.
 void workspaceMetrics(const WorkspaceResult& result, nlohmann::json& metrics, nlohmann::json& units);
 
+// "x", "y", "z", "roll", "pitch", "yaw" for coordinate 0..5.
+const char* poseCoordinateName(int coordinate);
+
 // The motion envelope (engine/kinematics/envelope.hpp) in SI units, one
 // object per degree of freedom: {dof, min_<m|rad>, max_<m|rad>,
 // min_limited_by, max_limited_by, max_velocity_<u>_per_s, velocity_limited_by,

@@ -42,7 +42,7 @@ TEST(CliInputs, Issue14Case08_SizeLikeOptionsAreRefusedWithTheirCost) {
        {"--samples: 1001 samples per axis of the hexapod platform is 1e9 grid points (about",
         "of inverse kinematics); expected at most 1e7 grid points"}},
       {"a billion FK seeds",
-       {"fk", dlr, "--actuators", "2.1441 2.1441 2.1441 2.1441 2.1441 2.1441", "--all", "--seeds", "1000000000"},
+       {"fk", dlr, "--actuators", "1.9686 1.9686 1.9686 1.9686 1.9686 1.9686", "--all", "--seeds", "1000000000"},
        {"--seeds: 1e9 seeds (about", "of seeded solves); expected at most 1e6 seeds"}},
       {"an 8192 x 8192 render",
        {"render", dlr, "--source", "heave_sine", "--size", "8192x8192", "--out", (dir / "big.png").string()},
@@ -88,7 +88,7 @@ TEST(CliInputs, Issue14Case09_NumericOptionsRejectNanInfinityHexAndNegativeCount
 }
 
 TEST(CliInputs, WholeNumbersArePlainDigits) {
-  const std::string home = "2.1441 2.1441 2.1441 2.1441 2.1441 2.1441";
+  const std::string home = "1.9686 1.9686 1.9686 1.9686 1.9686 1.9686";
   expectRefused({
       {"octal", {"fk", dlr, "--actuators", home, "--all", "--seeds", "010"}, {"--seeds: got \"010\""}},
       {"exponent", {"fk", dlr, "--actuators", home, "--all", "--seeds", "2e2"}, {"--seeds: got \"2e2\""}},

@@ -137,7 +137,7 @@ TEST(CliIk, HomePoseIsWithinLimits) {
 }
 
 TEST(CliIk, PoseBeyondTheStrokeReportsAStrokeViolation) {
-  // 1.2 m above home: every leg is far longer than the 2.45 m maximum.
+  // 1.7 m above home: every leg is far longer than the 2.32 m maximum.
   const CliResult r = runCli({"ik", project("dlr_8dof.json").string(), "--pose", "0 0 3.2 0 0 0"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json pose = parseOut(r)["results"][0];

@@ -176,7 +176,7 @@ TEST_F(TuningPanelTest, StepResponseRunsInTheBackgroundAndKeepsASet) {
   const ActuatorLimits& limits = state_->document.project()->model.actuator_limits[1];
   EXPECT_NEAR(step.response.amplitude, 0.02 * (limits.max - limits.min), 1e-12);  // 2 % of the stroke
   EXPECT_EQ(step.response.status, SimulationStatus::Completed);
-  // The simulate job's gains place the loop at 8 Hz, zeta 0.9: a fast, well damped step.
+  // The default gains place the loop at 15 Hz, zeta 0.9: a fast, well damped step.
   EXPECT_GT(step.response.rise_time_s, 0.0);
   EXPECT_LT(step.response.rise_time_s, 0.2);
   EXPECT_LT(step.response.overshoot, 0.1);
@@ -211,7 +211,8 @@ TEST_F(TuningPanelTest, BandwidthOfTheDefaultGains) {
   const FrequencyResponse& f = panel_.data->frequency->result;
   EXPECT_EQ(f.status, SimulationStatus::Completed);
   EXPECT_EQ(f.points.size(), 12u);
-  // The 8 Hz, zeta 0.9 placement: a closed-loop bandwidth of a few hertz to about 15 Hz.
+  // The 15 Hz, zeta 0.9 placement on the legs' effective inertia at home: a closed-loop
+  // bandwidth of a few hertz to about 15 Hz.
   EXPECT_GT(f.bandwidth_hz, 2.0);
   EXPECT_LT(f.bandwidth_hz, 15.0);
   EXPECT_NEAR(f.points.front().gain_db, 0.0, 0.5);  // tracks at 0.2 Hz
