@@ -1,10 +1,11 @@
-// `stewart envelope PROJECT [--json]`: the platform's motion envelope about
+// `stewart envelope PROJECT [--json] [--mechanical]`: the platform's motion envelope about
 // home per degree of freedom, as motion-system vendors tabulate it:
 // excursion each way, velocity and acceleration at home, and what limits each
 // (engine/kinematics/envelope.hpp).
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -19,24 +20,28 @@ namespace {
 struct EnvelopeOptions {
   std::string project;
   bool json = false;
+  bool mechanical = false;
   std::vector<std::string> overrides;
 };
 
-std::string envelopeText(const Project& project, const MotionEnvelope& e) {
+std::string envelopeText(const Project& project, const MotionEnvelope& e, bool mechanical) {
   std::string text = fmt::format(
-      "motion envelope of '{}' about home (one degree of freedom at a time, the others at home;\n"
-      "velocity and acceleration at home from the actuators' limits)\n",
-      project.name);
-  text +=
-      "  dof      unit   excursion min        max   limited by (min / max)                     velocity  "
-      "acceleration\n";
+      "{} envelope of '{}' about home (one degree of freedom at a time, the others at home;\n"
+      "velocity and acceleration at home from the actuators' limits{})\n",
+      mechanical ? "mechanical motion" : "motion", project.name,
+      mechanical || !project.model.motion_limits.any() ? "" : " and the motion limits");
+  std::size_t width = 10;  // of the "limited by" column
+  for (const DofEnvelope& d : e.dofs) width = std::max(width, d.min_limit.size() + 3 + d.max_limit.size());
+  text += fmt::format("  {:<6} {:<4} {:>9} {:>9}   {:<{}}   {:>9} {:<18} {:>12} {}\n", "dof", "unit", "min", "max",
+                      "limited by (min / max)", width, "velocity", "limited by", "acceleration", "limited by");
   for (const DofEnvelope& d : e.dofs) {
     const bool angle = d.coordinate >= 3;
     const double scale = angle ? 180.0 / std::numbers::pi : 1000.0;
     const std::string unit = angle ? "deg" : "mm";
-    text += fmt::format("  {:<8} {:<6} {:>13.4g} {:>10.4g}   {:<42} {:>8.4g} {:>13.4g}\n",
+    text += fmt::format("  {:<6} {:<4} {:>9.4g} {:>9.4g}   {:<{}}   {:>9.4g} {:<18} {:>12.4g} {}\n",
                         poseCoordinateName(d.coordinate), unit, d.min * scale, d.max * scale,
-                        d.min_limit + " / " + d.max_limit, d.max_velocity * scale, d.max_acceleration * scale);
+                        d.min_limit + " / " + d.max_limit, width, d.max_velocity * scale, d.velocity_limit,
+                        d.max_acceleration * scale, d.acceleration_limit);
   }
   text += fmt::format(
       "  (velocity in mm/s or deg/s, acceleration in mm/s^2 or deg/s^2; Jacobian condition number at "
@@ -47,14 +52,15 @@ std::string envelopeText(const Project& project, const MotionEnvelope& e) {
 
 int runEnvelope(const EnvelopeOptions& o) {
   const Project project = loadProjectChecked(o.project, o.overrides);
-  const MotionEnvelope envelope = motionEnvelope(project.model);
+  const MotionEnvelope envelope = motionEnvelope(project.model, 1e-7, o.mechanical);
   if (o.json)
     printJson({{"project", project.name},
                {"about", "home, one degree of freedom at a time, the others at home"},
+               {"mechanical", o.mechanical},
                {"condition_number_at_home", envelope.condition_number},
-               {"dofs", envelopeDofsJson(project.model, envelope)}});
+               {"dofs", envelopeDofsJson(envelope)}});
   else
-    fmt::print("{}", envelopeText(project, envelope));
+    fmt::print("{}", envelopeText(project, envelope, o.mechanical));
   return kExitOk;
 }
 
@@ -66,11 +72,14 @@ Command addEnvelopeCommand(CLI::App& root) {
       "envelope", "The motion envelope about home per degree of freedom: excursion, velocity, acceleration");
   app->add_option("project", options->project, "Project file (.json)")->required()->type_name("PROJECT");
   app->add_flag("--json", options->json, "Print JSON (SI units: m, rad, per s, per s^2) instead of the table");
+  app->add_flag("--mechanical", options->mechanical,
+                "The mechanism's own envelope: the project's motion limits (platform.motion_limits) set aside");
   addOverrideOption(*app, options->overrides);
   app->footer(
       "Excursions are found by marching out from home and bisecting to 1e-7 m or rad, within every limit that "
-      "`stewart ik` checks; velocities and accelerations are the largest rates of one coordinate at home that keep "
-      "every actuator within its limits.\nExit codes: 0 computed, 2 bad input (or a home pose outside the limits).");
+      "`stewart ik` checks (the motion limits' ranges and condition bound included); velocities and accelerations "
+      "are the largest rates of one coordinate at home that keep every actuator, and the motion limits, within "
+      "their limits.\nExit codes: 0 computed, 2 bad input (or a home pose outside the limits).");
   return {app, [options] { return runEnvelope(*options); }};
 }
 

@@ -96,6 +96,16 @@ std::string textSummary(const nlohmann::json& s, const Model& model) {
                       entry["violating_samples"].get<int>());
     }
   }
+  for (const auto& [key, entry] : limits["motion_limits"].items()) {
+    if (!entry["worst_margin"].is_number()) continue;
+    const std::string entry_unit = entry["unit"].get<std::string>();
+    const auto [margin, margin_unit] = entry_unit == "1"
+                                           ? std::pair<double, std::string>{entry["worst_margin"].get<double>(), ""}
+                                           : displayUnit(entry["worst_margin"].get<double>(), entry_unit);
+    text += fmt::format("             {:<18} worst margin {:.6g}{} (t = {:.6g} s), {} violating samples\n", key, margin,
+                        margin_unit.empty() ? "" : " " + margin_unit, entry["at_time_s"].get<double>(),
+                        entry["violating_samples"].get<int>());
+  }
   // The JSON keeps every reported interval; the text shows the first few in time.
   constexpr std::size_t kShown = 10;
   const auto& violations = limits["reported_violations"];

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace stewart {
 
@@ -74,6 +76,12 @@ Pose poseFromTransform(const Eigen::Isometry3d& T) {
   p.head<3>() = T.translation();
   p.tail<3>() = rpyFromRotation(T.linear());
   return p;
+}
+
+const char* poseCoordinateName(int coordinate) {
+  static constexpr const char* kNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  if (coordinate < 0 || coordinate > 5) throw std::out_of_range("pose coordinate " + std::to_string(coordinate));
+  return kNames[coordinate];
 }
 
 double wrapAngle(double a) {

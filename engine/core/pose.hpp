@@ -71,6 +71,10 @@ Eigen::Isometry3d transformOf(const Pose& pose);
 // Pose from a transform (rpy by rpyFromRotation).
 Pose poseFromTransform(const Eigen::Isometry3d& T);
 
+// "x", "y", "z", "roll", "pitch", "yaw" for coordinate 0..5 (throws
+// std::out_of_range otherwise).
+const char* poseCoordinateName(int coordinate);
+
 // Wraps an angle to (-pi, pi].
 double wrapAngle(double a);
 

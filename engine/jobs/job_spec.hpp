@@ -33,7 +33,9 @@ struct WorkspaceJobSpec {
 
 // The motion envelope about home per degree of freedom
 // (engine/kinematics/envelope.hpp); no settings.
-struct EnvelopeJobSpec {};
+struct EnvelopeJobSpec {
+  bool mechanical = false;  // the mechanism alone, the motion limits set aside
+};
 
 // Builds one of the project's trajectories, checks it against the limits and
 // writes its poses and actuator values.

@@ -22,7 +22,7 @@
 namespace stewart {
 namespace {
 
-constexpr int kKindCount = 7;  // LimitViolation::Kind values
+constexpr int kKindCount = LimitViolation::kKindCount;
 
 // The largest |value| of each actuator column (NaN samples skipped) and where it occurs.
 struct ColumnPeak {
@@ -265,18 +265,18 @@ void runIkJob(const JobContext& context, const IkJobSpec& spec, JobOutcome& outc
   context.report(1.0);
 }
 
-void runEnvelopeJob(const JobContext& context, JobOutcome& outcome) {
+void runEnvelopeJob(const JobContext& context, const EnvelopeJobSpec& spec, JobOutcome& outcome) {
   const Model& model = context.project.model;
   const std::string file_name = fileStemForJob(context.job.name) + "_envelope.csv";
   const std::filesystem::path csv = context.outputFile(file_name);
-  const MotionEnvelope envelope = motionEnvelope(model);
-  writeEnvelopeCsv(model, envelope, csv);
+  const MotionEnvelope envelope = motionEnvelope(model, 1e-7, spec.mechanical);
+  writeEnvelopeCsv(envelope, csv);
   outcome.files.push_back(file_name);
   envelopeMetrics(envelope, outcome.metrics, outcome.units);
-  outcome.tables = {{"envelope", envelopeDofsJson(model, envelope)}};
+  outcome.tables = {{"envelope", envelopeDofsJson(envelope)}};
   std::ostringstream message;
   message.precision(4);
-  message << "excursions about home";
+  message << (spec.mechanical ? "mechanical excursions about home" : "excursions about home");
   for (const DofEnvelope& d : envelope.dofs) {
     const bool angle = d.coordinate >= 3;
     const double scale = angle ? 180.0 / std::numbers::pi : 1000.0;

@@ -33,7 +33,7 @@ void runIkJob(const JobContext& context, const IkJobSpec& spec, JobOutcome& outc
 // Position or orientation workspace: <job>_workspace.csv and volume/box/limit metrics.
 void runWorkspaceJob(const JobContext& context, const WorkspaceJobSpec& spec, JobOutcome& outcome);
 // `<job>_envelope.csv`, the envelope as flat metrics and as tables.envelope.
-void runEnvelopeJob(const JobContext& context, JobOutcome& outcome);
+void runEnvelopeJob(const JobContext& context, const EnvelopeJobSpec& spec, JobOutcome& outcome);
 
 // Builds, checks and writes one trajectory: <job>_trajectory.csv and range/limit metrics.
 // Status "skipped" when its optional source file is absent.

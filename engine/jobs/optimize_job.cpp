@@ -52,7 +52,7 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
     }
   }
 
-  worstCaseMetrics(result, outcome.metrics, outcome.units);
+  worstCaseMetrics(context.project.model, result, outcome.metrics, outcome.units);
   outcome.tables = {{"runs", worstCaseRunsTable(result)}, {"active_limits", worstCaseActiveLimits(result)}};
   if (load_case) outcome.tables["load_case"] = load_table;
   outcome.figures = worstCaseFigures(inputs, result, stem);

@@ -9,6 +9,7 @@
 
 #include "engine/jobs/report.hpp"
 #include "engine/jobs/run.hpp"
+#include "engine/kinematics/kinematics.hpp"
 
 namespace stewart {
 namespace {
@@ -382,7 +383,28 @@ nlohmann::json loadCaseDocument(const WorstCaseObjective& objective, const Worst
   return doc;
 }
 
-void worstCaseMetrics(const WorstCaseResult& result, nlohmann::json& metrics, nlohmann::json& units) {
+namespace {
+
+// Where the platform is at the peak: its offset from home per coordinate and
+// the Jacobian's condition number there (what the motion limits bound).
+void peakStateMetrics(const Model& model, const MotionSamples& motion, double peak_time, const std::string& s,
+                      nlohmann::json& metrics, nlohmann::json& units) {
+  if (motion.poses.empty()) return;
+  std::size_t k = 0;
+  for (std::size_t j = 0; j < motion.time.size(); ++j)
+    if (std::abs(motion.time[j] - peak_time) < std::abs(motion.time[k] - peak_time)) k = j;
+  const Pose offset = offsetFromHome(model, motion.poses[k]);
+  for (int c = 0; c < 6; ++c) {
+    const std::string u = c >= 3 ? "rad" : "m";
+    put(metrics, units, s + "_peak_" + poseCoordinateName(c) + "_offset_" + u, offset[c], u);
+  }
+  put(metrics, units, s + "_peak_condition_number", analyzeJacobian(model, motion.poses[k]).condition_number, "");
+}
+
+}  // namespace
+
+void worstCaseMetrics(const Model& model, const WorstCaseResult& result, nlohmann::json& metrics,
+                      nlohmann::json& units) {
   const std::string u = unitKeySuffix(result.unit);
   const StaticEstimate& estimate = result.static_estimate;
   if (estimate.applies) {
@@ -408,6 +430,7 @@ void worstCaseMetrics(const WorstCaseResult& result, nlohmann::json& metrics, nl
     put(metrics, units, s + "_worst_" + u, spread ? sign.worst : nan, result.unit);
     put(metrics, units, s + "_median_" + u, spread ? sign.median : nan, result.unit);
     metrics[s + "_ipopt_status"] = signStatus(result, sign);
+    if (best) peakStateMetrics(model, sign.motion, best->peak_time_s, s, metrics, units);
   }
   SolveStatistics total;
   for (const WorstCaseRun& run : result.runs) {

@@ -69,8 +69,11 @@ std::string loadCaseInclude(const WorstCaseObjective& objective, const WorstCase
 
 // Flat metrics with unit-suffixed keys and their units: the static estimate,
 // per sign the peak, its time, the ratio to the static estimate, the spread
-// over the starts and Ipopt's status of the best run, and totals over runs.
-void worstCaseMetrics(const WorstCaseResult& result, nlohmann::json& metrics, nlohmann::json& units);
+// over the starts and Ipopt's status of the best run, where the platform is
+// at the peak (offset from home per coordinate, the Jacobian's condition
+// number), and totals over runs.
+void worstCaseMetrics(const Model& model, const WorstCaseResult& result, nlohmann::json& metrics,
+                      nlohmann::json& units);
 
 // One line: "axis7: +2345 N m at 2.48 s, -2290 N m at 2.51 s; static estimate
 // 1523 N m (x1.54); 3 starts per sign all converged", or what failed.

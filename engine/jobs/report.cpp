@@ -28,7 +28,10 @@ std::string violationUnit(const Model& model, const LimitViolation& v) {
     case K::Unreachable:
       return model.actuatorUnit();
     case K::FixedCoordinate:
+    case K::PoseRange:
       return v.index < 3 ? "m" : "rad";
+    case K::ConditionNumber:
+      return "1";
     default:
       return "rad";
   }
@@ -64,7 +67,7 @@ nlohmann::json violationToJson(const Model& model, const LimitViolation& v) {
     j["axis"] = model.legCount() + v.index + 1;
     if (v.index >= 0 && v.index < static_cast<int>(model.serial_axes.size()))
       j["axis_name"] = model.serial_axes[v.index].name;
-  } else if (v.index >= 0 && v.index < 6) {
+  } else if (v.kind != LimitViolation::Kind::ConditionNumber && v.index >= 0 && v.index < 6) {
     j["coordinate"] = kPoseNames[v.index];
   }
   j["value"] = v.value;
@@ -220,20 +223,12 @@ void writeWorkspaceCsv(const WorkspaceResult& r, const std::filesystem::path& pa
 
 namespace {
 
-std::string envelopeActuator(const Model& model, int i) {
-  return i < 0 ? "none" : (model.isRotary() ? "crank " : "leg ") + std::to_string(i + 1);
-}
-
 nlohmann::json finiteOrNull(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
 }
 }  // namespace
 
-const char* poseCoordinateName(int coordinate) {
-  return kPoseNames.at(coordinate);
-}
-
-nlohmann::json envelopeDofsJson(const Model& model, const MotionEnvelope& envelope) {
+nlohmann::json envelopeDofsJson(const MotionEnvelope& envelope) {
   nlohmann::json dofs = nlohmann::json::array();
   for (const DofEnvelope& d : envelope.dofs) {
     const std::string u = d.coordinate >= 3 ? "rad" : "m";
@@ -243,9 +238,9 @@ nlohmann::json envelopeDofsJson(const Model& model, const MotionEnvelope& envelo
                     {"min_limited_by", d.min_limit},
                     {"max_limited_by", d.max_limit},
                     {"max_velocity_" + u + "_per_s", finiteOrNull(d.max_velocity)},
-                    {"velocity_limited_by", envelopeActuator(model, d.velocity_actuator)},
+                    {"velocity_limited_by", d.velocity_limit},
                     {"max_acceleration_" + u + "_per_s2", finiteOrNull(d.max_acceleration)},
-                    {"acceleration_limited_by", envelopeActuator(model, d.acceleration_actuator)}});
+                    {"acceleration_limited_by", d.acceleration_limit}});
   }
   return dofs;
 }
@@ -266,7 +261,7 @@ void envelopeMetrics(const MotionEnvelope& envelope, nlohmann::json& metrics, nl
   metrics["condition_number_at_home"] = envelope.condition_number;
 }
 
-void writeEnvelopeCsv(const Model& model, const MotionEnvelope& envelope, const std::filesystem::path& path) {
+void writeEnvelopeCsv(const MotionEnvelope& envelope, const std::filesystem::path& path) {
   std::string text =
       "dof,unit,min,max,min_limited_by,max_limited_by,max_velocity_per_s,velocity_limited_by,max_acceleration_per_s2,"
       "acceleration_limited_by\n";
@@ -274,8 +269,8 @@ void writeEnvelopeCsv(const Model& model, const MotionEnvelope& envelope, const 
     const auto rate = [](double v) { return std::isfinite(v) ? formatShortest(v) : std::string(); };
     text += std::string(kPoseNames[d.coordinate]) + "," + (d.coordinate >= 3 ? "rad" : "m") + "," +
             formatShortest(d.min) + "," + formatShortest(d.max) + "," + d.min_limit + "," + d.max_limit + "," +
-            rate(d.max_velocity) + "," + envelopeActuator(model, d.velocity_actuator) + "," + rate(d.max_acceleration) +
-            "," + envelopeActuator(model, d.acceleration_actuator) + "\n";
+            rate(d.max_velocity) + "," + d.velocity_limit + "," + rate(d.max_acceleration) + "," +
+            d.acceleration_limit + "\n";
   }
   writeTextFileAtomically(text, path);
 }

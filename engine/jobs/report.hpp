@@ -54,21 +54,18 @@ std::string workspaceMeasureKey(const WorkspaceResult& result);
 // Flat metrics of a workspace map (see docs/CLI.md) and the unit of each key.
 void workspaceMetrics(const WorkspaceResult& result, nlohmann::json& metrics, nlohmann::json& units);
 
-// "x", "y", "z", "roll", "pitch", "yaw" for coordinate 0..5.
-const char* poseCoordinateName(int coordinate);
-
 // The motion envelope (engine/kinematics/envelope.hpp) in SI units, one
 // object per degree of freedom: {dof, min_<m|rad>, max_<m|rad>,
 // min_limited_by, max_limited_by, max_velocity_<u>_per_s, velocity_limited_by,
 // max_acceleration_<u>_per_s2, acceleration_limited_by} (null rates where no
 // actuator limits them). Shared by `stewart envelope --json` and the job.
-nlohmann::json envelopeDofsJson(const Model& model, const MotionEnvelope& envelope);
+nlohmann::json envelopeDofsJson(const MotionEnvelope& envelope);
 // Flat metrics of it: <dof>_min_<u>, <dof>_max_<u>, <dof>_max_velocity_<u>_per_s,
 // <dof>_max_acceleration_<u>_per_s2, condition_number_at_home.
 void envelopeMetrics(const MotionEnvelope& envelope, nlohmann::json& metrics, nlohmann::json& units);
 // The CSV of the envelope job: one row per degree of freedom, the keys of
 // envelopeDofsJson as columns (units in the header).
-void writeEnvelopeCsv(const Model& model, const MotionEnvelope& envelope, const std::filesystem::path& path);
+void writeEnvelopeCsv(const MotionEnvelope& envelope, const std::filesystem::path& path);
 
 // The grid of a workspace map as JSON: lower/upper bounds and counts per varied axis.
 nlohmann::json workspaceGridToJson(const WorkspaceResult& result);

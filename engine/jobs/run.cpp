@@ -38,8 +38,8 @@ JobOutcome runJob(const Project& project, const JobSpec& job, const std::filesys
       runIkJob(context, *ik, outcome);
     } else if (const auto* ws = std::get_if<WorkspaceJobSpec>(&job.spec)) {
       runWorkspaceJob(context, *ws, outcome);
-    } else if (std::holds_alternative<EnvelopeJobSpec>(job.spec)) {
-      runEnvelopeJob(context, outcome);
+    } else if (const auto* envelope = std::get_if<EnvelopeJobSpec>(&job.spec)) {
+      runEnvelopeJob(context, *envelope, outcome);
     } else if (const auto* trajectory = std::get_if<TrajectoryJobSpec>(&job.spec)) {
       runTrajectoryJob(context, *trajectory, outcome);
     } else if (const auto* simulate = std::get_if<SimulateJobSpec>(&job.spec)) {

@@ -6,6 +6,7 @@
 
 #include "engine/jobs/report.hpp"
 #include "engine/jobs/run.hpp"
+#include "engine/trajectory/trajectory_limits.hpp"
 
 namespace stewart {
 namespace {
@@ -69,6 +70,16 @@ void put(nlohmann::json& out, nlohmann::json& units, const std::string& key, dou
   if (!unit.empty()) units[key] = unit;
 }
 
+// The delivered (actual) motion against the model's motion limits: how many
+// intervals exceed one, and the first of them in words.
+void motionLimitMetrics(const Model& model, const SimulationResult& run, nlohmann::json& out) {
+  if (!model.motion_limits.any() || run.samples() < 3) return;
+  LimitSummary summary;
+  const std::vector<TrajectoryViolation> first = checkMotionLimits(model, run.time, run.actual_pose, 1, &summary);
+  out["motion_limit_intervals"] = summary.intervals();
+  if (!first.empty()) out["motion_limit_first_violation"] = first.front().describe();
+}
+
 }  // namespace
 
 void writeSimulationCsv(const Model& model, const SimulationResult& run, double rate_hz,
@@ -129,6 +140,7 @@ void simulationMetrics(const Model& model, const SimulationResult& run, const Tr
   put(out, units, "peak_effort_" + e, worst_effort, eu);
   put(out, units, "peak_power_W", worst_power, "W");
   put(out, units, "max_saturated_fraction", worst_saturated, "");
+  motionLimitMetrics(model, run, out);
 }
 
 std::string simulationSummary(const Model& model, const SimulationResult& run, const TrackingMetrics& m) {

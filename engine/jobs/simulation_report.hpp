@@ -25,7 +25,8 @@ void writeSimulationCsv(const Model& model, const SimulationResult& run, double 
 // drift; per free pose coordinate RMS and max error and R^2; per actuator RMS
 // and max error, peak effort and power, MOE of effort, motor torque and
 // power, ISE of the motor speed, saturated fraction; the worst of each over
-// the actuators.
+// the actuators; with motion limits, the delivered motion's intervals beyond
+// them (motion_limit_intervals) and the first (motion_limit_first_violation).
 void simulationMetrics(const Model& model, const SimulationResult& run, const TrackingMetrics& metrics,
                        nlohmann::json& out, nlohmann::json& units);
 

@@ -18,9 +18,7 @@ std::string summaryLine(const BuiltTrajectory& built, const TrajectoryAnalysis& 
   if (analysis.summary.withinLimits()) {
     line << "; within limits";
   } else {
-    int intervals = 0;
-    for (const auto& actuator : analysis.summary.actuators)
-      for (const LimitSummary::Entry& e : actuator) intervals += e.intervals;
+    const int intervals = analysis.summary.intervals();
     line << "; " << intervals << " violation interval" << (intervals == 1 ? "" : "s");
     if (!analysis.violations.empty()) line << ", first: " << analysis.violations.front().describe();
   }

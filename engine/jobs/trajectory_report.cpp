@@ -95,6 +95,54 @@ nlohmann::json actuatorsJson(const Model& model, const TrajectoryAnalysis& a) {
   return list;
 }
 
+// The motion-limit kinds of one pose coordinate (or the condition number),
+// each as "<subject>_<what>": "yaw_velocity", "z_range", "condition_number".
+struct MotionEntry {
+  std::string key;   // e.g. "yaw_velocity"
+  std::string unit;  // "rad/s", "m", "1"
+  const LimitSummary::Entry* entry;
+};
+
+// "rad/s^2" -> "rad_per_s2", as the keys' unit suffixes are written (actuatorUnitSuffix).
+std::string unitSuffix(const std::string& unit) {
+  std::string out;
+  for (char c : unit)
+    if (c == '/')
+      out += "_per_";
+    else if (c != '^')
+      out += c;
+  return out;
+}
+
+std::vector<MotionEntry> motionEntries(const LimitSummary& summary) {
+  std::vector<MotionEntry> out;
+  constexpr std::pair<Kind, const char*> kinds[] = {
+      {Kind::PoseRange, "range"}, {Kind::PoseVelocity, "velocity"}, {Kind::PoseAcceleration, "acceleration"}};
+  for (int c = 0; c < 6; ++c)
+    for (const auto& [kind, what] : kinds) {
+      const LimitSummary::Entry& e = summary.at(c, kind);
+      if (!e.checked) continue;
+      const std::string base = c >= kRoll ? "rad" : "m";
+      const std::string unit = kind == Kind::PoseRange      ? base
+                               : kind == Kind::PoseVelocity ? base + "/s"
+                                                            : base + "/s^2";
+      out.push_back({std::string(kAxisNames[c]) + "_" + what, unit, &e});
+    }
+  if (summary.condition.checked) out.push_back({"condition_number", "1", &summary.condition});
+  return out;
+}
+
+nlohmann::json motionLimitsJson(const LimitSummary& summary) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const MotionEntry& m : motionEntries(summary))
+    out[m.key] = {{"violating_samples", m.entry->violating_samples},
+                  {"intervals", m.entry->intervals},
+                  {"worst_margin", finiteOrNull(m.entry->margin)},
+                  {"unit", m.unit},
+                  {"at_time_s", finiteOrNull(m.entry->time)}};
+  return out;
+}
+
 nlohmann::json limitsJson(const Model& model, const TrajectoryAnalysis& a) {
   nlohmann::json kinds = nlohmann::json::object();
   for (Kind kind : kKinds) {
@@ -110,8 +158,10 @@ nlohmann::json limitsJson(const Model& model, const TrajectoryAnalysis& a) {
   }
   nlohmann::json violations = nlohmann::json::array();
   for (const TrajectoryViolation& v : a.violations) violations.push_back(v.describe());
+  nlohmann::json motion = motionLimitsJson(a.summary);
   return {{"within_limits", a.summary.withinLimits()},
           {"kinds", kinds},
+          {"motion_limits", motion},
           {"reported_violations", violations},
           {"note",
            "margin < 0 is a violation; intervals beyond max_reports per kind and actuator are counted, "
@@ -133,6 +183,11 @@ std::string violationUnitSuffix(const Model& model, TrajectoryViolation::Kind ki
       return "rad";
     case Kind::Unreachable:
       return "samples";
+    case Kind::PoseRange:  // per coordinate, in motionEntries
+    case Kind::PoseVelocity:
+    case Kind::PoseAcceleration:
+    case Kind::ConditionNumber:
+      break;
   }
   return "";
 }
@@ -193,6 +248,11 @@ void trajectoryMetrics(const Model& model, const BuiltTrajectory& built, const T
     const std::string unit = violationUnitSuffix(model, kind);
     put(std::string(trajectoryViolationKindName(kind)) + "_worst_margin_" + unit, finiteOrNull(w.entry->margin),
         unitFromSuffix(unit));
+  }
+  for (const MotionEntry& m : motionEntries(analysis.summary)) {
+    intervals += m.entry->intervals;
+    const std::string suffix = m.unit == "1" ? "" : "_" + unitSuffix(m.unit);
+    put(m.key + "_worst_margin" + suffix, finiteOrNull(m.entry->margin), m.unit == "1" ? "" : m.unit);
   }
   put("unreachable_samples", worstOf(analysis.summary, Kind::Unreachable).violating_samples, "");
   put("violation_intervals", intervals, "");

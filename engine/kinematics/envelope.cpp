@@ -31,6 +31,10 @@ std::string limitName(const Model& model, const LimitViolation& v) {
       return "fixed coordinate";
     case LimitViolation::Kind::SerialAxisRange:
       return "serial axis " + std::to_string(v.index + 7) + " range";
+    case LimitViolation::Kind::PoseRange:
+      return std::string(poseCoordinateName(v.index)) + " motion limit " + side;
+    case LimitViolation::Kind::ConditionNumber:
+      return "condition number bound";
   }
   return "a limit";
 }
@@ -90,9 +94,21 @@ double rateLimit(const Eigen::VectorXd& column, const std::vector<double>& limit
   return best;
 }
 
+// "leg 3" (or "crank 3"), "none" without a binding actuator.
+std::string rateLimitName(const Model& model, int actuator) {
+  if (actuator < 0) return "none";
+  return (model.isRotary() ? "crank " : "leg ") + std::to_string(actuator + 1);
+}
+
 }  // namespace
 
-MotionEnvelope motionEnvelope(const Model& model, double tolerance) {
+MotionEnvelope motionEnvelope(const Model& limited_model, double tolerance, bool mechanical) {
+  Model mechanism;
+  if (mechanical) {
+    mechanism = limited_model;
+    mechanism.motion_limits = MotionLimits{};
+  }
+  const Model& model = mechanical ? mechanism : limited_model;
   const IkResult home = inverseKinematics(model, model.home);
   if (!home.withinLimits())
     throw InputError("motion envelope: the home pose is not within the limits (" +
@@ -121,6 +137,21 @@ MotionEnvelope motionEnvelope(const Model& model, double tolerance) {
     const Eigen::VectorXd rates = jacobian.dof_jacobian.col(column++);
     dof.max_velocity = rateLimit(rates, velocity_limits, dof.velocity_actuator);
     dof.max_acceleration = rateLimit(rates, acceleration_limits, dof.acceleration_actuator);
+    dof.velocity_limit = rateLimitName(model, dof.velocity_actuator);
+    dof.acceleration_limit = rateLimitName(model, dof.acceleration_actuator);
+    // The motion limits bound the same rates directly (at home the pose
+    // coordinates' rates are the twist's components).
+    const MotionLimits& ml = model.motion_limits;
+    if (ml.max_velocity[c] > 0.0 && ml.max_velocity[c] < dof.max_velocity) {
+      dof.max_velocity = ml.max_velocity[c];
+      dof.velocity_actuator = -1;
+      dof.velocity_limit = std::string(poseCoordinateName(c)) + " motion limit";
+    }
+    if (ml.max_acceleration[c] > 0.0 && ml.max_acceleration[c] < dof.max_acceleration) {
+      dof.max_acceleration = ml.max_acceleration[c];
+      dof.acceleration_actuator = -1;
+      dof.acceleration_limit = std::string(poseCoordinateName(c)) + " motion limit";
+    }
     envelope.dofs.push_back(dof);
   }
   return envelope;

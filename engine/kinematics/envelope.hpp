@@ -10,6 +10,9 @@
 //                 Jacobian of actuator coordinates by pose coordinates;
 //   acceleration  the same with the acceleration limits, from rest (at zero
 //                 velocity the actuators' accelerations are J times the pose's).
+// The model's motion limits (MotionLimits) count as limits too: a pose range
+// or the condition bound can end an excursion, and a Cartesian rate limit
+// below the actuators' caps the rate.
 // Units: m, m/s, m/s^2 for x y z; rad, rad/s, rad/s^2 for roll pitch yaw
 // (Euler-angle rates; at home they are the angular velocity's components).
 
@@ -24,10 +27,12 @@ struct DofEnvelope {
   int coordinate = 0;                // 0..5: x y z roll pitch yaw
   double min = 0.0, max = 0.0;       // excursion from home (min <= 0 <= max)
   std::string min_limit, max_limit;  // what ends it, e.g. "leg 3 stroke max"; "search bound" if nothing did
-  double max_velocity = 0.0;         // at home; infinity if no actuator limits it
-  int velocity_actuator = -1;        // 0-based, the actuator that limits it (-1: none)
+  double max_velocity = 0.0;         // at home; infinity if nothing limits it
+  int velocity_actuator = -1;        // 0-based, the actuator that limits it (-1: none, or the motion limit)
+  std::string velocity_limit;        // what limits it: "leg 3", "yaw motion limit" or "none"
   double max_acceleration = 0.0;     // at home, from rest
   int acceleration_actuator = -1;
+  std::string acceleration_limit;
 };
 
 struct MotionEnvelope {
@@ -37,6 +42,8 @@ struct MotionEnvelope {
 
 // Throws InputError if the home pose is not within the limits (there is no
 // envelope to speak of). `tolerance` is the bisection's width (m and rad).
-MotionEnvelope motionEnvelope(const Model& model, double tolerance = 1e-7);
+// mechanical = true: the envelope of the mechanism alone, the model's motion
+// limits set aside (what the actuators and joints allow).
+MotionEnvelope motionEnvelope(const Model& model, double tolerance = 1e-7, bool mechanical = false);
 
 }  // namespace stewart

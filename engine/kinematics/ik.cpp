@@ -55,6 +55,10 @@ const char* violationKindName(LimitViolation::Kind kind) {
       return "fixed_coordinate";
     case LimitViolation::Kind::SerialAxisRange:
       return "serial_axis_range";
+    case LimitViolation::Kind::PoseRange:
+      return "pose_range";
+    case LimitViolation::Kind::ConditionNumber:
+      return "condition_number";
   }
   return "?";
 }
@@ -84,8 +88,22 @@ std::string LimitViolation::describe() const {
     case Kind::SerialAxisRange:
       return "serial axis " + std::to_string(index + 1) + " angle " + formatValue(value, true) +
              (above ? " above max " : " below min ") + formatValue(limit, true);
+    case Kind::PoseRange:
+      return std::string(kCoordinateNames[index]) + " " + formatValue(value, index >= 3) + " from home" +
+             (above ? " above the motion limit max " : " below the motion limit min ") + formatValue(limit, index >= 3);
+    case Kind::ConditionNumber: {
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "Jacobian condition number %.4g above the motion limit %.4g", value, limit);
+      return buf;
+    }
   }
   return "?";
+}
+
+Pose offsetFromHome(const Model& model, const Pose& pose) {
+  Pose offset = pose - model.home;
+  for (int c = 3; c < 6; ++c) offset[c] = wrapAngle(offset[c]);
+  return offset;
 }
 
 bool actuatorCoordinates(const Model& model, const Pose& pose, VecN& q) {
@@ -157,6 +175,23 @@ void appendLimitViolations(const Model& model, const Pose& pose, const VecN& q, 
       out.push_back({LimitViolation::Kind::LowerCone, i, lower[i], model.joint_limits.lower_cone_max});
     if (model.joint_limits.upper_cone_max > 0 && upper[i] > model.joint_limits.upper_cone_max)
       out.push_back({LimitViolation::Kind::UpperCone, i, upper[i], model.joint_limits.upper_cone_max});
+  }
+  appendMotionLimitViolations(model, pose, out);
+}
+
+void appendMotionLimitViolations(const Model& model, const Pose& pose, std::vector<LimitViolation>& out) {
+  const MotionLimits& ml = model.motion_limits;
+  if (ml.anyRange()) {
+    const Pose offset = offsetFromHome(model, pose);
+    for (int c = 0; c < 6; ++c)
+      if (ml.rangeLimited(c)) checkRange(LimitViolation::Kind::PoseRange, c, offset[c], ml.min[c], ml.max[c], out);
+  }
+  if (ml.max_condition_number > 0.0) {
+    const double condition = analyzeJacobian(model, pose).condition_number;
+    // A pose where a leg cannot close has an infinite condition number; its
+    // Unreachable violation already says so.
+    if (std::isfinite(condition) && condition > ml.max_condition_number)
+      out.push_back({LimitViolation::Kind::ConditionNumber, 0, condition, ml.max_condition_number});
   }
 }
 

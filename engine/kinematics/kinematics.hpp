@@ -26,10 +26,14 @@ struct LimitViolation {
     UpperCone,        // platform joint cone angle
     FixedCoordinate,  // a coordinate the family cannot move is not at zero
     SerialAxisRange,  // serial axis angle outside [min, max]
+    PoseRange,        // offset of a pose coordinate from home outside MotionLimits [min, max]
+    ConditionNumber,  // the Jacobian's condition number above MotionLimits::max_condition_number
   };
+  static constexpr int kKindCount = 9;
   Kind kind;
-  int index;                     // 0-based leg, serial axis (Serial*) or pose coordinate (FixedCoordinate)
-  double value;                  // SI: m or rad
+  int index;                     // 0-based leg, serial axis (Serial*) or pose coordinate (FixedCoordinate,
+                                 // PoseRange); 0 for ConditionNumber
+  double value;                  // SI: m or rad (PoseRange: the offset from home; ConditionNumber: 1)
   double limit;                  // the bound that was crossed, SI
   std::string describe() const;  // e.g. "leg 3 stroke 0.7123 m above max 0.7000 m"
 };
@@ -44,8 +48,13 @@ struct IkResult {
 };
 
 // Pose -> actuator coordinates with every violated limit (stroke or angle range,
-// joint cones, fixed coordinates, serial axis ranges).
+// joint cones, fixed coordinates, serial axis ranges, and the pose range and
+// condition bound of the model's motion limits).
 IkResult inverseKinematics(const Model& model, const Pose& pose, std::span<const double> axis_angles = {});
+
+// The offset of a pose from home, angles wrapped to (-pi, pi]: what
+// MotionLimits ranges bound.
+Pose offsetFromHome(const Model& model, const Pose& pose);
 
 // Actuator coordinates only, no limit report. Returns false if a leg cannot close.
 bool actuatorCoordinates(const Model& model, const Pose& pose, VecN& q);

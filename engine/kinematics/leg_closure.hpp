@@ -53,8 +53,11 @@ inline Vec3 lowerAxisInBase(const Model& model, const Leg& leg, double q) {
 }
 
 // Every limit violated at `pose` with actuator coordinates q (NaN = leg open):
-// fixed coordinates, actuator ranges, joint cones. Serial axes are not included.
+// fixed coordinates, actuator ranges, joint cones, the motion limits' pose
+// range and condition bound. Serial axes are not included.
 void appendLimitViolations(const Model& model, const Pose& pose, const VecN& q, std::vector<LimitViolation>& out);
+// The motion limits' pose range and condition bound alone.
+void appendMotionLimitViolations(const Model& model, const Pose& pose, std::vector<LimitViolation>& out);
 
 // Leg-closure residuals |P_i - c_i(q_i)| - d_i(q_i) [m] and, if J is given,
 // their derivatives with respect to the platform twist (n x 6).

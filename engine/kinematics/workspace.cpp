@@ -63,6 +63,11 @@ std::uint32_t violationMask(const Model& model, const Pose& pose, const Oriented
     if (lower_limited && s.dot(detail::lowerAxisInBase(model, leg, q)) < cos_lower * len) mask |= bit(Kind::LowerCone);
     if (upper_limited && s.dot(o.upper_axis[i]) < cos_upper * len) mask |= bit(Kind::UpperCone);
   }
+  if (model.motion_limits.anyRange() || model.motion_limits.max_condition_number > 0.0) {
+    std::vector<LimitViolation> motion;
+    detail::appendMotionLimitViolations(model, pose, motion);
+    for (const LimitViolation& v : motion) mask |= bit(v.kind);
+  }
   return mask;
 }
 
@@ -75,7 +80,7 @@ double coordinate(const WorkspaceGrid& g, int axis, int i) {
 }
 
 void accumulate(WorkspaceResult& res, std::uint32_t mask, const std::array<double, 3>& p, std::int64_t idx) {
-  for (int k = 0; k < 7; ++k)
+  for (int k = 0; k < LimitViolation::kKindCount; ++k)
     if (mask & (1u << k)) ++res.violation_counts[k];
   if (mask) return;
   res.reachable[idx] = 1;

@@ -32,7 +32,7 @@ struct WorkspaceResult {
   double measure = 0.0;
   int measure_dimension = 0;
   // How many grid points failed on each kind of limit (a point can fail several).
-  std::array<std::int64_t, 7> violation_counts{};
+  std::array<std::int64_t, LimitViolation::kKindCount> violation_counts{};
   // Bounding box of the reachable points (lower/upper), valid if reachable_count > 0.
   std::array<double, 3> reachable_lower{}, reachable_upper{};
 

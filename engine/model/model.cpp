@@ -31,6 +31,18 @@ std::vector<int> Model::freeCoordinateIndices() const {
   return idx;
 }
 
+bool MotionLimits::anyRange() const {
+  for (int c = 0; c < 6; ++c)
+    if (rangeLimited(c)) return true;
+  return false;
+}
+
+bool MotionLimits::anyRate() const {
+  for (int c = 0; c < 6; ++c)
+    if (max_velocity[c] > 0.0 || max_acceleration[c] > 0.0) return true;
+  return false;
+}
+
 namespace {
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::logic_error("inconsistent model: " + what);
@@ -61,6 +73,15 @@ void checkModelConsistency(const Model& m) {
   }
   require(m.serial_axes.empty() || m.family == Family::Hexapod, "serial axes only on the hexapod");
   require(m.serial_axes.size() <= 2, "at most two serial axes");
+  const MotionLimits& ml = m.motion_limits;
+  for (int c = 0; c < 6; ++c) {
+    require(ml.min[c] <= 0.0 && ml.max[c] >= 0.0 && ml.min[c] < ml.max[c], "motion range must contain home");
+    require(ml.max_velocity[c] >= 0.0 && ml.max_acceleration[c] >= 0.0, "motion rate limits must be >= 0");
+    require(
+        m.free_coordinates[c] || (!ml.rangeLimited(c) && ml.max_velocity[c] == 0.0 && ml.max_acceleration[c] == 0.0),
+        "motion limits only on free coordinates");
+  }
+  require(ml.max_condition_number == 0.0 || ml.max_condition_number > 1.0, "condition bound must exceed 1");
   require(m.lift_drive.has_value() == (m.family == Family::Rss3Lift), "lift drive exactly on the lift");
 }
 

@@ -63,6 +63,28 @@ struct ActuatorLimits {
   double max_force = 0.0;         // N or N m at the actuator; 0 = not limited
 };
 
+// The Cartesian envelope (platform.motion_limits): what the platform may do,
+// as a motion-system vendor or a safety case states it, apart from what its
+// actuators allow. Per pose coordinate c (x y z roll pitch yaw): the range of
+// the offset from home, pose[c] - home[c] (angles wrapped to (-pi, pi]), and
+// the largest magnitude of the platform's velocity and acceleration
+// component c: of the twist (v, w) and its derivative (a, alpha), base frame,
+// so roll is the angular velocity about the base x axis. And a bound on the
+// condition number of the homogenised Jacobian (analyzeJacobian), a distance
+// to singularity. Unset ranges are infinite; unset rates and bound are 0.
+struct MotionLimits {
+  std::array<double, 6> min{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL, -HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  std::array<double, 6> max{HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL};
+  std::array<double, 6> max_velocity{};      // m/s or rad/s; 0 = not limited
+  std::array<double, 6> max_acceleration{};  // m/s^2 or rad/s^2; 0 = not limited
+  double max_condition_number = 0.0;         // 0 = not limited
+
+  bool rangeLimited(int c) const { return std::isfinite(min[c]) || std::isfinite(max[c]); }
+  bool anyRange() const;
+  bool anyRate() const;  // a velocity or acceleration limit
+  bool any() const { return anyRange() || anyRate() || max_condition_number > 0.0; }
+};
+
 struct JointLimits {
   double lower_cone_max = 0.0;  // rad; 0 = not limited
   double upper_cone_max = 0.0;  // rad; 0 = not limited
@@ -123,6 +145,7 @@ struct Model {
   std::vector<Leg> legs;
   std::vector<ActuatorLimits> actuator_limits;  // one per leg
   JointLimits joint_limits;
+  MotionLimits motion_limits;
   Pose home = Pose::Zero();
   // Which pose coordinates are free. The lift (paper 002) moves in z, roll and
   // pitch only; x, y and yaw are held at zero by its guidance.

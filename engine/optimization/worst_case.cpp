@@ -82,9 +82,9 @@ std::vector<double> uniformTimes(double t_end, int intervals) {
   return t;
 }
 
-// Cone-constraint instants: samples_per_span per knot span, without the
+// Path-constraint instants: samples_per_span per knot span, without the
 // ends (the motion rests at neutral there).
-std::vector<double> coneTimes(const MotorInputs& inputs, int per_span) {
+std::vector<double> pathTimes(const MotorInputs& inputs, int per_span) {
   std::vector<double> t = uniformTimes(inputs.spline.endTime(), inputs.spline.spanCount() * per_span);
   return std::vector<double>(t.begin() + 1, t.end() - 1);
 }
@@ -105,6 +105,56 @@ Usage rangeUsage(double v, double min, double max, bool& at_max) {
 Usage magnitudeUsage(double v, double limit) {
   const double r = std::abs(v) / limit - 1.0;
   return {r, r > -kActiveFraction};
+}
+
+bool failed(const MotionSamples& samples, int k) {
+  return std::find(samples.failed_samples.begin(), samples.failed_samples.end(), k) != samples.failed_samples.end();
+}
+
+// The motion limits at verification sample k through `consider` (as a motor
+// named "platform"); true if one is exceeded beyond the tolerance.
+template <class Consider>
+bool checkMotionLimits(const Model& model, const MotionSamples& samples, int k, const Consider& consider,
+                       double tolerance) {
+  const MotionLimits& ml = model.motion_limits;
+  static const MotorInput platform = [] {
+    MotorInput m;
+    m.id = m.name = "platform";
+    return m;
+  }();
+  bool violated = false;
+  const Pose offset = offsetFromHome(model, samples.poses[k]);
+  for (int c = 0; c < 6; ++c) {
+    const std::string name = poseCoordinateName(c);
+    const char* unit = c >= 3 ? "rad" : "m";
+    if (ml.rangeLimited(c)) {
+      const double width = std::isfinite(ml.max[c] - ml.min[c]) ? ml.max[c] - ml.min[c] : 1.0;
+      const bool at_max = offset[c] > 0.0;
+      const double bound = at_max ? ml.max[c] : ml.min[c];
+      if (std::isfinite(bound)) {
+        const double excess = (at_max ? offset[c] - bound : bound - offset[c]) / width;
+        const Usage u{excess, excess > -kActiveFraction};
+        consider(u, platform, name + (at_max ? "_max" : "_min"), k, offset[c], bound, unit);
+        violated = violated || excess > tolerance;
+      }
+    }
+    const std::string rate_unit = std::string(unit) + "/s";
+    for (int acceleration = 0; acceleration < 2; ++acceleration) {
+      const double limit = acceleration ? ml.max_acceleration[c] : ml.max_velocity[c];
+      if (!(limit > 0.0)) continue;
+      const double value = acceleration ? samples.twist_dot(k, c) : samples.twist(k, c);
+      const Usage u = magnitudeUsage(value, limit);
+      consider(u, platform, name + (acceleration ? "_acceleration" : "_velocity"), k, value, limit,
+               (acceleration ? rate_unit + "^2" : rate_unit).c_str());
+      violated = violated || u.relative_violation > tolerance;
+    }
+  }
+  if (ml.max_condition_number > 0.0) {
+    const Usage u = magnitudeUsage(samples.condition[k], ml.max_condition_number);
+    consider(u, platform, "condition_number", k, samples.condition[k], ml.max_condition_number, "");
+    violated = violated || u.relative_violation > tolerance;
+  }
+  return violated;
 }
 
 struct LimitTracker {
@@ -206,6 +256,9 @@ MotionSamples sampleMotion(const Model& model, const MotorInputs& inputs, const 
   s.axis_torques.resize(n, axes);
   s.lower_cone.resize(n, 6);
   s.upper_cone.resize(n, 6);
+  s.twist = Eigen::MatrixXd::Constant(n, 6, kNaN);
+  s.twist_dot = Eigen::MatrixXd::Constant(n, 6, kNaN);
+  s.condition.assign(n, kNaN);
   s.value.assign(n, kNaN);
   if (load) {
     for (Eigen::MatrixXd* m : {&s.point_acceleration, &s.angular_acceleration, &s.gravity}) m->resize(n, 3);
@@ -249,6 +302,9 @@ MotionSamples sampleMotion(const Model& model, const MotorInputs& inputs, const 
       s.upper_cone.row(k).setConstant(kNaN);
       continue;
     }
+    s.twist.row(k) = motion.twist.transpose();
+    s.twist_dot.row(k) = motion.twist_dot.transpose();
+    if (model.motion_limits.max_condition_number > 0.0) s.condition[k] = analyzeJacobian(model, pose).condition_number;
     SerialAxesMotion axes_motion;
     for (int a = 0; a < axes; ++a) {
       axes_motion.angle.push_back(q[6 + a]);
@@ -311,7 +367,7 @@ LimitCheck checkLimits(const Model& model, const MotorInputs& inputs, const Moti
   };
   const JointLimits& joints = model.joint_limits;
   for (int k = 0; k < n; ++k) {
-    bool cone_violated = false;
+    bool path_violated = false;
     for (int m = 0; m < inputs.motorCount(); ++m) {
       const MotorInput& motor = inputs.motors[m];
       const std::string unit = motor.unit();
@@ -336,10 +392,12 @@ LimitCheck checkLimits(const Model& model, const MotorInputs& inputs, const Moti
         if (!std::isfinite(angle)) continue;
         const Usage u = magnitudeUsage(angle, limit);
         consider(u, motor, upper ? "upper_cone" : "lower_cone", k, angle, limit, "rad");
-        cone_violated = cone_violated || u.relative_violation > tolerance;
+        path_violated = path_violated || u.relative_violation > tolerance;
       }
     }
-    if (cone_violated) check.cone_violation_times.push_back(samples.time[k]);
+    if (inputs.leg_count > 0 && inputs.motors[0].moving && !failed(samples, k))
+      path_violated = checkMotionLimits(model, samples, k, consider, tolerance) || path_violated;
+    if (path_violated) check.path_violation_times.push_back(samples.time[k]);
   }
   if (check.max_relative_violation <= tolerance) check.worst.clear();
   for (LimitTracker& tr : trackers) {
@@ -472,11 +530,11 @@ WorstCaseRun solveRun(const RunContext& c, int start, int sign, const StartSetup
   run.start = start;
   run.sign = sign;
   double peak_time = setup.peak_time;
-  std::vector<double> cone_times = coneTimes(c.inputs, c.options.constraint_samples_per_span);
+  std::vector<double> path_times = pathTimes(c.inputs, c.options.constraint_samples_per_span);
   Eigen::MatrixXd control = setup.control;
   for (;;) {
     run.peak_instant_s = peak_time;
-    WorstCaseProblem problem(c.model, c.inputs, c.objective, sign, peak_time, c.scale, cone_times, c.options.gravity);
+    WorstCaseProblem problem(c.model, c.inputs, c.objective, sign, peak_time, c.scale, path_times, c.options.gravity);
     std::vector<double> x0(problem.variableCount());
     problem.variables(control, x0.data());
     optimization_detail::IpoptSettings settings;
@@ -500,7 +558,7 @@ WorstCaseRun solveRun(const RunContext& c, int start, int sign, const StartSetup
       run.history.push_back(it);
     }
     addStatistics(run.solve, out.statistics);
-    run.constraint_samples = static_cast<int>(problem.coneTimes().size());
+    run.constraint_samples = static_cast<int>(problem.pathTimes().size());
     const bool final_ok = out.statistics.converged && out.x_violation <= c.options.constraint_tolerance;
     const std::vector<double>* chosen = &out.x;
     run.best_iterate = false;
@@ -518,26 +576,26 @@ WorstCaseRun solveRun(const RunContext& c, int start, int sign, const StartSetup
     run.feasible = point_feasible && motion.failed_samples.empty() &&
                    run.limits.max_relative_violation <= c.options.constraint_tolerance;
     if (out.cancelled || !motion.failed_samples.empty()) break;
-    if (!run.limits.cone_violation_times.empty()) {
+    if (!run.limits.path_violation_times.empty()) {
       if (run.refinements >= c.options.refinement_rounds) break;
-      // Refinement: the instants where a cone limit is exceeded become
+      // Refinement: the instants where a cone or motion limit is exceeded become
       // constraints, and the spans they lie in get twice as many samples
       // per round (a binding cone otherwise just moves between samples).
       const CubicBSpline& spline = c.inputs.spline;
       const int per_span = c.options.constraint_samples_per_span << (run.refinements + 1);
       std::vector<int> spans;
-      for (double t : run.limits.cone_violation_times) {
-        cone_times.push_back(t);
+      for (double t : run.limits.path_violation_times) {
+        path_times.push_back(t);
         spans.push_back(std::min(static_cast<int>(t / spline.knotSpacing()), spline.spanCount() - 1));
       }
       spans.erase(std::unique(spans.begin(), spans.end()), spans.end());
       for (int j : spans)
         for (int i = 0; i < per_span; ++i) {
           const double t = (j + static_cast<double>(i) / per_span) * spline.knotSpacing();
-          if (t > 0.0) cone_times.push_back(t);
+          if (t > 0.0) path_times.push_back(t);
         }
-      std::sort(cone_times.begin(), cone_times.end());
-      cone_times.erase(std::unique(cone_times.begin(), cone_times.end()), cone_times.end());
+      std::sort(path_times.begin(), path_times.end());
+      path_times.erase(std::unique(path_times.begin(), path_times.end()), path_times.end());
       ++run.refinements;
       continue;
     }

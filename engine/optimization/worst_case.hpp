@@ -20,14 +20,16 @@
 // verification grid.
 //
 // Constraints, enforced so that a check at verification density finds them
-// held: the stroke (and a bounded axis's range) through the B-spline's convex
+// held: the model's motion limits (the platform's pose range, velocity and
+// acceleration per coordinate, and the Jacobian's condition bound) at the
+// same instants as the cone angles, the stroke (and a bounded axis's range) through the B-spline's convex
 // hull (every control point within the range; sufficient), the velocity
 // through the hull of the derivative's quadratic B-spline (every derivative
 // control point within the limit; sufficient), the acceleration exactly at
 // the knots (it is piecewise linear between them), the cone angles at
 // constraint_samples_per_span instants per knot span, with verification at
-// verification_density times as many instants; instants where a cone limit
-// is exceeded by more than constraint_tolerance (relative) are added, the
+// verification_density times as many instants; instants where a cone or
+// motion limit is exceeded by more than constraint_tolerance (relative) are added, the
 // knot spans they lie in get twice the samples per round, and the problem is
 // solved again (refinement_rounds times at most).
 //
@@ -138,7 +140,8 @@ struct SolveStatistics {
 struct ActiveLimit {
   std::string motor;  // MotorInput::id, e.g. "leg3"
   std::string limit;  // "stroke_min", "stroke_max", "range_min", "range_max", "velocity", "acceleration",
-                      // "lower_cone", "upper_cone"
+                      // "lower_cone", "upper_cone"; motor "platform": "x_min", "yaw_max", "yaw_velocity",
+                      // "z_acceleration", ..., "condition_number" (the motion limits)
   double first_s = 0.0, last_s = 0.0;  // first and last time at the limit
   double fraction = 0.0;               // of the verification samples at the limit
   bool at_peak = false;                // at the limit at the peak instant
@@ -154,6 +157,8 @@ struct MotionSamples {
   std::vector<Pose> poses;                           // platform, base frame
   Eigen::MatrixXd axis_torques;                      // samples x serial axes, N m at the axis side
   Eigen::MatrixXd lower_cone, upper_cone;            // samples x legs, rad
+  Eigen::MatrixXd twist, twist_dot;                  // samples x 6: (v, w) and (a, alpha), base frame
+  std::vector<double> condition;                     // the Jacobian's condition number (NaN unless bounded)
   std::vector<double> value;                         // the objective's quantity (no sign): N m or N
   // Load case only (else empty): the acceleration of the load point (a point
   // fixed in the load frame) and the angular acceleration of that frame's
@@ -170,7 +175,8 @@ MotionSamples sampleMotion(const Model& model, const MotorInputs& inputs, const 
 struct LimitCheck {
   double max_relative_violation = 0.0;  // 0 if every limit holds
   std::string worst;  // e.g. "leg 2 velocity 0.6000012 m/s above 0.6 m/s at t = 1.234 s"; empty if none
-  std::vector<double> cone_violation_times;  // s: samples where a cone limit is exceeded beyond the tolerance
+  // s: samples where a path constraint (a joint cone or a motion limit) is exceeded beyond the tolerance
+  std::vector<double> path_violation_times;
   std::vector<ActiveLimit> active;
 };
 LimitCheck checkLimits(const Model& model, const MotorInputs& inputs, const MotionSamples& samples, double tolerance,
@@ -185,7 +191,7 @@ struct WorstCaseRun {
   std::vector<IpoptIterate> history;  // every iteration of every round, renumbered consecutively
   int refinements = 0;                // re-solves after the verification added cone samples
   int peak_moves = 0;                 // re-solves after t* moved to the motion's peak
-  int constraint_samples = 0;         // cone-constraint instants of the last round
+  int constraint_samples = 0;         // path-constraint instants of the last round
   // The point returned: Ipopt's final iterate if it converged and is
   // feasible, else the best feasible point evaluated (best_iterate = true);
   // feasible = false if no feasible point was found.

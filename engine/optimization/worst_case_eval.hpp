@@ -50,6 +50,28 @@ void legLengthsAndConeCosinesT(const Model& model, const Vec6T<S>& p, Vec6T<S>& 
   }
 }
 
+// The hexapod's Jacobian made dimensionally homogeneous as analyzeJacobian
+// does for a 6-DOF model: rows [s_i, (R p_i) x s_i / L], s_i the unit leg
+// direction and L the characteristic length (leg rates per unit twist, the
+// rotation measured as the speed of a point at L).
+template <typename S>
+Eigen::Matrix<S, 6, 6> homogenisedJacobianT(const Model& model, const Vec6T<S>& p) {
+  using std::sqrt;
+  const Mat3T<S> R = detail::rotationFromRpyT<S>(p[3], p[4], p[5]);
+  const Vec3T<S> t = p.template head<3>();
+  const S length(model.characteristic_length);
+  Eigen::Matrix<S, 6, 6> J;
+  for (int i = 0; i < 6; ++i) {
+    const Leg& leg = model.legs[i];
+    const Vec3T<S> rp = R * detail::toScalar<S>(leg.platform);
+    const Vec3T<S> l = t + rp - detail::toScalar<S>(leg.base);
+    const Vec3T<S> s = l / sqrt(l.dot(l));
+    J.row(i).template head<3>() = s.transpose();
+    J.row(i).template tail<3>() = (rp.cross(s) / length).transpose();
+  }
+  return J;
+}
+
 // The load frame's orientation, origin, angular velocity and acceleration and
 // origin acceleration (base frame).
 template <typename S>

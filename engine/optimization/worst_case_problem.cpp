@@ -1,5 +1,6 @@
 #include "engine/optimization/worst_case_problem.hpp"
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -50,6 +51,69 @@ Mat6 lengthJacobian(const Model& model, const Pose& p) {
   return J;
 }
 
+// The inverse condition number sigma_min / sigma_max of homogenisedJacobianT
+// at p and its gradient by p: d sigma_k = u_k^T dJ v_k (distinct singular
+// values; the derivative of J by AutoDiff).
+Eigen::Matrix<double, 1, 6> inverseConditionGradient(const Model& model, const Pose& p, double& inverse_condition) {
+  Vec6T<AD6> pa;
+  for (int c = 0; c < 6; ++c) pa[c] = variable<AD6, 6>(p[c], c);
+  const Eigen::Matrix<AD6, 6, 6> Ja = homogenisedJacobianT<AD6>(model, pa);
+  Mat6 J;
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) J(r, c) = Ja(r, c).value();
+  const Eigen::JacobiSVD<Mat6> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Vec6 sigma = svd.singularValues();
+  const Eigen::Matrix<double, 6, 1> u_max = svd.matrixU().col(0), v_max = svd.matrixV().col(0);
+  const Eigen::Matrix<double, 6, 1> u_min = svd.matrixU().col(5), v_min = svd.matrixV().col(5);
+  inverse_condition = sigma[5] / sigma[0];
+  Eigen::Matrix<double, 1, 6> gradient;
+  for (int k = 0; k < 6; ++k) {
+    Mat6 dJ;
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 6; ++c) dJ(r, c) = Ja(r, c).derivatives()[k];
+    const double d_max = u_max.dot(dJ * v_max), d_min = u_min.dot(dJ * v_min);
+    gradient[k] = (d_min * sigma[0] - sigma[5] * d_max) / (sigma[0] * sigma[0]);
+  }
+  return gradient;
+}
+
+// The platform's twist and twist derivative (v, w, a, alpha) from the legs'
+// rates at pose p (lu: of d q / d p there), and their derivatives by the
+// legs' (q, q', q''): P = (p, p', p'') follows from L = G(P) (legMotionT),
+// so d y / d L = (d y / d P) (d G / d P)^-1.
+void motionAndDerivatives(const Model& model, const Pose& p, const Eigen::PartialPivLU<Mat6>& lu,
+                          const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, Eigen::Matrix<double, 12, 1>& motion,
+                          Eigen::Matrix<double, 12, 18>& motion_by_legs) {
+  const Vec6 pd = lu.solve(Vec6(qd.head<6>()));
+  Vec6 q0, qd0, bias;
+  legMotionT<double>(model, chainPlatformMotionFromPoseRates<double>(p, pd, Vec6::Zero()), q0, qd0, bias);
+  const Vec6 pdd = lu.solve(Vec6(qdd.head<6>() - bias));
+  Vec6T<AD18> pa, pda, pdda, qa, qda, qdda;
+  for (int c = 0; c < 6; ++c) {
+    pa[c] = AD18(p[c], 18, c);
+    pda[c] = AD18(pd[c], 18, 6 + c);
+    pdda[c] = AD18(pdd[c], 18, 12 + c);
+  }
+  const ChainPlatformMotion<AD18> m = chainPlatformMotionFromPoseRates<AD18>(pa, pda, pdda);
+  legMotionT<AD18>(model, m, qa, qda, qdda);
+  Eigen::Matrix<double, 18, 18> dG;
+  for (int i = 0; i < 6; ++i) {
+    dG.row(i) = qa[i].derivatives().transpose();
+    dG.row(6 + i) = qda[i].derivatives().transpose();
+    dG.row(12 + i) = qdda[i].derivatives().transpose();
+  }
+  Eigen::Matrix<double, 12, 18> by_pose;
+  for (int c = 0; c < 3; ++c) {
+    const AD18* parts[4] = {&m.velocity[c], &m.angular_velocity[c], &m.acceleration[c], &m.angular_acceleration[c]};
+    for (int k = 0; k < 4; ++k) {
+      const int row = (k / 2) * 6 + (k % 2) * 3 + c;  // v, w, then a, alpha
+      motion[row] = parts[k]->value();
+      by_pose.row(row) = parts[k]->derivatives().transpose();
+    }
+  }
+  motion_by_legs = dG.transpose().partialPivLu().solve(by_pose.transpose()).transpose();
+}
+
 bool solvePose(const Model& model, const Eigen::VectorXd& q_all, Pose& pose) {
   VecN q(6);
   for (int i = 0; i < 6; ++i) q[i] = q_all[i];
@@ -62,7 +126,7 @@ bool solvePose(const Model& model, const Eigen::VectorXd& q_all, Pose& pose) {
 }  // namespace
 
 WorstCaseProblem::WorstCaseProblem(const Model& model, const MotorInputs& inputs, const WorstCaseObjective& objective,
-                                   int sign, double peak_time, double objective_scale, std::vector<double> cone_times,
+                                   int sign, double peak_time, double objective_scale, std::vector<double> path_times,
                                    const Vec3& gravity)
     : model_(model),
       inputs_(inputs),
@@ -70,7 +134,7 @@ WorstCaseProblem::WorstCaseProblem(const Model& model, const MotorInputs& inputs
       sign_(sign),
       peak_time_(peak_time),
       scale_(objective_scale),
-      cone_times_(std::move(cone_times)),
+      path_times_(std::move(path_times)),
       gravity_(gravity),
       peak_pose_(model.home) {
   assert(inputs.axisCount() <= 2);
@@ -84,7 +148,7 @@ WorstCaseProblem::WorstCaseProblem(const Model& model, const MotorInputs& inputs
     }
   }
   addLinearRows();
-  addConeRows();
+  addPathRows();
   peak_gradient_.assign(variables_.size(), 0.0);
 }
 
@@ -134,17 +198,32 @@ void WorstCaseProblem::addLinearRows() {
   }
 }
 
-void WorstCaseProblem::addConeRows() {
+void WorstCaseProblem::addPathRow(Row row, const std::vector<int>& columns) {
+  row_jacobian_begin_.push_back(static_cast<int>(jacobian_rows_.size()));
+  for (int c : columns)
+    if (c >= 0) {
+      jacobian_rows_.push_back(static_cast<int>(rows_.size()));
+      jacobian_cols_.push_back(c);
+    }
+  rows_.push_back(std::move(row));
+}
+
+// At every path instant: the joint cones (cosine >= cos limit), the pose
+// range (offset from home), the twist and twist-derivative components (over
+// their limit, in [-1, 1]) and the inverse condition number (>= 1 / bound).
+void WorstCaseProblem::addPathRows() {
   const JointLimits& lim = model_.joint_limits;
+  const MotionLimits& ml = model_.motion_limits;
   const bool legs_move = inputs_.leg_count > 0 && inputs_.motors[0].moving;
-  if (!legs_move || (lim.lower_cone_max <= 0.0 && lim.upper_cone_max <= 0.0)) {
-    cone_times_.clear();
+  const bool cones = lim.lower_cone_max > 0.0 || lim.upper_cone_max > 0.0;
+  rates_limited_ = legs_move && ml.anyRate();
+  if (!legs_move || (!cones && !ml.any())) {
+    path_times_.clear();
     return;
   }
-  for (double t : cone_times_) {
-    ConeSample sample;
-    double dN[4], ddN[4];
-    inputs_.spline.basis(t, sample.first, sample.basis, dN, ddN);
+  for (double t : path_times_) {
+    PathSample sample;
+    inputs_.spline.basis(t, sample.first, sample.basis, sample.basis_rate, sample.basis_acceleration);
     sample.pose = model_.home;
     const int s = static_cast<int>(samples_.size());
     std::vector<int> columns(24, -1);
@@ -155,20 +234,47 @@ void WorstCaseProblem::addConeRows() {
       if (limit <= 0.0) continue;
       for (int i = 0; i < 6; ++i) {
         Row row;
+        row.type = RowType::Cone;
         row.lower = std::cos(limit);
         row.upper = kInfinity;
         row.sample = s;
         row.leg = i;
         row.upper_joint = upper == 1;
         row.cone_limit = limit;
-        row_jacobian_begin_.push_back(static_cast<int>(jacobian_rows_.size()));
-        for (int c : columns)
-          if (c >= 0) {
-            jacobian_rows_.push_back(static_cast<int>(rows_.size()));
-            jacobian_cols_.push_back(c);
-          }
-        rows_.push_back(std::move(row));
+        addPathRow(std::move(row), columns);
       }
+    }
+    for (int c = 0; c < 6; ++c) {
+      if (!ml.rangeLimited(c)) continue;
+      Row row;
+      row.type = RowType::PoseRange;
+      row.lower = std::isfinite(ml.min[c]) ? ml.min[c] : -kInfinity;
+      row.upper = std::isfinite(ml.max[c]) ? ml.max[c] : kInfinity;
+      row.sample = s;
+      row.coordinate = c;
+      row.scale = std::isfinite(ml.max[c] - ml.min[c])
+                      ? ml.max[c] - ml.min[c]
+                      : std::max(std::abs(std::isfinite(ml.min[c]) ? ml.min[c] : ml.max[c]), 1e-3);
+      addPathRow(std::move(row), columns);
+    }
+    for (int acceleration = 0; acceleration < 2; ++acceleration)
+      for (int c = 0; c < 6; ++c) {
+        if (!((acceleration ? ml.max_acceleration[c] : ml.max_velocity[c]) > 0.0)) continue;
+        Row row;
+        row.type = acceleration ? RowType::Acceleration : RowType::Velocity;
+        row.lower = -1.0;
+        row.upper = 1.0;
+        row.sample = s;
+        row.coordinate = c;
+        addPathRow(std::move(row), columns);
+      }
+    if (ml.max_condition_number > 0.0) {
+      Row row;
+      row.type = RowType::Condition;
+      row.lower = 1.0 / ml.max_condition_number;
+      row.upper = kInfinity;
+      row.sample = s;
+      addPathRow(std::move(row), columns);
     }
     samples_.push_back(sample);
     sample_columns_.push_back(std::move(columns));
@@ -217,20 +323,31 @@ bool WorstCaseProblem::updateSamples(const double* x) {
   if (sameAsCached(x, samples_x_)) return samples_ok_;
   samples_ok_ = false;
   const Eigen::MatrixXd control = controlPoints(x);
-  Eigen::VectorXd q(6);
-  for (ConeSample& s : samples_) {
+  const MotionLimits& ml = model_.motion_limits;
+  Eigen::VectorXd q(6), qd(6), qdd(6);
+  for (PathSample& s : samples_) {
     for (int i = 0; i < 6; ++i) {
-      q[i] = 0.0;
-      for (int j = 0; j < 4; ++j) q[i] += s.basis[j] * control(s.first + j, i);
+      q[i] = qd[i] = qdd[i] = 0.0;
+      for (int j = 0; j < 4; ++j) {
+        const double c = control(s.first + j, i);
+        q[i] += s.basis[j] * c;
+        qd[i] += s.basis_rate[j] * c;
+        qdd[i] += s.basis_acceleration[j] * c;
+      }
     }
     if (!solvePose(model_, q, s.pose)) return false;
     Mat6 dq_dp;
     Eigen::Matrix<double, 6, 12> dcos_dp;
     lengthsAndCosines(model_, s.pose, dq_dp, dcos_dp, s.lower_cos, s.upper_cos);
-    // d cos / d q = (d cos / d p) (d q / d p)^-1 (implicit function theorem).
-    const Mat6 dq_dp_t = dq_dp.transpose();
-    const Eigen::Matrix<double, 6, 12> y = dq_dp_t.partialPivLu().solve(dcos_dp);
-    s.cos_by_length = y.transpose();
+    // d y / d q = (d y / d p) (d q / d p)^-1 (implicit function theorem).
+    const Eigen::PartialPivLU<Mat6> lu(dq_dp);
+    s.pose_by_length = lu.inverse();
+    s.cos_by_length = dcos_dp.transpose() * s.pose_by_length;
+    if (ml.max_condition_number > 0.0) {
+      const Eigen::Matrix<double, 1, 6> by_pose = inverseConditionGradient(model_, s.pose, s.inverse_condition);
+      s.inverse_condition_by_length = by_pose * s.pose_by_length;
+    }
+    if (rates_limited_) motionAndDerivatives(model_, s.pose, lu, qd, qdd, s.motion, s.motion_by_legs);
   }
   samples_ok_ = true;
   return true;
@@ -333,6 +450,28 @@ double WorstCaseProblem::value(const double* x) {
   return updatePeak(x) ? peak_value_ : std::numeric_limits<double>::quiet_NaN();
 }
 
+double WorstCaseProblem::pathRowValue(const Row& row) const {
+  const PathSample& s = samples_[row.sample];
+  const MotionLimits& ml = model_.motion_limits;
+  switch (row.type) {
+    case RowType::Cone:
+      return row.upper_joint ? s.upper_cos[row.leg] : s.lower_cos[row.leg];
+    case RowType::PoseRange: {
+      const double offset = s.pose[row.coordinate] - model_.home[row.coordinate];
+      return row.coordinate >= 3 ? wrapAngle(offset) : offset;
+    }
+    case RowType::Velocity:
+      return s.motion[row.coordinate] / ml.max_velocity[row.coordinate];
+    case RowType::Acceleration:
+      return s.motion[6 + row.coordinate] / ml.max_acceleration[row.coordinate];
+    case RowType::Condition:
+      return s.inverse_condition;
+    case RowType::Linear:
+      break;
+  }
+  return 0.0;
+}
+
 bool WorstCaseProblem::constraints(const double* x, double* g) {
   const Eigen::MatrixXd control = controlPoints(x);
   for (std::size_t r = 0; r < rows_.size(); ++r) {
@@ -344,17 +483,14 @@ bool WorstCaseProblem::constraints(const double* x, double* g) {
   }
   if (samples_.empty()) return true;
   if (!updateSamples(x)) return false;
-  for (std::size_t r = 0; r < rows_.size(); ++r) {
-    const Row& row = rows_[r];
-    if (row.sample < 0) continue;
-    const ConeSample& s = samples_[row.sample];
-    g[r] = row.upper_joint ? s.upper_cos[row.leg] : s.lower_cos[row.leg];
-  }
+  for (std::size_t r = 0; r < rows_.size(); ++r)
+    if (rows_[r].sample >= 0) g[r] = pathRowValue(rows_[r]);
   return true;
 }
 
 bool WorstCaseProblem::constraintJacobian(const double* x, double* values) {
   if (!samples_.empty() && !updateSamples(x)) return false;
+  const MotionLimits& ml = model_.motion_limits;
   for (std::size_t r = 0; r < rows_.size(); ++r) {
     const Row& row = rows_[r];
     int k = row_jacobian_begin_[r];
@@ -363,12 +499,34 @@ bool WorstCaseProblem::constraintJacobian(const double* x, double* values) {
         if (t.variable >= 0) values[k++] = t.coefficient;
       continue;
     }
-    const ConeSample& s = samples_[row.sample];
-    const int cos_row = (row.upper_joint ? 6 : 0) + row.leg;
+    const PathSample& s = samples_[row.sample];
+    // d g / d (q_i, q'_i, q''_i): pose-only rows depend on q alone.
+    Eigen::Matrix<double, 1, 18> by_legs = Eigen::Matrix<double, 1, 18>::Zero();
+    switch (row.type) {
+      case RowType::Cone:
+        by_legs.head<6>() = s.cos_by_length.row((row.upper_joint ? 6 : 0) + row.leg);
+        break;
+      case RowType::PoseRange:
+        by_legs.head<6>() = s.pose_by_length.row(row.coordinate);
+        break;
+      case RowType::Condition:
+        by_legs.head<6>() = s.inverse_condition_by_length;
+        break;
+      case RowType::Velocity:
+        by_legs = s.motion_by_legs.row(row.coordinate) / ml.max_velocity[row.coordinate];
+        break;
+      case RowType::Acceleration:
+        by_legs = s.motion_by_legs.row(6 + row.coordinate) / ml.max_acceleration[row.coordinate];
+        break;
+      case RowType::Linear:
+        break;
+    }
     const std::vector<int>& columns = sample_columns_[row.sample];
     for (int i = 0; i < 6; ++i)
       for (int j = 0; j < 4; ++j)
-        if (columns[i * 4 + j] >= 0) values[k++] = s.cos_by_length(cos_row, i) * s.basis[j];
+        if (columns[i * 4 + j] >= 0)
+          values[k++] =
+              by_legs[i] * s.basis[j] + by_legs[6 + i] * s.basis_rate[j] + by_legs[12 + i] * s.basis_acceleration[j];
   }
   return true;
 }
@@ -377,11 +535,18 @@ double WorstCaseProblem::relativeViolation(const double* g) const {
   double worst = 0.0;
   for (std::size_t r = 0; r < rows_.size(); ++r) {
     const Row& row = rows_[r];
-    if (row.sample < 0) {
-      worst = std::max({worst, g[r] - row.upper, row.lower - g[r]});
-    } else {
-      const double angle = std::acos(std::clamp(g[r], -1.0, 1.0));
-      worst = std::max(worst, angle / row.cone_limit - 1.0);
+    switch (row.type) {
+      case RowType::Cone: {
+        const double angle = std::acos(std::clamp(g[r], -1.0, 1.0));
+        worst = std::max(worst, angle / row.cone_limit - 1.0);
+        break;
+      }
+      case RowType::Condition:
+        // condition / bound - 1, the condition number being 1 / g.
+        worst = std::max(worst, g[r] > 0.0 ? row.lower / g[r] - 1.0 : 1e300);
+        break;
+      default:
+        worst = std::max({worst, (g[r] - row.upper) / row.scale, (row.lower - g[r]) / row.scale});
     }
   }
   return worst;

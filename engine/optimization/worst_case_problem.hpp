@@ -1,6 +1,7 @@
 #pragma once
 // Internal to engine/optimization: the nonlinear program of one worst-case
-// solve (one sign, one peak instant t*, one set of cone-constraint instants)
+// solve (one sign, one peak instant t*, one set of path-constraint instants:
+// joint cones and the model's motion limits)
 // with exact first derivatives, free of Ipopt so that tests can check it on
 // its own. Minimises f = -sign * value(t*) / scale over the free control
 // points (worst_case.hpp explains the constraints).
@@ -19,7 +20,7 @@ namespace stewart::optimization_detail {
 class WorstCaseProblem {
  public:
   WorstCaseProblem(const Model& model, const MotorInputs& inputs, const WorstCaseObjective& objective, int sign,
-                   double peak_time, double objective_scale, std::vector<double> cone_times, const Vec3& gravity);
+                   double peak_time, double objective_scale, std::vector<double> path_times, const Vec3& gravity);
 
   int variableCount() const { return static_cast<int>(variables_.size()); }
   int constraintCount() const { return static_cast<int>(rows_.size()); }
@@ -40,13 +41,14 @@ class WorstCaseProblem {
   // The objective's quantity at t* (no sign, no scale); NaN where FK fails.
   double value(const double* x);
   // Largest violation of the constraint values g relative to the limits
-  // (velocity, acceleration: of the limit; cone angles: of the angle limit).
+  // (velocity, acceleration: of the limit; cone angles: of the angle limit;
+  // pose ranges: of the range; condition number: of the bound).
   double relativeViolation(const double* g) const;
 
   int sign() const { return sign_; }
   double scale() const { return scale_; }
   double peakTime() const { return peak_time_; }
-  const std::vector<double>& coneTimes() const { return cone_times_; }
+  const std::vector<double>& pathTimes() const { return path_times_; }
 
  private:
   struct Term {
@@ -54,26 +56,41 @@ class WorstCaseProblem {
     double coefficient;
     int variable;  // -1 if the point is fixed
   };
+  // What a constraint row bounds. Linear rows are the motors' own limits on
+  // control points; the others are evaluated at one path sample.
+  enum class RowType { Linear, Cone, PoseRange, Velocity, Acceleration, Condition };
   struct Row {
+    RowType type = RowType::Linear;
     double lower = 0.0, upper = 0.0;
     std::vector<Term> terms;  // linear rows
-    int sample = -1;          // cone rows: sample index, leg, which joint
-    int leg = 0;
+    int sample = -1;          // path rows: sample index
+    int leg = 0;              // cone rows: leg and which joint
     bool upper_joint = false;
     double cone_limit = 0.0;  // rad
+    int coordinate = 0;       // pose range and rate rows: pose or twist component
+    double scale = 1.0;       // the relative violation is the excess over this
   };
-  struct ConeSample {
+  // One instant of the path constraints (cone angles and the motion limits).
+  struct PathSample {
     int first = 0;  // first control point of the span
-    double basis[4] = {0, 0, 0, 0};
+    double basis[4] = {0, 0, 0, 0}, basis_rate[4] = {0, 0, 0, 0}, basis_acceleration[4] = {0, 0, 0, 0};
     Pose pose = Pose::Zero();  // also the warm start of the next FK
     Eigen::Matrix<double, 6, 1> lower_cos, upper_cos;
     // d cos / d leg length (rows: 6 lower then 6 upper).
     Eigen::Matrix<double, 12, 6> cos_by_length;
-    bool ok = false;
+    Eigen::Matrix<double, 6, 6> pose_by_length;  // d p / d q = (d q / d p)^-1
+    double inverse_condition = 1.0;              // of homogenisedJacobianT
+    Eigen::Matrix<double, 1, 6> inverse_condition_by_length;
+    // Twist and twist derivative (v, w, a, alpha) and their derivatives by
+    // the legs' (q, q', q''); only when a rate is limited.
+    Eigen::Matrix<double, 12, 1> motion;
+    Eigen::Matrix<double, 12, 18> motion_by_legs;
   };
 
   void addLinearRows();
-  void addConeRows();
+  void addPathRows();
+  void addPathRow(Row row, const std::vector<int>& columns);
+  double pathRowValue(const Row& row) const;
   void addLinearRow(std::vector<Term> terms, double lower, double upper);
   bool updateSamples(const double* x);
   bool updatePeak(const double* x);
@@ -85,7 +102,7 @@ class WorstCaseProblem {
   int sign_;
   double peak_time_;
   double scale_;
-  std::vector<double> cone_times_;
+  std::vector<double> path_times_;
   Vec3 gravity_;
 
   std::vector<std::pair<int, int>> variables_;  // (motor, point)
@@ -93,7 +110,8 @@ class WorstCaseProblem {
   std::vector<Row> rows_;
   std::vector<int> jacobian_rows_, jacobian_cols_;
   std::vector<int> row_jacobian_begin_;
-  std::vector<ConeSample> samples_;
+  std::vector<PathSample> samples_;
+  bool rates_limited_ = false;                    // legs move and a motion-limit rate is set
   std::vector<std::vector<int>> sample_columns_;  // per sample: variable of (leg, j) as leg * 4 + j, -1 if fixed
 
   std::vector<double> samples_x_, peak_x_;

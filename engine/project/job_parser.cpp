@@ -109,8 +109,10 @@ WorkspaceGrid parseGrid(ObjectReader g, bool position) {
   return grid;
 }
 
-JobVariant parseEnvelopeJob(ObjectReader&, const JobContext&) {
-  return EnvelopeJobSpec{};
+JobVariant parseEnvelopeJob(ObjectReader& job, const JobContext&) {
+  EnvelopeJobSpec spec;
+  spec.mechanical = job.boolean("mechanical", false);
+  return spec;
 }
 
 JobVariant parseWorkspaceJob(ObjectReader& job, const JobContext& context) {

@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
 
+#include "engine/kinematics/kinematics.hpp"
 #include "engine/project/geometry_generators.hpp"
 
 namespace stewart::project_detail {
@@ -361,6 +363,61 @@ void parseJoints(const json* joints, const Location& at, Model& m, const std::ve
   j.finish();
 }
 
+// --- Motion limits (the Cartesian envelope) ---------------------------------
+
+constexpr std::array<std::string_view, 6> kCoordinateKeys{"x", "y", "z", "roll", "pitch", "yaw"};
+
+// One coordinate's block: {"min", "max", "max_velocity", "max_acceleration"}
+// in m, m/s, m/s^2 (x y z) or the same keys with "_deg" in deg, deg/s,
+// deg/s^2 (roll pitch yaw); every key optional.
+void parseCoordinateLimits(ObjectReader c, int coordinate, MotionLimits& limits) {
+  const bool angle = coordinate >= 3;
+  const std::string suffix = angle ? "_deg" : "";
+  const double scale = angle ? kDeg : 1.0;
+  const std::string unit = angle ? "deg" : "m";
+  // Every key is asked for (optional), so an unknown one is named with the known ones.
+  const auto read = [&](const std::string& key, double fallback, const NumberRule& rule) {
+    const json* value = c.optional(key);
+    return value ? readNumber(*value, c.at(key), rule) * scale : fallback;
+  };
+  const double min = read("min" + suffix, limits.min[coordinate], {.upper = 0, .unit = unit});
+  const double max = read("max" + suffix, limits.max[coordinate], {.lower = 0, .unit = unit});
+  if (!(max > min))
+    fail(c.at("max" + suffix), "the range must not be empty",
+         c.has("max" + suffix) ? *c.optional("max" + suffix) : json(0), "a number > min");
+  limits.min[coordinate] = min;
+  limits.max[coordinate] = max;
+  limits.max_velocity[coordinate] = read("max_velocity" + suffix, 0.0, positive(unit + "/s"));
+  limits.max_acceleration[coordinate] = read("max_acceleration" + suffix, 0.0, positive(unit + "/s^2"));
+  c.finish();
+}
+
+void parseMotionLimits(const json* block, const Location& at, Model& m) {
+  if (!block) return;
+  ObjectReader r(*block, at);
+  for (int c = 0; c < 6; ++c) {
+    const std::string key(kCoordinateKeys[c]);
+    if (!r.has(key)) continue;
+    if (!m.free_coordinates[c])
+      failWithout(r.at(key), std::string("the ") + familyName(m.family) + " cannot move in " + key,
+                  "limits only on the coordinates it moves");
+    parseCoordinateLimits(r.object(key), c, m.motion_limits);
+  }
+  m.motion_limits.max_condition_number = r.number("max_condition_number", 0.0, greaterThan(1.0));
+  r.finish();
+  const double bound = m.motion_limits.max_condition_number;
+  if (bound > 0.0) {
+    const double home = analyzeJacobian(m, m.home).condition_number;
+    char home_text[32];
+    std::snprintf(home_text, sizeof home_text, "%.4g", home);
+    if (!(home <= bound))
+      fail(at.child("max_condition_number"),
+           std::string("the home pose's Jacobian has condition number ") + home_text +
+               " (the geometry is that close to a singularity at home)",
+           bound, "a bound of at least the home value, or a geometry further from singularity");
+  }
+}
+
 // --- Masses --------------------------------------------------------------------
 
 Mat3 readInertiaMatrix(const json& v, const Location& at) {
@@ -581,6 +638,7 @@ Model parsePlatform(const json& platform_json, const Location& at, const std::st
   const std::vector<double> q_home = checkHomeInRange(m, geometry_at, p.at("home"));
   checkPlatformAboveBase(m, p.has("home") ? p.at("home") : geometry_at);
   parseJoints(p.optional("joints"), p.at("joints"), m, q_home);
+  parseMotionLimits(p.optional("motion_limits"), p.at("motion_limits"), m);
   parseMasses(p.optional("masses"), p.at("masses"), m, q_home);
   if (m.family == Family::Hexapod) parseSerialAxes(p, m);
   if (m.family == Family::Rss3Lift) m.lift_drive = parseLiftDrive(p.object("drive"));

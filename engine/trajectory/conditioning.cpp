@@ -289,7 +289,7 @@ class FitCheck {
       : model_(model), times_(times), ik_evaluations_(ik_evaluations) {
     for (const ActuatorLimits& l : model.actuator_limits)
       rates_limited_ = rates_limited_ || l.max_velocity > 0.0 || l.max_acceleration > 0.0;
-    rates_limited_ = rates_limited_ && times.size() >= 3;
+    rates_limited_ = (rates_limited_ || model.motion_limits.anyRate()) && times.size() >= 3;
   }
 
   // What fails at sample k of the motion, or nullopt if it fits.
@@ -299,17 +299,23 @@ class FitCheck {
     if (!rates_limited_) return std::nullopt;
     const int c = threePointWeights(times_, k).centre;
     std::array<VecN, 3> q;
-    for (int j = c - 1; j <= c + 1; ++j) q[slot(j)] = j == k ? ik.actuators : solve(pose_at(j)).actuators;
-    return rateFailure(k, q);
+    std::array<Pose, 3> poses;
+    for (int j = c - 1; j <= c + 1; ++j) {
+      poses[slot(j)] = pose_at(j);
+      q[slot(j)] = j == k ? ik.actuators : solve(poses[slot(j)]).actuators;
+    }
+    return rateFailure(k, q, poses);
   }
 
   // The earliest failing sample, or -1 if every sample fits.
   int firstFailure(const PoseAt& pose_at) {
     const int n = static_cast<int>(times_.size());
     std::array<VecN, 3> q;       // IK values of the last three samples, by slot()
+    std::array<Pose, 3> poses;   // and their poses
     std::array<bool, 3> fits{};  // their IK limits
     for (int k = 0; k < n; ++k) {
-      const IkResult ik = solve(pose_at(k));
+      poses[slot(k)] = pose_at(k);
+      const IkResult ik = solve(poses[slot(k)]);
       q[slot(k)] = ik.actuators;
       fits[slot(k)] = ik.withinLimits();
       if (!rates_limited_) {
@@ -319,7 +325,7 @@ class FitCheck {
       // Samples whose stencil is complete now: 0 and 1 at k = 2, then k - 1, and the last one at the end.
       for (int j = k == 2 ? 0 : k - 1; j <= (k == n - 1 ? k : k - 1); ++j) {
         if (j < 0 || k < 2) continue;
-        if (!fits[slot(j)] || rateFailure(j, q)) return j;
+        if (!fits[slot(j)] || rateFailure(j, q, poses)) return j;
       }
     }
     return -1;
@@ -336,8 +342,10 @@ class FitCheck {
   // The first actuator whose velocity, then acceleration, at sample k exceeds
   // its limit; q holds the stencil's IK values by slot(). NaN rates (a leg that
   // cannot close nearby, reported by its own sample) never fail here.
-  std::optional<SampleFailure> rateFailure(int k, const std::array<VecN, 3>& q) const {
+  std::optional<SampleFailure> rateFailure(int k, const std::array<VecN, 3>& q,
+                                           const std::array<Pose, 3>& poses) const {
     const ThreePointWeights w = threePointWeights(times_, k);
+    if (auto failure = platformRateFailure(k, w, poses)) return failure;
     const VecN& a = q[slot(w.centre - 1)];
     const VecN& b = q[slot(w.centre)];
     const VecN& c = q[slot(w.centre + 1)];
@@ -351,6 +359,26 @@ class FitCheck {
         if (std::abs(rate) > bound) return SampleFailure{kind, i, rate, std::copysign(bound, rate)};
       }
     }
+    return std::nullopt;
+  }
+
+  // The first pose coordinate whose velocity, then acceleration (the
+  // platform's twist and its derivative) exceeds the model's motion limit.
+  std::optional<SampleFailure> platformRateFailure(int k, const ThreePointWeights& w,
+                                                   const std::array<Pose, 3>& poses) const {
+    const MotionLimits& ml = model_.motion_limits;
+    if (!ml.anyRate()) return std::nullopt;
+    Twist twist, twist_dot;
+    platformMotionFromStencil(w, poses[slot(w.centre - 1)], poses[slot(w.centre)], poses[slot(w.centre + 1)],
+                              poses[slot(k)], twist, twist_dot);
+    for (int c = 0; c < 6; ++c)
+      if (ml.max_velocity[c] > 0.0 && std::abs(twist[c]) > ml.max_velocity[c])
+        return SampleFailure{TrajectoryViolation::Kind::PoseVelocity, c, twist[c],
+                             std::copysign(ml.max_velocity[c], twist[c])};
+    for (int c = 0; c < 6; ++c)
+      if (ml.max_acceleration[c] > 0.0 && std::abs(twist_dot[c]) > ml.max_acceleration[c])
+        return SampleFailure{TrajectoryViolation::Kind::PoseAcceleration, c, twist_dot[c],
+                             std::copysign(ml.max_acceleration[c], twist_dot[c])};
     return std::nullopt;
   }
 
@@ -523,8 +551,8 @@ std::string ScaleToFitResult::describeBinding() const {
   if (!rate_binding) return "";
   const TrajectoryViolation& v = *rate_binding;
   const bool rotary = v.unit.rfind("rad", 0) == 0;
-  return "leg " + std::to_string(v.actuator + 1) + " " + trajectoryViolationKindName(v.kind) + " " +
-         rateText(v.value, v.unit, rotary) + " beyond +-" + rateText(std::abs(v.limit), v.unit, rotary);
+  return v.subject() + " " + trajectoryViolationKindName(v.kind) + " " + rateText(v.value, v.unit, rotary) +
+         " beyond +-" + rateText(std::abs(v.limit), v.unit, rotary);
 }
 
 namespace {
@@ -548,7 +576,11 @@ void describeBindingAt(const Model& model, const ScaledMotion& motion, const std
   v.limit = failure.limit;
   v.margin = std::abs(failure.limit) - std::abs(failure.value);
   v.samples = 1;
-  v.unit = std::string(model.actuatorUnit()) + (failure.kind == TrajectoryViolation::Kind::Velocity ? "/s" : "/s^2");
+  const bool velocity =
+      failure.kind == TrajectoryViolation::Kind::Velocity || failure.kind == TrajectoryViolation::Kind::PoseVelocity;
+  const std::string base =
+      TrajectoryViolation::isMotionLimit(failure.kind) ? (failure.actuator >= 3 ? "rad" : "m") : model.actuatorUnit();
+  v.unit = base + (velocity ? "/s" : "/s^2");
   result.rate_binding = v;
 }
 

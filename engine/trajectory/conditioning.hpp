@@ -109,14 +109,16 @@ struct ScaleToFitResult {
   // `tolerance` of s (1 + margin). Either an IK limit (`binding`: stroke or
   // crank range, a joint cone, a leg that cannot close, ...; a "position"
   // limit) or an actuator's velocity or acceleration limit (`rate_binding`,
-  // kind Velocity or Acceleration, value and bound signed, one sample). Both
+  // kind Velocity or Acceleration, or PoseVelocity or PoseAcceleration with
+  // the pose coordinate in `actuator`; value and bound signed, one sample). Both
   // empty when scale == 1.
   std::optional<LimitViolation> binding;
   std::optional<TrajectoryViolation> rate_binding;
   int binding_sample = -1;                                         // index of that sample
   double binding_time = std::numeric_limits<double>::quiet_NaN();  // s
 
-  // "position" (an IK limit), "velocity" or "acceleration"; "" when nothing binds.
+  // "position" (an IK limit), "velocity", "acceleration", "pose_velocity" or
+  // "pose_acceleration"; "" when nothing binds.
   std::string bindingKind() const;
   // The binding limit in words, e.g. "leg 1 lower joint cone angle 0.6981 rad
   // (40.000 deg) above max ..." or "leg 2 velocity -0.600000 m/s beyond
@@ -128,8 +130,10 @@ struct ScaleToFitResult {
 // within the limits at every sample, with a margin: the motion must stay
 // within the limits even when scaled by s (1 + margin). The limits are every
 // IK limit (inverseKinematics().withinLimits(): stroke or crank range, joint
-// cones, closure, ...) and, for three samples or more, each actuator's
-// velocity and acceleration limit (ActuatorLimits; 0 = not limited), on the
+// cones, closure, the motion limits' pose range and condition bound, ...)
+// and, for three samples or more, each actuator's velocity and acceleration
+// limit (ActuatorLimits; 0 = not limited) and the motion limits' platform
+// velocity and acceleration (on platformMotionFromStencil's twist), on the
 // rates that actuatorTrajectory computes from the scaled poses (three-point
 // differences of the IK values, as the limit check of a built trajectory
 // sees them). Velocities and accelerations grow about linearly with the

@@ -21,7 +21,7 @@ struct BuiltTrajectory {
   // What happened on the way, one line each: gaps filled, scale used, plan knots.
   std::vector<std::string> notes;
   std::optional<double> fit_scale;  // set by a scale_to_fit step
-  // What bound that scale: "position" (an IK limit), "velocity" or "acceleration"; "" if s = 1.
+  // What bound that scale: ScaleToFitResult::bindingKind(); "" if s = 1.
   std::string fit_binding;
   // Exact actuator positions, velocities and accelerations of the joint plan
   // (at trajectory.times); nullopt without a plan.

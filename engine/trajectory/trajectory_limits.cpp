@@ -31,8 +31,22 @@ const char* trajectoryViolationKindName(Kind kind) {
       return "upper_cone";
     case Kind::Unreachable:
       return "unreachable";
+    case Kind::PoseRange:
+      return "pose_range";
+    case Kind::PoseVelocity:
+      return "pose_velocity";
+    case Kind::PoseAcceleration:
+      return "pose_acceleration";
+    case Kind::ConditionNumber:
+      return "condition_number";
   }
   return "?";
+}
+
+std::string TrajectoryViolation::subject() const {
+  if (kind == Kind::ConditionNumber) return "condition number";
+  if (isMotionLimit(kind)) return poseCoordinateName(actuator);
+  return "leg " + std::to_string(actuator + 1);
 }
 
 std::string TrajectoryViolation::describe() const {
@@ -40,31 +54,63 @@ std::string TrajectoryViolation::describe() const {
   if (kind == Kind::Unreachable) {
     std::snprintf(buf, sizeof buf, "leg %d cannot close at t = %.4g s (to %.4g s, %d samples)", actuator + 1, time,
                   end_time, samples);
+  } else if (kind == Kind::ConditionNumber) {
+    std::snprintf(buf, sizeof buf,
+                  "condition number %.6g beyond %.6g (margin %.4g) at t = %.4g s (to %.4g s, %d samples)", value, limit,
+                  margin, time, end_time, samples);
   } else {
     std::snprintf(buf, sizeof buf,
-                  "leg %d %s %.6g %s beyond %.6g %s (margin %.4g %s) at t = %.4g s (to %.4g s, %d samples)",
-                  actuator + 1, trajectoryViolationKindName(kind), value, unit.c_str(), limit, unit.c_str(), margin,
-                  unit.c_str(), time, end_time, samples);
+                  "%s %s %.6g %s beyond %.6g %s (margin %.4g %s) at t = %.4g s (to %.4g s, %d samples)",
+                  subject().c_str(), trajectoryViolationKindName(kind), value, unit.c_str(), limit, unit.c_str(),
+                  margin, unit.c_str(), time, end_time, samples);
   }
   return buf;
 }
 
+const LimitSummary::Entry& LimitSummary::at(int index, Kind kind) const {
+  if (kind == Kind::ConditionNumber) return condition;
+  if (TrajectoryViolation::isMotionLimit(kind)) return coordinates.at(index)[static_cast<int>(kind)];
+  return actuators.at(index)[static_cast<int>(kind)];
+}
+
+LimitSummary::Entry& LimitSummary::at(int index, Kind kind) {
+  return const_cast<Entry&>(static_cast<const LimitSummary&>(*this).at(index, kind));
+}
+
 double LimitSummary::worstMargin(Kind kind) const {
+  if (kind == Kind::ConditionNumber) return condition.margin;
   double worst = std::numeric_limits<double>::infinity();
-  for (const auto& a : actuators) worst = std::min(worst, a[static_cast<int>(kind)].margin);
+  const auto& rows =
+      TrajectoryViolation::isMotionLimit(kind)
+          ? std::vector<std::array<Entry, TrajectoryViolation::kKindCount>>(coordinates.begin(), coordinates.end())
+          : actuators;
+  for (const auto& a : rows) worst = std::min(worst, a[static_cast<int>(kind)].margin);
   return worst;
 }
 
-bool LimitSummary::withinLimits() const {
+int LimitSummary::intervals() const {
+  int total = condition.intervals;
   for (const auto& a : actuators)
-    for (const Entry& e : a)
-      if (e.violating_samples > 0) return false;
-  return true;
+    for (const Entry& e : a) total += e.intervals;
+  for (const auto& a : coordinates)
+    for (const Entry& e : a) total += e.intervals;
+  return total;
+}
+
+bool LimitSummary::withinLimits() const {
+  auto clean = [](const auto& rows) {
+    for (const auto& a : rows)
+      for (const Entry& e : a)
+        if (e.violating_samples > 0) return false;
+    return true;
+  };
+  return clean(actuators) && clean(coordinates) && condition.violating_samples == 0;
 }
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The allowed set of one kind for one actuator: lo <= value <= hi.
 struct Bounds {
@@ -82,9 +128,18 @@ Bounds coneBounds(double max) {
   return max > 0.0 ? Bounds{-kInf, max} : Bounds{};
 }
 
-std::string unitOf(const Model& model, Kind kind) {
+std::string unitOf(const Model& model, Kind kind, int index) {
   const std::string base = model.actuatorUnit();
+  const std::string pose_base = index >= 3 ? "rad" : "m";
   switch (kind) {
+    case Kind::PoseRange:
+      return pose_base;
+    case Kind::PoseVelocity:
+      return pose_base + "/s";
+    case Kind::PoseAcceleration:
+      return pose_base + "/s^2";
+    case Kind::ConditionNumber:
+      return "1";
     case Kind::Position:
       return base;
     case Kind::Velocity:
@@ -111,7 +166,7 @@ class Scanner {
   // values[k * stride] is the sample at times[k].
   void scan(Kind kind, int actuator, const double* values, Eigen::Index stride, const Bounds& b) {
     if (!b.limited()) return;
-    LimitSummary::Entry& entry = summary_.actuators[actuator][static_cast<int>(kind)];
+    LimitSummary::Entry& entry = summary_.at(actuator, kind);
     entry.checked = true;
     Interval interval(*this, entry, actuator, kind);
     TrajectoryViolation& open = interval.violation;
@@ -217,7 +272,7 @@ class Scanner {
     v.actuator = actuator;
     v.kind = kind;
     v.margin = kInf;  // lowered by the first sample
-    v.unit = unitOf(model_, kind);
+    v.unit = unitOf(model_, kind, actuator);
     return v;
   }
 
@@ -252,6 +307,30 @@ void scanActuators(const Model& model, Scanner& scanner, const Eigen::MatrixXd& 
   }
 }
 
+// The motion limits (MotionLimits) over a pose trajectory of at least 3 samples.
+void scanMotionLimits(const Model& model, Scanner& scanner, std::span<const double> times,
+                      std::span<const Pose> poses) {
+  const MotionLimits& ml = model.motion_limits;
+  if (!ml.any()) return;
+  const PlatformMotionSamples motion = platformMotionSamples(model, times, poses);
+  for (int c = 0; c < 6; ++c) {
+    if (ml.rangeLimited(c)) scanner.scan(Kind::PoseRange, c, motion.offset.col(c).data(), 1, {ml.min[c], ml.max[c]});
+    scanner.scan(Kind::PoseVelocity, c, motion.velocity.col(c).data(), 1, magnitudeBounds(ml.max_velocity[c]));
+    scanner.scan(Kind::PoseAcceleration, c, motion.acceleration.col(c).data(), 1,
+                 magnitudeBounds(ml.max_acceleration[c]));
+  }
+  if (ml.max_condition_number > 0.0) {
+    // A pose where a leg cannot close has no finite condition number: NaN,
+    // skipped here (Unreachable reports it).
+    Eigen::VectorXd condition(static_cast<Eigen::Index>(poses.size()));
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      const double value = analyzeJacobian(model, poses[k]).condition_number;
+      condition[static_cast<Eigen::Index>(k)] = std::isfinite(value) ? value : kNaN;
+    }
+    scanner.scan(Kind::ConditionNumber, 0, condition.data(), 1, {-kInf, ml.max_condition_number});
+  }
+}
+
 }  // namespace
 
 std::vector<TrajectoryViolation> checkActuatorLimits(const Model& model, std::span<const double> times,
@@ -266,10 +345,9 @@ std::vector<TrajectoryViolation> checkActuatorLimits(const Model& model, std::sp
   return scanner.finish(summary);
 }
 
-std::vector<TrajectoryViolation> checkPoseTrajectoryLimits(const Model& model, std::span<const double> times,
-                                                           std::span<const Pose> poses,
-                                                           int max_reports_per_kind_and_actuator,
-                                                           LimitSummary* summary) {
+namespace {
+
+void checkPoseSamples(std::span<const double> times, std::span<const Pose> poses) {
   if (times.size() != poses.size() || times.size() < 3) {
     throw InputError("trajectory limits: " + std::to_string(times.size()) + " times and " +
                      std::to_string(poses.size()) + " poses, expected equal counts of at least 3");
@@ -282,6 +360,24 @@ std::vector<TrajectoryViolation> checkPoseTrajectoryLimits(const Model& model, s
       throw InputError(msg.str());
     }
   }
+}
+
+}  // namespace
+
+std::vector<TrajectoryViolation> checkMotionLimits(const Model& model, std::span<const double> times,
+                                                   std::span<const Pose> poses, int max_reports_per_kind_and_actuator,
+                                                   LimitSummary* summary) {
+  checkPoseSamples(times, poses);
+  Scanner scanner(model, times, max_reports_per_kind_and_actuator);
+  scanMotionLimits(model, scanner, times, poses);
+  return scanner.finish(summary);
+}
+
+std::vector<TrajectoryViolation> checkPoseTrajectoryLimits(const Model& model, std::span<const double> times,
+                                                           std::span<const Pose> poses,
+                                                           int max_reports_per_kind_and_actuator,
+                                                           LimitSummary* summary) {
+  checkPoseSamples(times, poses);
   const ActuatorTrajectory traj = actuatorTrajectory(model, times, poses);
   const int n = model.legCount();
   const auto samples = static_cast<Eigen::Index>(times.size());
@@ -300,7 +396,41 @@ std::vector<TrajectoryViolation> checkPoseTrajectoryLimits(const Model& model, s
     scanner.scan(Kind::LowerCone, i, lower.col(i).data(), 1, coneBounds(model.joint_limits.lower_cone_max));
     scanner.scan(Kind::UpperCone, i, upper.col(i).data(), 1, coneBounds(model.joint_limits.upper_cone_max));
   }
+  scanMotionLimits(model, scanner, times, poses);
   return scanner.finish(summary);
+}
+
+void platformMotionFromStencil(const ThreePointWeights& w, const Pose& a, const Pose& b, const Pose& c, const Pose& at,
+                               Twist& twist, Twist& twist_dot) {
+  // Angles unwrapped about the centre sample, so a yaw through +-pi differentiates smoothly.
+  auto unwrapped = [&](const Pose& p) {
+    Pose u = p;
+    for (int i = 3; i < 6; ++i) u[i] = b[i] + wrapAngle(p[i] - b[i]);
+    return u;
+  };
+  const Pose ua = unwrapped(a), uc = unwrapped(c);
+  const Vec6 rates = w.first[0] * ua + w.first[1] * b + w.first[2] * uc;
+  const Vec6 accelerations = w.second[0] * ua + w.second[1] * b + w.second[2] * uc;
+  twist = twistFromPoseRates(at, rates);
+  twist_dot = twistDotFromPoseRates(at, rates, accelerations);
+}
+
+PlatformMotionSamples platformMotionSamples(const Model& model, std::span<const double> times,
+                                            std::span<const Pose> poses) {
+  const auto n = static_cast<Eigen::Index>(poses.size());
+  PlatformMotionSamples s;
+  s.offset.resize(n, 6);
+  s.velocity.resize(n, 6);
+  s.acceleration.resize(n, 6);
+  Twist twist, twist_dot;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    s.offset.row(k) = offsetFromHome(model, poses[k]).transpose();
+    platformMotionAt(
+        times, static_cast<int>(k), [&](int j) -> const Pose& { return poses[j]; }, twist, twist_dot);
+    s.velocity.row(k) = twist.transpose();
+    s.acceleration.row(k) = twist_dot.transpose();
+  }
+  return s;
 }
 
 }  // namespace stewart

@@ -16,9 +16,16 @@ TEST(CliEnvelope, PrintsTheEnvelopePerDegreeOfFreedom) {
   const CliResult r = runCli({"envelope", project("dlr_8dof.json").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("motion envelope of 'DLR 8-DOF motion simulator' about home"));
-  EXPECT_THAT(r.out, HasSubstr("  yaw      deg           -24.01      24.01   leg 1 stroke max / leg 2 stroke max"));
-  EXPECT_THAT(r.out, HasSubstr("443.1\n"));
+  EXPECT_THAT(r.out, HasSubstr("and the motion limits)"));
+  EXPECT_THAT(r.out, HasSubstr("  yaw    deg        -22        22   yaw motion limit min / yaw motion limit max"));
+  EXPECT_THAT(r.out, HasSubstr("35 yaw motion limit            400 yaw motion limit\n"));
+  EXPECT_THAT(r.out, HasSubstr("379.2 leg 5\n"));  // pitch: the legs bind below the 400 deg/s^2 limit
   EXPECT_THAT(r.out, HasSubstr("Jacobian condition number at home 1.67"));
+  const CliResult m = runCli({"envelope", project("dlr_8dof.json").string(), "--mechanical"});
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_THAT(m.out, HasSubstr("mechanical motion envelope of 'DLR 8-DOF motion simulator'"));
+  EXPECT_THAT(m.out, HasSubstr("  yaw    deg     -24.01     24.01   leg 1 stroke max / leg 2 stroke max"));
+  EXPECT_THAT(m.out, HasSubstr("443.1 leg 4\n"));
   const CliResult j = runCli({"envelope", project("organ_breathing.json").string(), "--json"});
   ASSERT_EQ(j.exit_code, 0) << j.err;
   const json s = json::parse(j.out);

@@ -290,12 +290,14 @@ TEST(CliRun, SeveralProjectsGetOneFolderEachAndAnIndex) {
 TEST(CliRun, OverrideChangesAResultButNotTheProjectFile) {
   const fs::path dir = scratchDir();
   const std::string before = readFile(project("dlr_8dof.json"));
-  // With 2.6 m of maximum stroke the last pose (legs at 2.57 m) is within limits too.
-  const CliResult r = runCli({"run", project("dlr_8dof.json").string(), "--out", dir.string(), "--set",
-                              "platform.actuators.max=2.6", "--jobs", "ik_around_home"});
+  // With 2.6 m of maximum stroke and the heave envelope raised to +0.6 m, the
+  // last pose (0.5 m above home, legs at 2.57 m) is within limits too.
+  const CliResult r =
+      runCli({"run", project("dlr_8dof.json").string(), "--out", dir.string(), "--set", "platform.actuators.max=2.6",
+              "--set", "platform.motion_limits.z.max=0.6", "--jobs", "ik_around_home"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json results = json::parse(readFile(dir / "results.json"));
-  EXPECT_EQ(results["overrides"], json::array({"platform.actuators.max=2.6"}));
+  EXPECT_EQ(results["overrides"], json::array({"platform.actuators.max=2.6", "platform.motion_limits.z.max=0.6"}));
   EXPECT_EQ(results["jobs"][0]["metrics"]["within_limits_count"], 5);
   EXPECT_EQ(readFile(project("dlr_8dof.json")), before);
 }

@@ -278,12 +278,15 @@ json sevenColumnSource() {
 
 // Issue 15 part 6: a recording read by its columns and units, scaled until the
 // fastest leg of the 8-DOF simulator moves at its 0.6 m/s limit (the stroke alone would keep it whole).
+// The example's heave motion limit (0.6 m/s of the platform, which would bind
+// first) is raised so that the legs' limit binds.
 TEST(CliTrajectory, SevenColumnSurrogateIsReadByItsColumnsAndScaledToTheVelocityLimit) {
   const fs::path dir = scratchDir();
   writeText(dir / "belt.csv", sevenColumnBelt());
   const fs::path p = writeProject(dir, json::array({sevenColumnSource()}), "dlr_8dof.json");
   const fs::path csv = dir / "belt_trajectory.csv";
-  const CliResult r = runCli({"trajectory", p.string(), "--json", "--out", csv.string()});
+  const std::string heave_rate = "platform.motion_limits.z.max_velocity=5";
+  const CliResult r = runCli({"trajectory", p.string(), "--json", "--out", csv.string(), "--set", heave_rate});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json s = parseOut(r);
   EXPECT_EQ(s["fit_binding"], "velocity");
@@ -318,9 +321,13 @@ TEST(CliTrajectory, SevenColumnSurrogateIsReadByItsColumnsAndScaledToTheVelocity
 
   // Without rate limits only the stroke counts, and the motion fits as it is.
   const CliResult ik_only = runCli({"trajectory", p.string(), "--json", "--set", "platform.actuators.max_velocity=0",
-                                    "--set", "platform.actuators.max_acceleration=0"});
+                                    "--set", "platform.actuators.max_acceleration=0", "--set", heave_rate});
   ASSERT_EQ(ik_only.exit_code, 0) << ik_only.err;
   EXPECT_EQ(parseOut(ik_only)["fit_scale"], 1.0);
+  // With the example's heave limit, the platform's 0.6 m/s binds before any leg.
+  const json limited = parseOut(runCli({"trajectory", p.string(), "--json"}));
+  EXPECT_EQ(limited["fit_binding"], "pose_velocity");
+  EXPECT_NEAR(limited["fit_scale"].get<double>() * 0.30 * 2.0 * std::numbers::pi * 0.6, 0.6, 0.01);
 }
 
 TEST(CliTrajectory, BadCellOfAChosenColumnNamesTheFileLineAndColumn) {

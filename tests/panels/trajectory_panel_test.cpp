@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <imgui.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "app/workbench/app_state.hpp"
@@ -98,16 +99,24 @@ TEST(TrajectoryPanel, BuildStoresTheRunShowsItsMotionAndLogs) {
   EXPECT_TRUE(panel.feedback->error.empty());
 }
 
-TEST(TrajectoryPanel, TheChirpReportsItsVelocityViolationsFromAbout12point7s) {
+TEST(TrajectoryPanel, TheChirpReportsItsViolationsFromAbout10point7sAnd12point7s) {
   workbench::AppState state(freshDir("chirp"));
   ASSERT_TRUE(state.openProject(example()));
   TrajectoryPanelState panel;
   buildNow(state, panel, findTrajectory(*state.document.project(), "roll_chirp"));
   const workbench::TrajectoryRun& run = state.trajectory_runs.at("roll_chirp");
   ASSERT_FALSE(run.analysis.violations.empty());
+  // As the project's note says: the roll rate passes its 35 deg/s motion limit
+  // first, the legs their 0.6 m/s later.
   const TrajectoryViolation& first = run.analysis.violations.front();
-  EXPECT_EQ(first.kind, TrajectoryViolation::Kind::Velocity);
-  EXPECT_NEAR(first.time, 12.73, 0.05);  // as the project's note says
+  EXPECT_EQ(first.kind, TrajectoryViolation::Kind::PoseVelocity);
+  EXPECT_EQ(first.actuator, kRoll);
+  EXPECT_NEAR(first.time, 10.69, 0.05);
+  const auto leg =
+      std::find_if(run.analysis.violations.begin(), run.analysis.violations.end(),
+                   [](const TrajectoryViolation& v) { return v.kind == TrajectoryViolation::Kind::Velocity; });
+  ASSERT_NE(leg, run.analysis.violations.end());
+  EXPECT_NEAR(leg->time, 12.73, 0.05);
   EXPECT_FALSE(run.analysis.summary.withinLimits());
 }
 

@@ -30,23 +30,42 @@ TEST(EnvelopeJob, WritesTheEnvelopeOfTheExample) {
   EXPECT_DOUBLE_EQ(o.metrics["yaw_max_rad"].get<double>(), envelope.dofs[5].max);
   EXPECT_DOUBLE_EQ(o.metrics["z_min_m"].get<double>(), envelope.dofs[2].min);
   EXPECT_EQ(o.units["yaw_max_acceleration_rad_per_s2"], "rad/s^2");
-  EXPECT_NEAR(o.metrics["yaw_max_acceleration_rad_per_s2"].get<double>() * 180.0 / std::numbers::pi, 443.0, 0.5);
+  // The example's motion limits end the yaw at 22 deg and cap it at 400 deg/s^2.
+  EXPECT_NEAR(o.metrics["yaw_max_acceleration_rad_per_s2"].get<double>() * 180.0 / std::numbers::pi, 400.0, 1e-9);
   ASSERT_EQ(o.tables["envelope"].size(), 6u);
-  EXPECT_EQ(o.tables["envelope"][5]["max_limited_by"], "leg 2 stroke max");
-  EXPECT_THAT(o.message, HasSubstr("yaw -24.01..24.01 deg"));
+  EXPECT_EQ(o.tables["envelope"][5]["max_limited_by"], "yaw motion limit max");
+  EXPECT_EQ(o.tables["envelope"][5]["acceleration_limited_by"], "yaw motion limit");
+  EXPECT_THAT(o.message, HasSubstr("yaw -22..22 deg"));
   std::ifstream in(dir.path() / "motion_envelope_envelope.csv");
   std::string header, yaw;
   std::getline(in, header);
   EXPECT_EQ(header.rfind("dof,unit,min,max,min_limited_by,max_limited_by,", 0), 0u);
   for (std::string line; std::getline(in, line);) yaw = line.rfind("yaw,", 0) == 0 ? line : yaw;
-  EXPECT_THAT(yaw, HasSubstr(",leg 1 stroke max,leg 2 stroke max,"));
+  EXPECT_THAT(yaw, HasSubstr(",yaw motion limit min,yaw motion limit max,"));
 }
 
-TEST(EnvelopeJob, TakesNoSettings) {
+TEST(EnvelopeJob, TheMechanicalEnvelopeSetsTheMotionLimitsAside) {
+  test::TempDir dir;
+  nlohmann::json doc = test::exampleDocument("dlr_8dof.json");
+  doc["jobs"] = nlohmann::json::parse(R"([{"name": "m", "kind": "envelope", "mechanical": true}])");
+  const Project p = parseProject(doc, test::exampleProject("dlr_8dof.json").string(),
+                                 test::exampleProject("dlr_8dof.json").parent_path());
+  const JobOutcome o = runJob(p, jobNamed(p, "m"), dir.path());
+  ASSERT_EQ(o.status, "ok") << o.message;
+  EXPECT_NEAR(o.metrics["yaw_max_acceleration_rad_per_s2"].get<double>() * 180.0 / std::numbers::pi, 443.0, 0.5);
+  EXPECT_EQ(o.tables["envelope"][5]["max_limited_by"], "leg 2 stroke max");
+  EXPECT_THAT(o.message, HasSubstr("mechanical excursions about home"));
+  EXPECT_THAT(o.message, HasSubstr("yaw -24.01..24.01 deg"));
+}
+
+TEST(EnvelopeJob, TakesOnlyTheMechanicalSetting) {
   nlohmann::json doc = test::exampleDocument("dlr_8dof.json");
   doc["jobs"] = nlohmann::json::parse(R"([{"name": "e", "kind": "envelope", "samples": 3}])");
   EXPECT_THAT(test::errorOf([&] { parseProject(doc, "p.json", test::exampleProject("dlr_8dof.json").parent_path()); }),
               HasSubstr("/jobs/0/samples: unknown key"));
+  doc["jobs"] = nlohmann::json::parse(R"([{"name": "e", "kind": "envelope", "mechanical": 1}])");
+  EXPECT_THAT(test::errorOf([&] { parseProject(doc, "p.json", test::exampleProject("dlr_8dof.json").parent_path()); }),
+              HasSubstr("/jobs/0/mechanical"));
 }
 
 }  // namespace

@@ -464,39 +464,43 @@ TEST(OptimizeJobExample, Issue14Case12_WorstCasesOfTheExampleMatchTheReadmeFigur
   ASSERT_EQ(axis7.status, "ok") << axis7.message;
   const json& m7 = axis7.metrics;
   const std::string s7 = largerSign(m7);
-  EXPECT_NEAR(std::abs(m7[s7 + "_peak_N_m"].get<double>()), 7.36e3, 0.005e3) << m7.dump();
-  EXPECT_NEAR(m7[s7 + "_ratio_to_static"].get<double>(), 6.5, 0.05);
+  EXPECT_NEAR(std::abs(m7[s7 + "_peak_N_m"].get<double>()), 6.71e3, 0.005e3) << m7.dump();
+  EXPECT_NEAR(m7[s7 + "_ratio_to_static"].get<double>(), 5.9, 0.05);
   EXPECT_NEAR(m7["static_estimate_N_m"].get<double>(), 1134.0, 0.5);
-  EXPECT_NEAR(m7[s7 + "_peak_time_s"].get<double>(), 3.70, 0.005);
+  EXPECT_NEAR(m7[s7 + "_peak_time_s"].get<double>(), 3.52, 0.005);
+  // Where the README says the peak is: 0.17 m above home, yawed -12.5 deg, condition 2.06.
+  EXPECT_NEAR(m7[s7 + "_peak_z_offset_m"].get<double>(), 0.17, 0.005);
+  EXPECT_NEAR(m7[s7 + "_peak_yaw_offset_rad"].get<double>() * 180.0 / std::numbers::pi, -12.5, 0.1);
+  EXPECT_NEAR(m7[s7 + "_peak_condition_number"].get<double>(), 2.06, 0.005);
   for (const char* sign : {"positive", "negative"}) {
     SCOPED_TRACE(sign);
     const double best = std::abs(m7[std::string(sign) + "_best_N_m"].get<double>());
     const double worst = std::abs(m7[std::string(sign) + "_worst_N_m"].get<double>());
-    EXPECT_LE((best - worst) / best, 0.0105);
+    EXPECT_LE((best - worst) / best, 0.014);
   }
 
   const JobOutcome axis8 = runJob(p, jobNamed(p, "worst_case_axis8"), dir.path());
   ASSERT_EQ(axis8.status, "ok") << axis8.message;
   const json& m8 = axis8.metrics;
   const std::string s8 = largerSign(m8);
-  EXPECT_NEAR(std::abs(m8[s8 + "_peak_N_m"].get<double>()), 5.55e3, 0.005e3) << m8.dump();
-  EXPECT_NEAR(m8[s8 + "_ratio_to_static"].get<double>(), 4.3, 0.05);
+  EXPECT_NEAR(std::abs(m8[s8 + "_peak_N_m"].get<double>()), 3.93e3, 0.005e3) << m8.dump();
+  EXPECT_NEAR(m8[s8 + "_ratio_to_static"].get<double>(), 3.1, 0.05);
   EXPECT_NEAR(m8["static_estimate_N_m"].get<double>(), 1275.0, 0.5);
   const double lowest =
       std::min(std::abs(m8["positive_worst_N_m"].get<double>()), std::abs(m8["negative_worst_N_m"].get<double>()));
-  EXPECT_NEAR(lowest, 4.42e3, 0.005e3);
+  EXPECT_NEAR(lowest, 3.63e3, 0.005e3);
 }
 
 TEST(OptimizeJobReport, RoundOffAtRestGivesNoRatio) {
   // A moment that vanishes at rest by symmetry comes out as round-off.
   const WorstCaseResult r = handMadeResult(-3e-14);
   json metrics, units;
-  worstCaseMetrics(r, metrics, units);
+  worstCaseMetrics(loadProject(test::sourceDir() / "projects" / "dlr_8dof.json").model, r, metrics, units);
   EXPECT_TRUE(metrics["positive_ratio_to_static"].is_null());
   EXPECT_EQ(worstCaseSummary(r), "load:tilt: +6650 N m at 1.5 s; at rest 0 N m; 1 start per sign converged");
   const WorstCaseResult real = handMadeResult(-1330.0);
   json real_metrics;
-  worstCaseMetrics(real, real_metrics, units);
+  worstCaseMetrics(loadProject(test::sourceDir() / "projects" / "dlr_8dof.json").model, real, real_metrics, units);
   EXPECT_DOUBLE_EQ(real_metrics["positive_ratio_to_static"].get<double>(), 5.0);
   EXPECT_EQ(worstCaseSummary(real),
             "load:tilt: +6650 N m at 1.5 s; at rest -1330 N m (x5); 1 start per sign converged");

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "engine/jobs/run.hpp"
+#include "engine/jobs/simulation_report.hpp"
 #include "engine/project/project.hpp"
 #include "tests/engine/jobs/job_test_support.hpp"
 #include "tests/test_data.hpp"
@@ -282,6 +283,38 @@ TEST(TuneJob, ComparesTheStartingGainsWithTunedOnes) {
   EXPECT_EQ(lines[0].rfind("name,kp,ki,kd,step_rise_time_s,", 0), 0u);
   EXPECT_EQ(lines[1].rfind("initial,500,0.1,50,", 0), 0u);
   EXPECT_GE(o.figures.size(), 3u);  // step response, frequency response, optimisation history
+}
+
+// The delivered motion against the project's motion limits: a hand-made run
+// whose platform heaves 0.1 m at 1.5 Hz for 2 s (0.94 m/s and 8.9 m/s^2 at
+// most) against the example's 0.6 m/s and 6 m/s^2 in z.
+TEST(SimulationReport, TheDeliveredMotionIsCheckedAgainstTheMotionLimits) {
+  const Model model = loadProject(test::exampleProject("dlr_8dof.json")).model;
+  const auto metricsOf = [&](double amplitude) {
+    SimulationResult run;
+    for (int k = 0; k <= 2000; ++k) {
+      run.time.push_back(k * 0.001);
+      Pose p = model.home;
+      p[kZ] += amplitude * std::sin(2 * std::numbers::pi * 1.5 * k * 0.001);
+      run.actual_pose.push_back(p);
+    }
+    TrackingMetrics m;
+    for (auto* v : {&m.position_error, &m.velocity_error, &m.motor_speed_error}) v->resize(6);
+    for (auto* v : {&m.peak_effort, &m.peak_motor_torque, &m.peak_power, &m.moe_effort, &m.moe_motor_torque,
+                    &m.moe_power, &m.saturated_fraction})
+      v->resize(6);
+    nlohmann::json metrics, units;
+    simulationMetrics(model, run, m, metrics, units);
+    return metrics;
+  };
+  const nlohmann::json fast = metricsOf(0.1);
+  // Too fast around each of the 7 zero crossings (0 s, 1/3 s, ..., 2 s) and
+  // too hard at each of the 6 extremes in between.
+  EXPECT_EQ(fast["motion_limit_intervals"], 13);
+  EXPECT_THAT(fast["motion_limit_first_violation"].get<std::string>(), ::testing::HasSubstr("z pose_velocity"));
+  const nlohmann::json slow = metricsOf(0.05);  // 0.47 m/s, 4.4 m/s^2
+  EXPECT_EQ(slow["motion_limit_intervals"], 0);
+  EXPECT_FALSE(slow.contains("motion_limit_first_violation"));
 }
 
 }  // namespace

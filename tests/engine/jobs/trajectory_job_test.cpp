@@ -111,7 +111,11 @@ TEST(TrajectoryJob, ViolationsAreReportedNotFailed) {
   EXPECT_GT(o.metrics["violation_intervals"].get<int>(), 0);
   EXPECT_LT(o.metrics["velocity_worst_margin_m_per_s"].get<double>(), 0.0);
   EXPECT_LT(o.metrics["acceleration_worst_margin_m_per_s2"].get<double>(), 0.0);
-  EXPECT_THAT(o.message, HasSubstr("violation intervals, first: leg "));
+  // The roll rate passes its 35 deg/s motion limit first (10.7 s), the legs later (12.7 s).
+  EXPECT_THAT(o.message, HasSubstr("violation intervals, first: roll pose_velocity "));
+  EXPECT_LT(o.metrics["roll_velocity_worst_margin_rad_per_s"].get<double>(), 0.0);
+  EXPECT_EQ(o.units["roll_velocity_worst_margin_rad_per_s"], "rad/s");
+  EXPECT_GT(o.metrics["yaw_range_worst_margin_rad"].get<double>(), 0.0);  // the chirp does not yaw
 }
 
 }  // namespace

@@ -61,7 +61,7 @@ TEST(Envelope, RatesAreTheActuatorLimitsOverTheJacobiansColumn) {
   for (const char* file : {"dlr_8dof.json", "organ_breathing.json"}) {
     SCOPED_TRACE(file);
     const Model model = example(file);
-    const MotionEnvelope envelope = motionEnvelope(model);
+    const MotionEnvelope envelope = motionEnvelope(model, 1e-7, true);  // the actuators' rates alone
     for (const DofEnvelope& d : envelope.dofs) {
       const double h = 1e-6;
       Pose up = model.home, down = model.home;
@@ -84,9 +84,10 @@ TEST(Envelope, RatesAreTheActuatorLimitsOverTheJacobiansColumn) {
 }
 
 // The 8-DOF example's notes: 443 deg/s^2 of pure yaw at home from the 6 m/s^2
-// legs, and about +-24 deg of yaw, limited by the stroke.
+// legs, and about +-24 deg of yaw, limited by the stroke (the mechanism, its
+// motion limits set aside).
 TEST(Envelope, TheExampleHexapodMatchesItsNotes) {
-  const MotionEnvelope envelope = motionEnvelope(example("dlr_8dof.json"));
+  const MotionEnvelope envelope = motionEnvelope(example("dlr_8dof.json"), 1e-7, true);
   ASSERT_EQ(envelope.dofs.size(), 6u);
   const DofEnvelope& yaw = envelope.dofs[5];
   EXPECT_NEAR(yaw.max_acceleration * 180.0 / std::numbers::pi, 443.0, 0.5);

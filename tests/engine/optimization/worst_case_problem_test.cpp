@@ -7,6 +7,7 @@
 
 #include <random>
 
+#include "engine/kinematics/kinematics.hpp"
 #include "engine/project/project.hpp"
 #include "tests/test_data.hpp"
 #include "tests/test_support.hpp"
@@ -119,6 +120,39 @@ TEST(WorstCaseProblem, NeutralMotionIsFeasibleAndAtRest) {
   EXPECT_EQ(problem.relativeViolation(g.data()), 0.0);
   // Axis 7 turns about the vertical: no torque at rest.
   EXPECT_NEAR(problem.value(x.data()), 0.0, 1e-9);
+}
+
+TEST(WorstCaseProblem, MotionLimitRowsAreTheIndependentlyEvaluatedPoseTwistAndCondition) {
+  // One path instant: the example's motion limits add 6 range, 6 velocity, 6
+  // acceleration rows and the condition row after the 12 cone rows. Their
+  // values must equal the offset from home, the twist over its limit and the
+  // inverse condition number that sampleMotion (forward kinematics, the
+  // double-precision Jacobian) and analyzeJacobian give at that instant.
+  const Model model = dlr();
+  const Model plain = test::exampleWithMotionLimits(nullptr).model;
+  const MotorInputs inputs = motorInputs(model, 9, 2.0);
+  const double t = 0.71;
+  WorstCaseProblem limited(model, inputs, WorstCaseObjective{}, 1, 1.0, 1.0, {t}, Vec3(0, 0, -9.81));
+  WorstCaseProblem unlimited(plain, inputs, WorstCaseObjective{}, 1, 1.0, 1.0, {t}, Vec3(0, 0, -9.81));
+  ASSERT_EQ(limited.constraintCount(), unlimited.constraintCount() + 19);
+  const std::vector<double> x = randomPoint(limited, inputs, 9);
+  std::vector<double> g(limited.constraintCount());
+  ASSERT_TRUE(limited.constraints(x.data(), g.data()));
+  const MotionSamples s =
+      sampleMotion(model, inputs, limited.controlPoints(x.data()), WorstCaseObjective{}, {t}, Vec3(0, 0, -9.81));
+  ASSERT_TRUE(s.failed_samples.empty());
+  const int first = limited.constraintCount() - 19;
+  const Pose offset = offsetFromHome(model, s.poses[0]);
+  const MotionLimits& ml = model.motion_limits;
+  for (int c = 0; c < 6; ++c) {
+    EXPECT_NEAR(g[first + c], offset[c], 1e-9) << c;
+    EXPECT_NEAR(g[first + 6 + c], s.twist(0, c) / ml.max_velocity[c], 1e-8) << c;
+    EXPECT_NEAR(g[first + 12 + c], s.twist_dot(0, c) / ml.max_acceleration[c], 1e-7) << c;
+  }
+  EXPECT_NEAR(g[first + 18], 1.0 / analyzeJacobian(model, s.poses[0]).condition_number, 1e-9);
+  EXPECT_GT(std::abs(s.twist(0, kYaw)), 1e-3);  // the instant moves: the rows are not trivially zero
+  EXPECT_GT(std::abs(s.twist_dot(0, kZ)), 1e-2);
+  expectJacobianMatchesDifferences(limited, x);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "engine/core/error.hpp"
+#include "engine/kinematics/kinematics.hpp"
 #include "engine/project/project.hpp"
 #include "tests/test_data.hpp"
 #include "tests/test_support.hpp"
@@ -161,6 +162,72 @@ TEST(WorstCase, HexapodMotionRaisesAxis7TorqueAboveTheStaticEstimate) {
   EXPECT_GT(run.solve.iterations, 0);
   EXPECT_GT(run.solve.objective_evaluations, 0);
   EXPECT_FALSE(run.history.empty());
+}
+
+// Every verification-grid value of the motion limits, evaluated without the
+// optimiser: the pose from forward kinematics, the twist from the actuator
+// Jacobian (sampleMotion), the condition number from analyzeJacobian; and the
+// largest condition number seen.
+double expectWithinMotionLimits(const Model& model, const MotionSamples& s) {
+  const MotionLimits& ml = model.motion_limits;
+  double worst_condition = 0.0;
+  for (std::size_t k = 0; k < s.time.size(); ++k) {
+    const Pose offset = offsetFromHome(model, s.poses[k]);
+    for (int c = 0; c < 6; ++c) {
+      EXPECT_GE(offset[c], ml.min[c] - 1e-6) << c << " at " << s.time[k];
+      EXPECT_LE(offset[c], ml.max[c] + 1e-6) << c << " at " << s.time[k];
+      if (ml.max_velocity[c] > 0.0) EXPECT_LE(std::abs(s.twist(k, c)), ml.max_velocity[c] * (1 + 1e-5)) << c;
+      if (ml.max_acceleration[c] > 0.0)
+        EXPECT_LE(std::abs(s.twist_dot(k, c)), ml.max_acceleration[c] * (1 + 1e-5)) << c << " at " << s.time[k];
+    }
+    worst_condition = std::max(worst_condition, analyzeJacobian(model, s.poses[k]).condition_number);
+  }
+  if (ml.max_condition_number > 0.0) EXPECT_LE(worst_condition, ml.max_condition_number * (1 + 1e-5));
+  return worst_condition;
+}
+
+// The done-when of the sizing issue: on the example (N = 30, 5 s, as paper
+// 000), the axis-7 worst case stays inside the Cartesian envelope and the
+// condition bound on the whole verification grid, and the envelope binds:
+// the same solve without it finds more.
+TEST(WorstCase, TheExamplesAxis7WorstCaseStaysInsideTheMotionLimits) {
+  const Model model = dlr();
+  ASSERT_TRUE(model.motion_limits.any());
+  WorstCaseOptions o;
+  o.signs = {1};
+  const WorstCaseResult r = solveWorstCase(model, axisObjective(0), o);
+  ASSERT_TRUE(r.ok) << r.message;
+  expectWithinMotionLimits(model, r.signs[0].motion);
+  const WorstCaseRun& run = r.runs[r.signs[0].best_run];
+  bool envelope_active = false;
+  for (const ActiveLimit& a : run.limits.active)
+    envelope_active = envelope_active || (a.motor == "platform" && a.at_peak);
+  EXPECT_TRUE(envelope_active) << "no motion limit is active at the peak";
+  const WorstCaseResult free = solveWorstCase(test::exampleWithMotionLimits(nullptr).model, axisObjective(0), o);
+  ASSERT_TRUE(free.ok) << free.message;
+  EXPECT_GT(free.runs[free.signs[0].best_run].peak_value, 1.05 * run.peak_value) << free.message << " / " << r.message;
+}
+
+// The steep geometry's axis-7 worst case (35 kN m) sits near a yaw/heave
+// singularity (condition 7.7 at the peak); a condition bound of 4.5 holds the
+// motion off it: the bound holds on the grid, binds at the peak, and the
+// torque falls.
+TEST(WorstCase, AConditionBoundHoldsTheWorstCaseOffAYawSingularity) {
+  Project steep = test::steepHexapodExample();
+  WorstCaseOptions o;
+  o.signs = {1};
+  const WorstCaseResult free = solveWorstCase(steep.model, axisObjective(0), o);
+  ASSERT_TRUE(free.ok) << free.message;
+  const MotionSamples& unbounded = free.signs[0].motion;
+  EXPECT_GT(expectWithinMotionLimits(steep.model, unbounded), 6.0);
+  steep.model.motion_limits.max_condition_number = 4.5;
+  const WorstCaseResult held = solveWorstCase(steep.model, axisObjective(0), o);
+  ASSERT_TRUE(held.ok) << held.message;
+  const double worst = expectWithinMotionLimits(steep.model, held.signs[0].motion);
+  EXPECT_GT(worst, 4.5 * (1 - 1e-3));  // the bound is reached
+  const WorstCaseRun& run = held.runs[held.signs[0].best_run];
+  EXPECT_LT(run.peak_value, 0.8 * free.runs[free.signs[0].best_run].peak_value) << held.message;
+  EXPECT_GT(run.peak_value, 2.0 * held.static_estimate.value);
 }
 
 // Cone limits checked at one instant per span are exceeded in between; the

@@ -12,6 +12,7 @@
 #include "engine/kinematics/kinematics.hpp"
 #include "engine/trajectory/trajectory_limits.hpp"
 #include "tests/engine/test_models.hpp"
+#include "tests/test_support.hpp"
 
 namespace stewart {
 namespace {
@@ -712,6 +713,49 @@ TEST(ConditioningScaleToFit, RotaryAccelerationBindingIsReportedInRadiansAndDegr
               ::testing::MatchesRegex("leg [1-6] acceleration -?60\\.0000 rad/s\\^2 \\(-?3437\\.747 deg/s\\^2\\) "
                                       "beyond \\+-60\\.0000 rad/s\\^2 \\(3437\\.747 deg/s\\^2\\)"));
   EXPECT_NEAR(peakRate(m, r.trajectory, TrajectoryViolation::Kind::Acceleration), 60.0, 1e-6);
+}
+
+TEST(ConditioningScaleToFit, AMotionLimitOnThePlatformsRateCanBind) {
+  // Yaw 10 deg at 1 Hz peaks at 62.8 deg/s, against the example's yaw limit
+  // of 35 deg/s (the legs allow 44 deg/s there): the fit is 35 / 62.8 of the
+  // motion, bound by the yaw velocity, not by a leg.
+  const Model m = loadProject(test::exampleProject("dlr_8dof.json")).model;
+  const double deg = kPi / 180.0, peak_rate = 10.0 * deg * 2 * kPi;
+  const PoseTrajectory in = sampled(uniformTimes(1000.0, 1001), [&](double t) {
+    Pose p = m.home;
+    p[kYaw] = 10.0 * deg * std::sin(2 * kPi * t);
+    return p;
+  });
+  const ScaleToFitResult r = scaleToFit(m, in, m.home, 0.0);
+  EXPECT_NEAR(r.scale, 35.0 * deg / peak_rate, 1e-4);
+  EXPECT_EQ(r.bindingKind(), "pose_velocity");
+  ASSERT_TRUE(r.rate_binding.has_value());
+  EXPECT_EQ(r.rate_binding->actuator, kYaw);
+  EXPECT_EQ(r.rate_binding->unit, "rad/s");
+  EXPECT_THAT(r.describeBinding(), ::testing::HasSubstr("yaw pose_velocity"));
+  // The result passes the limit check of a built trajectory.
+  LimitSummary summary;
+  checkPoseTrajectoryLimits(m, r.trajectory.times, r.trajectory.poses, 8, &summary);
+  EXPECT_TRUE(summary.withinLimits());
+  EXPECT_NEAR(summary.at(kYaw, TrajectoryViolation::Kind::PoseVelocity).margin, 0.0, 1e-6);
+  // Without the motion limit, the legs' velocity binds at a larger scale.
+  const ScaleToFitResult legs = scaleToFit(test::exampleWithMotionLimits(nullptr).model, in, m.home, 0.0);
+  EXPECT_EQ(legs.bindingKind(), "velocity");
+  EXPECT_GT(legs.scale, r.scale * 1.2);
+}
+
+TEST(ConditioningScaleToFit, AMotionLimitOnThePoseRangeBindsAsAnIkLimit) {
+  const Model m = loadProject(test::exampleProject("dlr_8dof.json")).model;
+  const PoseTrajectory in = sampled(uniformTimes(100.0, 2001), [&](double t) {
+    Pose p = m.home;
+    p[kX] += 0.6 * std::sin(2 * kPi * 0.05 * t);  // slow: 0.19 m/s at most
+    return p;
+  });
+  const ScaleToFitResult r = scaleToFit(m, in, m.home, 0.0);
+  EXPECT_NEAR(r.scale, 0.45 / 0.6, 1e-6);
+  ASSERT_TRUE(r.binding.has_value());
+  EXPECT_EQ(r.binding->kind, LimitViolation::Kind::PoseRange);
+  EXPECT_EQ(r.binding->index, kX);
 }
 
 }  // namespace

@@ -10,7 +10,9 @@
 
 #include "engine/core/error.hpp"
 #include "engine/kinematics/kinematics.hpp"
+#include "engine/trajectory/pose_trajectory.hpp"
 #include "tests/engine/test_models.hpp"
+#include "tests/test_support.hpp"
 
 namespace stewart {
 namespace {
@@ -215,6 +217,104 @@ TEST(TrajectoryLimits, PoseTrajectoryReportsStrokeAndConeViolations) {
   }
   EXPECT_TRUE(stroke);
   EXPECT_TRUE(upper_cone);
+}
+
+// --- Motion limits (the Cartesian envelope) ---------------------------------
+
+// A yaw sine of amplitude `amplitude` [rad] and frequency f [Hz] about a pose,
+// 1 kHz over one period.
+PoseTrajectory yawSine(const Pose& centre, double amplitude, double f, double z_amplitude = 0.0) {
+  PoseTrajectory t;
+  for (int k = 0; k <= 1000; ++k) {
+    const double time = k / (1000.0 * f);
+    Pose p = centre;
+    p[kYaw] += amplitude * std::sin(2 * kPi * f * time);
+    p[kZ] += z_amplitude * std::sin(2 * kPi * f * time);
+    t.times.push_back(time);
+    t.poses.push_back(p);
+  }
+  return t;
+}
+
+TEST(TrajectoryLimits, MotionLimitsBoundThePlatformsTwistPerCoordinate) {
+  // Yaw 10 deg at 0.5 Hz: angular velocity up to 10 deg * pi = 31.4 deg/s and
+  // acceleration 10 deg * pi^2 = 98.7 deg/s^2 about the base z axis.
+  const double deg = kPi / 180.0;
+  const Model model =
+      test::exampleWithMotionLimits(
+          {{"yaw",
+            {{"min_deg", -8.0}, {"max_deg", 30.0}, {"max_velocity_deg", 30.0}, {"max_acceleration_deg", 120.0}}}})
+          .model;
+  const PoseTrajectory t = yawSine(model.home, 10.0 * deg, 0.5);
+  LimitSummary summary;
+  const std::vector<TrajectoryViolation> v = checkPoseTrajectoryLimits(model, t.times, t.poses, 8, &summary);
+  EXPECT_FALSE(summary.withinLimits());
+  std::vector<TrajectoryViolation> velocity, range;
+  for (const TrajectoryViolation& x : v) {
+    if (x.kind == Kind::PoseVelocity) velocity.push_back(x);
+    if (x.kind == Kind::PoseRange) range.push_back(x);
+    EXPECT_TRUE(x.kind == Kind::PoseVelocity || x.kind == Kind::PoseRange) << x.describe();
+  }
+  // Fast at both ends and mid-period, each one interval (the ends of the period are apart).
+  ASSERT_EQ(velocity.size(), 3u);
+  EXPECT_EQ(velocity[0].actuator, kYaw);
+  EXPECT_EQ(velocity[0].unit, "rad/s");
+  EXPECT_NEAR(std::abs(velocity[1].value), 10.0 * deg * kPi, 1e-5);
+  EXPECT_NEAR(velocity[1].margin, 30.0 * deg - 10.0 * deg * kPi, 1e-5);
+  EXPECT_THAT(velocity[1].describe(), ::testing::HasSubstr("yaw pose_velocity"));
+  // Yaw below -8 deg from t where sin = -0.8: one interval around t = 1.5 s.
+  ASSERT_EQ(range.size(), 1u);
+  EXPECT_NEAR(range[0].value, -10.0 * deg, 1e-9);
+  EXPECT_NEAR(range[0].limit, -8.0 * deg, 1e-12);
+  EXPECT_NEAR(range[0].time, 1.0 + std::asin(0.8) / kPi, 2e-3);
+  // The acceleration (98.7 deg/s^2) stays inside its 120 deg/s^2.
+  EXPECT_NEAR(summary.at(kYaw, Kind::PoseAcceleration).margin, (120.0 - 10.0 * kPi * kPi) * deg, 1e-4);
+  EXPECT_EQ(summary.at(kYaw, Kind::PoseAcceleration).violating_samples, 0);
+  EXPECT_FALSE(summary.at(kX, Kind::PoseVelocity).checked);
+  // The actuators' own checks are unchanged by the motion limits.
+  const Model plain = test::exampleWithMotionLimits(nullptr).model;
+  LimitSummary plain_summary;
+  checkPoseTrajectoryLimits(plain, t.times, t.poses, 8, &plain_summary);
+  EXPECT_TRUE(plain_summary.withinLimits());
+  EXPECT_DOUBLE_EQ(plain_summary.worstMargin(Kind::Velocity), summary.worstMargin(Kind::Velocity));
+}
+
+TEST(TrajectoryLimits, TheTwistOfATiltedPlatformIsTheAngularVelocityNotTheEulerRates) {
+  // Roll swinging at a fixed 20 deg of pitch turns about the pitched x axis
+  // (cos 20, 0, -sin 20): the base-frame angular velocity has a yaw component
+  // sin 20 times the roll rate, and the roll component is cos 20 times it.
+  const double deg = kPi / 180.0;
+  const Model model =
+      test::exampleWithMotionLimits({{"roll", {{"max_velocity_deg", 100.0}}}, {"yaw", {{"max_velocity_deg", 100.0}}}})
+          .model;
+  Pose centre = model.home;
+  centre[kPitch] = 20.0 * deg;
+  PoseTrajectory t = yawSine(centre, 0.0, 0.5);
+  for (std::size_t k = 0; k < t.times.size(); ++k) t.poses[k][kRoll] = 1.0 * deg * std::sin(kPi * t.times[k]);
+  LimitSummary summary;
+  checkMotionLimits(model, t.times, t.poses, 8, &summary);
+  const double roll_rate = 1.0 * deg * kPi;  // peak
+  EXPECT_NEAR(100.0 * deg - summary.at(kRoll, Kind::PoseVelocity).margin, std::cos(20.0 * deg) * roll_rate, 1e-6);
+  EXPECT_NEAR(100.0 * deg - summary.at(kYaw, Kind::PoseVelocity).margin, std::sin(20.0 * deg) * roll_rate, 1e-6);
+}
+
+TEST(TrajectoryLimits, TheConditionBoundIsCheckedAtEverySample) {
+  // Heave of +-0.35 m: raised, the legs steepen and the condition number rises past 1.9.
+  const Model model = test::exampleWithMotionLimits({{"max_condition_number", 1.9}}).model;
+  const PoseTrajectory t = yawSine(model.home, 0.0, 0.5, -0.35);
+  LimitSummary summary;
+  const std::vector<TrajectoryViolation> v = checkMotionLimits(model, t.times, t.poses, 8, &summary);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0].kind, Kind::ConditionNumber);
+  EXPECT_GT(v[0].time, 1.0);  // in the raised half (1 s to 2 s)
+  EXPECT_LT(v[0].end_time, 2.0);
+  Pose highest = model.home;
+  highest[kZ] += 0.35;
+  EXPECT_NEAR(v[0].value, analyzeJacobian(model, highest).condition_number, 1e-9);
+  EXPECT_GT(v[0].value, 1.9);
+  EXPECT_THAT(v[0].describe(), ::testing::HasSubstr("condition number"));
+  EXPECT_EQ(summary.intervals(), 1);
+  EXPECT_TRUE(checkMotionLimits(test::exampleWithMotionLimits(nullptr).model, t.times, t.poses).empty());
 }
 
 }  // namespace
