@@ -58,6 +58,7 @@ std::vector<std::string> optimizeFiles(const std::string& stem, const OptimizeJo
     for (const char* d : {"_position.png", "_velocity.png", "_acceleration.png"})
       files.push_back(stem + "_motion_" + word(sign) + d);
   addAll(files, stem, {"_history.png", "_starts.png"});
+  if (spec.resolved.kind == WorstCaseObjective::Kind::AxisTorque) files.push_back(stem + "_motor.png");
   return files;
 }
 

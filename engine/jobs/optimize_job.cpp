@@ -6,6 +6,19 @@
 #include "engine/plot/optimization_charts.hpp"
 
 namespace stewart {
+namespace {
+
+// "; motor <name>: pass" or "; motor <name>: fail (negative: ...)", or "" without a motor.
+std::string motorVerdict(const std::vector<SignDuty>& duties) {
+  std::string text;
+  for (const SignDuty& d : duties)
+    if (d.duty.rated && (text.empty() || !d.duty.pass))
+      text = "; motor " + d.duty.motor + ": " +
+             (d.duty.pass ? std::string("pass") : std::string(signWord(d.sign)) + " " + d.duty.verdict);
+  return text;
+}
+
+}  // namespace
 
 void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobOutcome& outcome) {
   const Model& model = context.project.model;
@@ -53,11 +66,19 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
   }
 
   worstCaseMetrics(context.project.model, result, outcome.metrics, outcome.units);
+  const std::vector<SignDuty> duties = worstCaseMotorDuties(model, inputs, spec.resolved, result);
+  motorDutyMetrics(duties, outcome.metrics, outcome.units);
   outcome.tables = {{"runs", worstCaseRunsTable(result)}, {"active_limits", worstCaseActiveLimits(result)}};
+  if (!duties.empty()) outcome.tables["motor_duty"] = motorDutyTable(duties);
   if (load_case) outcome.tables["load_case"] = load_table;
   outcome.figures = worstCaseFigures(inputs, result, stem);
+  if (!duties.empty()) {
+    std::vector<DutyTrace> traces;
+    for (const SignDuty& d : duties) traces.push_back({std::string("maximising ") + signWord(d.sign), &d.duty});
+    outcome.figures.push_back(motorDutyFigure(model.serial_axes[spec.resolved.axis], traces, stem));
+  }
   for (const Figure& figure : outcome.figures) context.outputFile(figure.file);
-  outcome.message = worstCaseSummary(result);
+  outcome.message = worstCaseSummary(result) + motorVerdict(duties);
   if (!result.ok) outcome.status = "failed";
   context.report(1.0);
 }

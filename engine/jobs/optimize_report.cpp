@@ -450,6 +450,69 @@ void worstCaseMetrics(const Model& model, const WorstCaseResult& result, nlohman
   metrics["starts"] = result.options.starts;
 }
 
+std::vector<SignDuty> worstCaseMotorDuties(const Model& model, const MotorInputs& inputs,
+                                           const WorstCaseObjective& objective, const WorstCaseResult& result) {
+  std::vector<SignDuty> duties;
+  if (objective.kind != WorstCaseObjective::Kind::AxisTorque) return duties;
+  const SerialAxis& axis = model.serial_axes.at(objective.axis);
+  const int column = inputs.leg_count + objective.axis;
+  for (const WorstCaseSign& sign : result.signs) {
+    const MotionSamples& m = sign.motion;
+    if (sign.best_run < 0 || m.time.size() < 2) continue;
+    const Eigen::VectorXd velocity = m.velocity.col(column), acceleration = m.acceleration.col(column),
+                          torque = m.axis_torques.col(objective.axis);
+    duties.push_back({sign.sign, motorDuty(axis, m.time, std::span(velocity.data(), velocity.size()),
+                                           std::span(acceleration.data(), acceleration.size()),
+                                           std::span(torque.data(), torque.size()))});
+  }
+  return duties;
+}
+
+void motorDutyMetrics(const std::vector<SignDuty>& duties, nlohmann::json& metrics, nlohmann::json& units) {
+  constexpr double kRpm = 60.0 / (2.0 * 3.14159265358979323846);
+  bool pass = true, rated = false;
+  for (const SignDuty& d : duties) {
+    const std::string s = std::string(signWord(d.sign)) + "_motor_";
+    put(metrics, units, s + "peak_torque_N_m", d.duty.peak_torque, "N m");
+    put(metrics, units, s + "rms_torque_N_m", d.duty.rms_torque, "N m");
+    put(metrics, units, s + "peak_speed_rpm", d.duty.peak_speed * kRpm, "rpm");
+    put(metrics, units, s + "mean_speed_rpm", d.duty.mean_speed * kRpm, "rpm");
+    if (!d.duty.rated) continue;
+    rated = true;
+    pass = pass && d.duty.pass;
+    put(metrics, units, s + "intermittent_margin", d.duty.intermittent_margin, "");
+    put(metrics, units, s + "continuous_margin", d.duty.continuous_margin, "");
+    put(metrics, units, s + "speed_margin", d.duty.speed_margin, "");
+    if (d.duty.held) put(metrics, units, s + "brake_margin", d.duty.brake_margin, "");
+    metrics["motor"] = d.duty.motor;
+  }
+  if (rated) metrics["motor_pass"] = pass;
+}
+
+nlohmann::json motorDutyTable(const std::vector<SignDuty>& duties) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const SignDuty& d : duties) {
+    nlohmann::json row = {{"sign", std::string(signWord(d.sign))},
+                          {"peak_torque_N_m", d.duty.peak_torque},
+                          {"peak_torque_time_s", d.duty.peak_torque_time},
+                          {"rms_torque_N_m", d.duty.rms_torque},
+                          {"peak_speed_rad_per_s", d.duty.peak_speed},
+                          {"mean_speed_rad_per_s", d.duty.mean_speed},
+                          {"held", d.duty.held}};
+    if (d.duty.rated) {
+      row["motor"] = d.duty.motor;
+      row["intermittent_margin"] = nullable(d.duty.intermittent_margin);
+      row["continuous_margin"] = nullable(d.duty.continuous_margin);
+      row["speed_margin"] = nullable(d.duty.speed_margin);
+      row["brake_margin"] = nullable(d.duty.brake_margin);
+      row["pass"] = d.duty.pass;
+      row["verdict"] = d.duty.verdict;
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 std::string worstCaseSummary(const WorstCaseResult& result) {
   if (!result.ok) {
     // The engine's own message has every sign's peak, status and convergence.

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "engine/dynamics/motor_duty.hpp"
 #include "engine/model/model.hpp"
 #include "engine/optimization/motor_inputs.hpp"
 #include "engine/optimization/worst_case.hpp"
@@ -74,6 +75,24 @@ std::string loadCaseInclude(const WorstCaseObjective& objective, const WorstCase
 // number), and totals over runs.
 void worstCaseMetrics(const Model& model, const WorstCaseResult& result, nlohmann::json& metrics,
                       nlohmann::json& units);
+
+// Motor-side duty of the objective's axis (axis-torque objectives only; empty
+// otherwise) for each sign's best motion (engine/dynamics/motor_duty.hpp).
+struct SignDuty {
+  int sign = 1;
+  MotorDuty duty;
+};
+std::vector<SignDuty> worstCaseMotorDuties(const Model& model, const MotorInputs& inputs,
+                                           const WorstCaseObjective& objective, const WorstCaseResult& result);
+
+// Flat metrics of the duties: per sign <sign>_motor_peak_torque_N_m,
+// _motor_rms_torque_N_m, _motor_peak_speed_rpm, _motor_mean_speed_rpm and,
+// with a motor in the project, _motor_intermittent_margin,
+// _motor_continuous_margin, _motor_speed_margin (_motor_brake_margin when
+// held); motor (its name) and motor_pass over the signs.
+void motorDutyMetrics(const std::vector<SignDuty>& duties, nlohmann::json& metrics, nlohmann::json& units);
+// One row per sign: the figures above and the verdict.
+nlohmann::json motorDutyTable(const std::vector<SignDuty>& duties);
 
 // One line: "axis7: +2345 N m at 2.48 s, -2290 N m at 2.51 s; static estimate
 // 1523 N m (x1.54); 3 starts per sign all converged", or what failed.

@@ -106,6 +106,24 @@ struct LegInertia {
   double upper_inertia = 0.0;       // kg m^2 about its com, transverse
 };
 
+// A motor's catalogue data, motor side: torques in N m, speeds in rad/s. The
+// torque-speed curves bound |torque| at |speed| (all four quadrants alike),
+// linearly between points and 0 beyond the last: continuous (S1) and
+// intermittent or peak (S3). Without a curve in the project, each is a
+// rectangle: the rated (peak) torque up to the maximum speed.
+struct MotorCurvePoint {
+  double speed = 0.0;   // rad/s
+  double torque = 0.0;  // N m
+};
+struct MotorData {
+  std::string name;
+  double rated_torque = 0.0;  // S1 at standstill
+  double peak_torque = 0.0;
+  double max_speed = 0.0;
+  double brake_torque = 0.0;                              // holding brake; 0 = none
+  std::vector<MotorCurvePoint> continuous, intermittent;  // speeds increasing from 0
+};
+
 // A serial rotary axis carried by the hexapod (axis 7: yaw turntable on the
 // platform; axis 8: roll axis on axis 7's support). Its joint frame is fixed on
 // the parent (platform or previous axis); the joint turns about the local z axis.
@@ -121,6 +139,11 @@ struct SerialAxis {
   double max_velocity = 0.0;      // rad/s at the axis
   double max_acceleration = 0.0;  // rad/s^2 at the axis
   double max_torque = 0.0;        // N m at the motor; 0 = not sized yet
+  // Gear efficiency with power flowing from the motor to the axis (driving),
+  // and from the axis back to the motor (back-driven), in (0, 1].
+  double gear_efficiency = 1.0;
+  double gear_efficiency_back_driven = 1.0;
+  std::optional<MotorData> motor;  // the chosen motor, for the sizing check
 
   // Motor and gear inertia reflected to the axis side: ratio^2 * (motor + gear).
   double reflectedInertia() const { return gear_ratio * gear_ratio * (motor_inertia + gear_inertia); }

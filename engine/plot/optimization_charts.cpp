@@ -143,7 +143,51 @@ Chart startsChart(const WorstCaseResult& result) {
   return chart;
 }
 
+ChartSeries curveSeries(const std::string& name, const std::vector<MotorCurvePoint>& curve, Rgba colour) {
+  constexpr double kRpm = 60.0 / (2.0 * std::numbers::pi);
+  ChartSeries s{name, {}, {}, colour};
+  s.width_px = 2.5f;
+  for (const MotorCurvePoint& p : curve) {
+    s.x.push_back(p.speed * kRpm);
+    s.y.push_back(p.torque);
+  }
+  return s;
+}
+
 }  // namespace
+
+Figure motorDutyFigure(const SerialAxis& axis, const std::vector<DutyTrace>& traces, const std::string& file_stem) {
+  constexpr double kRpm = 60.0 / (2.0 * std::numbers::pi);
+  Chart chart;
+  chart.title = axis.name + ": motor torque against speed" + (axis.motor ? " (" + axis.motor->name + ")" : "");
+  chart.x_label = "|motor speed|";
+  chart.x_unit = "rpm";
+  chart.y_label = "|motor torque|";
+  chart.y_unit = "N m";
+  for (std::size_t i = 0; i < traces.size(); ++i) {
+    const MotorDuty& d = *traces[i].duty;
+    ChartSeries s{traces[i].name, {}, {}, seriesColour(static_cast<int>(i))};
+    for (std::size_t k = 0; k < d.time.size(); ++k) {
+      s.x.push_back(std::abs(d.speed[k]) * kRpm);
+      s.y.push_back(std::abs(d.torque[k]));
+    }
+    chart.series.push_back(std::move(s));
+    // RMS at the mean speed: a short mark across it.
+    ChartSeries rms{traces[i].name + " RMS at mean speed", {}, {}, seriesColour(static_cast<int>(i))};
+    rms.width_px = 4.0f;
+    const double centre = d.mean_speed * kRpm, half = std::max(20.0, 0.03 * d.peak_speed * kRpm);
+    rms.x = {std::max(0.0, centre - half), centre + half};
+    rms.y = {d.rms_torque, d.rms_torque};
+    chart.series.push_back(std::move(rms));
+  }
+  if (axis.motor) {
+    chart.series.push_back(curveSeries("intermittent (S3)", axis.motor->intermittent, Rgba{0.8f, 0.1f, 0.1f, 1.0f}));
+    chart.series.push_back(curveSeries("continuous (S1)", axis.motor->continuous, Rgba{0.35f, 0.35f, 0.35f, 1.0f}));
+  }
+  chart.x_min = 0.0;
+  chart.y_min = 0.0;
+  return {file_stem + "_motor.png", chart};
+}
 
 std::vector<Figure> worstCaseFigures(const MotorInputs& inputs, const WorstCaseResult& result,
                                      const std::string& file_stem, int max_points_per_series) {

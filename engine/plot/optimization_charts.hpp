@@ -4,11 +4,13 @@
 // static estimate (the paper's Figure 2); per sign the motors' positions,
 // velocities and accelerations as fractions of their limits, so legs and
 // axes share one scale; Ipopt's objective per iteration of every run; and the
-// peak value reached by every start.
+// peak value reached by every start; and the motor's torque against speed
+// beside its catalogue curves.
 
 #include <string>
 #include <vector>
 
+#include "engine/dynamics/motor_duty.hpp"
 #include "engine/optimization/motor_inputs.hpp"
 #include "engine/optimization/worst_case.hpp"
 #include "engine/plot/trajectory_charts.hpp"
@@ -21,5 +23,16 @@ namespace stewart {
 // motor inputs the result was solved with (ids, limits, which motors move).
 std::vector<Figure> worstCaseFigures(const MotorInputs& inputs, const WorstCaseResult& result,
                                      const std::string& file_stem, int max_points_per_series = 3000);
+
+// "<file_stem>_motor.png": the motor's operating points over time, |torque|
+// against |speed| in rpm (one trace per entry: its legend name and duty),
+// under the axis motor's intermittent (S3) and continuous (S1) curves when
+// the project names a motor, with each trace's RMS torque at its mean speed
+// as a short horizontal mark.
+struct DutyTrace {
+  std::string name;
+  const MotorDuty* duty;
+};
+Figure motorDutyFigure(const SerialAxis& axis, const std::vector<DutyTrace>& traces, const std::string& file_stem);
 
 }  // namespace stewart

@@ -522,6 +522,52 @@ void parseMasses(const json* masses, const Location& at, Model& m, const std::ve
 
 // --- Serial axes and the lift drive -------------------------------------------------
 
+constexpr double kRpm = 2.0 * std::numbers::pi / 60.0;  // rad/s per rpm
+
+// [[speed_rpm, torque_N_m], ...], speeds from 0 strictly increasing, torques >= 0.
+std::vector<MotorCurvePoint> readMotorCurve(const json& v, const Location& at) {
+  requireArray(v, at, 2, 1000, "[speed_rpm, torque_N_m] pairs, speeds increasing from 0");
+  std::vector<MotorCurvePoint> curve;
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    const Location point = at.child(k);
+    requireArray(v[k], point, 2, 2, "a pair [speed_rpm, torque_N_m]");
+    const double speed = readNumber(v[k][0], point.child(std::size_t{0}), nonNegative("rpm"));
+    const double torque = readNumber(v[k][1], point.child(std::size_t{1}), nonNegative("N m"));
+    if (k == 0 && speed != 0.0) fail(point.child(std::size_t{0}), "the curve must start at standstill", speed, "0");
+    if (k > 0 && !(speed * kRpm > curve.back().speed))
+      fail(point.child(std::size_t{0}), "speeds must increase", speed,
+           "a number > " + formatNumber(curve.back().speed / kRpm) + " (rpm)");
+    curve.push_back({speed * kRpm, torque});
+  }
+  return curve;
+}
+
+// A rectangle: `torque` from standstill to `max_speed`.
+std::vector<MotorCurvePoint> flatCurve(double torque, double max_speed) {
+  return {{0.0, torque}, {max_speed, torque}};
+}
+
+MotorData parseMotor(ObjectReader m) {
+  MotorData motor;
+  motor.name = m.string("name");
+  if (motor.name.empty()) fail(m.at("name"), "empty", "", "the motor's catalogue name");
+  motor.rated_torque = m.number("rated_torque", positive("N m"));
+  motor.peak_torque = m.number("peak_torque", positive("N m"));
+  if (motor.peak_torque < motor.rated_torque)
+    fail(m.at("peak_torque"), "below the rated torque (" + formatNumber(motor.rated_torque) + " N m)",
+         motor.peak_torque, "a number >= rated_torque");
+  motor.max_speed = m.number("max_speed_rpm", positive("rpm")) * kRpm;
+  motor.brake_torque = m.number("brake_torque", 0.0, nonNegative("N m"));
+  const json* s1 = m.optional("continuous_curve");
+  const json* s3 = m.optional("intermittent_curve");
+  motor.continuous =
+      s1 ? readMotorCurve(*s1, m.at("continuous_curve")) : flatCurve(motor.rated_torque, motor.max_speed);
+  motor.intermittent =
+      s3 ? readMotorCurve(*s3, m.at("intermittent_curve")) : flatCurve(motor.peak_torque, motor.max_speed);
+  m.finish();
+  return motor;
+}
+
 SerialAxis parseSerialAxis(ObjectReader a, double platform_size) {
   SerialAxis axis;
   axis.name = a.string("name");
@@ -547,6 +593,10 @@ SerialAxis parseSerialAxis(ObjectReader a, double platform_size) {
   axis.max_velocity = a.angleDeg("max_velocity_deg", positive("deg/s"));
   axis.max_acceleration = a.angleDeg("max_acceleration_deg", positive("deg/s^2"));
   axis.max_torque = a.number("max_torque", 0.0, nonNegative("N m"));
+  axis.gear_efficiency = a.number("gear_efficiency", 1.0, halfOpenRange(0.0, 1.0));
+  axis.gear_efficiency_back_driven =
+      a.number("gear_efficiency_back_driven", axis.gear_efficiency, halfOpenRange(0.0, 1.0));
+  if (auto motor = a.optionalObject("motor")) axis.motor = parseMotor(*motor);
   a.finish();
   return axis;
 }

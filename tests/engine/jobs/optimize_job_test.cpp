@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -246,12 +247,12 @@ TEST_F(OptimizeJob, Axis8TablesAndFigures) {
   EXPECT_TRUE(acceleration_at_peak) << o.tables["active_limits"].dump();
   std::vector<std::string> files;
   for (const Figure& f : o.figures) files.push_back(f.file);
-  EXPECT_EQ(files,
-            (std::vector<std::string>{
-                "worst_axis8_value.png", "worst_axis8_motion_positive_position.png",
-                "worst_axis8_motion_positive_velocity.png", "worst_axis8_motion_positive_acceleration.png",
-                "worst_axis8_motion_negative_position.png", "worst_axis8_motion_negative_velocity.png",
-                "worst_axis8_motion_negative_acceleration.png", "worst_axis8_history.png", "worst_axis8_starts.png"}));
+  EXPECT_EQ(files, (std::vector<std::string>{
+                       "worst_axis8_value.png", "worst_axis8_motion_positive_position.png",
+                       "worst_axis8_motion_positive_velocity.png", "worst_axis8_motion_positive_acceleration.png",
+                       "worst_axis8_motion_negative_position.png", "worst_axis8_motion_negative_velocity.png",
+                       "worst_axis8_motion_negative_acceleration.png", "worst_axis8_history.png",
+                       "worst_axis8_starts.png", "worst_axis8_motor.png"}));
   const Chart& value = o.figures[0].chart;
   ASSERT_EQ(value.series.size(), 2u);
   ASSERT_EQ(value.limits.size(), 2u);  // static estimate +-
@@ -265,9 +266,13 @@ TEST_F(OptimizeJob, Axis8TablesAndFigures) {
   double largest = 0.0;
   for (double y : acceleration.series[0].y) largest = std::max(largest, std::abs(y));
   EXPECT_NEAR(largest, 1.0, 1e-3);
-  const Chart& starts = o.figures.back().chart;
+  const Chart& starts = o.figures[o.figures.size() - 2].chart;
   ASSERT_EQ(starts.series.size(), 2u);
   EXPECT_EQ(starts.series[0].x, std::vector<double>{1.0});
+  // The motor's operating points of both signs, each with its RMS mark; no motor named, so no curves.
+  const Chart& motor = o.figures.back().chart;
+  EXPECT_EQ(motor.series.size(), 4u);
+  EXPECT_EQ(motor.x_unit, "rpm");
 }
 
 TEST_F(OptimizeJob, LoadCaseWritesTheFiniteElementLoadCase) {
@@ -457,6 +462,71 @@ std::string largerSign(const json& metrics) {
 // axis 7 7.36 kN m, 6.5 times alpha I = 1134 N m, at 3.70 s, its three starts
 // within 1.0 %; axis 8 5.55 kN m, 4.3 times alpha I + M_L = 1275 N m, its
 // starts from 4.42 kN m.
+// Motor-side sizing of axis 8 alone (the hand-derivable case above) with a
+// catalogue-style motor behind a lossy gear: the job's motor figures equal the
+// gear formula applied by hand to its own trajectory file, and the verdict
+// follows the motor's intermittent torque.
+TEST(OptimizeJobMotor, TheMotorDutyFollowsTheGearFromTheTrajectoryFile) {
+  json doc = readJsonFile(test::sourceDir() / "projects" / "dlr_8dof.json");
+  json& axis8 = doc["platform"]["serial_axes"][1];
+  axis8["gear_efficiency"] = 0.9;
+  axis8["gear_efficiency_back_driven"] = 0.8;
+  axis8["motor"] = {{"name", "test motor"}, {"rated_torque", 5.0}, {"peak_torque", 15.0}, {"max_speed_rpm", 3000.0}};
+  doc["jobs"] = json::parse(R"([{"name": "m8", "kind": "optimize", "objective": "axis8", "move": ["axis8"],
+    "control_points": 20, "t_end": 5.0, "starts": 1, "signs": "positive"}])");
+  const auto run = [&](const std::filesystem::path& dir) {
+    const Project p =
+        parseProject(doc, (test::sourceDir() / "projects" / "dlr_8dof.json").string(), test::sourceDir() / "projects");
+    return runJob(p, p.jobs[0], dir);
+  };
+  test::TempDir dir;
+  const JobOutcome o = run(dir.path());
+  ASSERT_EQ(o.status, "ok") << o.message;
+  ASSERT_FALSE(o.figures.empty());
+  EXPECT_EQ(o.figures.back().file, "m8_motor.png");
+  EXPECT_EQ(o.figures.back().chart.series.size(), 4u);  // positive trace, its RMS mark, S3 and S1 curves
+  // By hand from the trajectory: tau_m = J N a + tau_load / (N eta_d) or tau_load eta_b / N.
+  const std::vector<std::string> rows = lines(dir.path() / "m8_positive_trajectory.csv");
+  const std::vector<std::string> header = cells(rows[0]);
+  const auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t w_col = column("axis8_rad_per_s"), a_col = column("axis8_rad_per_s2"),
+                    tau_col = column("axis8_torque_N_m");
+  ASSERT_LT(tau_col, header.size());
+  const double n = 80.0, j = 0.008 + 0.0015;
+  double peak = 0.0, peak_speed = 0.0;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const std::vector<std::string> c = cells(rows[r]);
+    const double w = std::stod(c[w_col]), a = std::stod(c[a_col]), tau = std::stod(c[tau_col]);
+    const double load = tau - n * n * j * a;
+    const double motor = j * n * a + (load * w < 0.0 ? load * 0.8 / n : load / (n * 0.9));
+    peak = std::max(peak, std::abs(motor));
+    peak_speed = std::max(peak_speed, std::abs(n * w));
+  }
+  const json& m = o.metrics;
+  EXPECT_NEAR(m["positive_motor_peak_torque_N_m"].get<double>(), peak, 1e-6 * peak);
+  EXPECT_NEAR(m["positive_motor_peak_speed_rpm"].get<double>(), peak_speed * 60.0 / (2.0 * std::numbers::pi), 1e-6);
+  EXPECT_GT(peak, 0.5 * 15.0);  // the test motor is sized near the duty, so the verdict is not trivial
+  const bool fits = peak <= 15.0;
+  EXPECT_EQ(m["motor_pass"].get<bool>(), fits && m["positive_motor_continuous_margin"].get<double>() >= 0.0 &&
+                                             m["positive_motor_speed_margin"].get<double>() >= 0.0);
+  EXPECT_EQ(m["motor"], "test motor");
+  ASSERT_EQ(o.tables["motor_duty"].size(), 1u);
+  EXPECT_THAT(o.tables["motor_duty"][0]["verdict"].get<std::string>(),
+              HasSubstr(m["motor_pass"].get<bool>() ? "pass" : "fail"));
+  EXPECT_THAT(o.message, HasSubstr("; motor test motor: "));
+  // A motor with twice the duty's peak passes the intermittent check with margin 1/2.
+  axis8["motor"]["peak_torque"] = 2.0 * peak;
+  axis8["motor"]["rated_torque"] = 2.0 * peak;
+  axis8["motor"]["max_speed_rpm"] = 6000.0;
+  test::TempDir again;
+  const JobOutcome big = run(again.path());
+  ASSERT_EQ(big.status, "ok") << big.message;
+  EXPECT_EQ(big.metrics["motor_pass"], true) << big.message;
+  EXPECT_NEAR(big.metrics["positive_motor_intermittent_margin"].get<double>(), 0.5, 1e-6);
+}
+
 TEST(OptimizeJobExample, Issue14Case12_WorstCasesOfTheExampleMatchTheReadmeFigures) {
   const Project p = loadProject(test::sourceDir() / "projects" / "dlr_8dof.json");
   test::TempDir dir;
