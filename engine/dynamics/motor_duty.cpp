@@ -41,12 +41,14 @@ void rate(const MotorData& motor, MotorDuty& d) {
   d.rated = true;
   d.motor = motor.name;
   d.intermittent_margin = std::numeric_limits<double>::infinity();
+  std::size_t worst = 0;  // the sample of the smallest intermittent margin
   for (std::size_t k = 0; k < d.time.size(); ++k) {
     const double available = curveTorque(motor.intermittent, std::abs(d.speed[k]));
     const double margin = available > 0.0 ? 1.0 - std::abs(d.torque[k]) / available : -INFINITY;
     if (margin < d.intermittent_margin) {
       d.intermittent_margin = margin;
       d.intermittent_time = d.time[k];
+      worst = k;
     }
   }
   const double continuous = curveTorque(motor.continuous, d.mean_speed);
@@ -60,8 +62,7 @@ void rate(const MotorData& motor, MotorDuty& d) {
     if (d.brake_margin < 0.0)
       failure = text("holding %.4g N m above the brake's %.4g N m", d.peak_torque, motor.brake_torque);
   } else if (d.intermittent_margin < 0.0) {
-    std::size_t k = 0;
-    while (d.time[k] != d.intermittent_time) ++k;
+    const std::size_t k = worst;
     failure = text("%.4g N m at %.4g rpm (t = %.4g s) above the intermittent curve's %.4g N m", std::abs(d.torque[k]),
                    std::abs(d.speed[k]) / kRpm, d.time[k], curveTorque(motor.intermittent, std::abs(d.speed[k])));
   } else if (d.continuous_margin < 0.0) {
