@@ -28,12 +28,11 @@ inline nlohmann::json exampleDocument(const std::string& file) {
   return readJsonFile(exampleProject(file));
 }
 
-// The 8-DOF example with its earlier, steeper hexapod (joint circles 1.2 and
-// 0.9 m, pairs 20 deg apart, home at 2.0 m, stroke 1.75-2.45 m; the project
-// notes give the same as --set options): a fixed general geometry for tests
-// whose figures do not depend on the example being a realistic machine. No
-// motion limits.
-inline Project steepHexapodExample() {
+// The 8-DOF example's document with its earlier, steeper hexapod (joint
+// circles 1.2 and 0.9 m, pairs 20 deg apart, home at 2.0 m, stroke 1.75-2.45
+// m; the project notes give the same as --set options) and no motion limits
+// (the example's envelope belongs to its own geometry).
+inline nlohmann::json steepHexapodDocument() {
   nlohmann::json doc = exampleDocument("dlr_8dof.json");
   nlohmann::json& platform = doc["platform"];
   platform["geometry"]["base_radius"] = 1.2;
@@ -43,8 +42,15 @@ inline Project steepHexapodExample() {
   platform["home"]["position"] = {0.0, 0.0, 2.0};
   platform["actuators"]["min"] = 1.75;
   platform["actuators"]["max"] = 2.45;
-  platform.erase("motion_limits");  // the example's envelope belongs to its own geometry
-  return parseProject(doc, exampleProject("dlr_8dof.json").string(), exampleProject("dlr_8dof.json").parent_path());
+  platform.erase("motion_limits");
+  return doc;
+}
+
+// The steeper hexapod as a project: a fixed general geometry for tests whose
+// figures do not depend on the example being a realistic machine.
+inline Project steepHexapodExample() {
+  return parseProject(steepHexapodDocument(), exampleProject("dlr_8dof.json").string(),
+                      exampleProject("dlr_8dof.json").parent_path());
 }
 
 // The 8-DOF example with its motion limits (platform.motion_limits) replaced

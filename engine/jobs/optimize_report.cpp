@@ -390,9 +390,7 @@ namespace {
 void peakStateMetrics(const Model& model, const MotionSamples& motion, double peak_time, const std::string& s,
                       nlohmann::json& metrics, nlohmann::json& units) {
   if (motion.poses.empty()) return;
-  std::size_t k = 0;
-  for (std::size_t j = 0; j < motion.time.size(); ++j)
-    if (std::abs(motion.time[j] - peak_time) < std::abs(motion.time[k] - peak_time)) k = j;
+  const auto k = static_cast<std::size_t>(sampleAt(motion, peak_time));
   const Pose offset = offsetFromHome(model, motion.poses[k]);
   for (int c = 0; c < 6; ++c) {
     const std::string u = c >= 3 ? "rad" : "m";

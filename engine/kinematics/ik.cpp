@@ -187,7 +187,7 @@ void appendMotionLimitViolations(const Model& model, const Pose& pose, std::vect
       if (ml.rangeLimited(c)) checkRange(LimitViolation::Kind::PoseRange, c, offset[c], ml.min[c], ml.max[c], out);
   }
   if (ml.max_condition_number > 0.0) {
-    const double condition = analyzeJacobian(model, pose).condition_number;
+    const double condition = jacobianConditionNumber(model, pose);
     // A pose where a leg cannot close has an infinite condition number; its
     // Unreachable violation already says so.
     if (std::isfinite(condition) && condition > ml.max_condition_number)

@@ -1,5 +1,6 @@
 // Jacobians, condition numbers and singularity measures.
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cmath>
 #include <limits>
@@ -38,7 +39,33 @@ double inverseCondition(const MatSmall& M) {
   return sv[sv.size() - 1] / sv[0];
 }
 
+bool isHexapod(const Model& model) {
+  return !model.isRotary() && model.legCount() == 6 && model.dof() == 6;
+}
+
+// The homogenised hexapod Jacobian, rows [s_i, (R p_i) x s_i / L] (s_i the
+// unit leg direction), and its condition number sqrt(lambda_max /
+// lambda_min) of J^T J. A prismatic leg always closes.
+double hexapodConditionNumber(const Model& model, const Pose& pose) {
+  const Mat3 R = rotationOf(pose);
+  Mat6 J;
+  for (int i = 0; i < 6; ++i) {
+    const Leg& leg = model.legs[i];
+    const Vec3 rp = R * leg.platform;
+    const Vec3 s = (pose.head<3>() + rp - leg.base).normalized();
+    J.row(i).head<3>() = s.transpose();
+    J.row(i).tail<3>() = rp.cross(s).transpose() / model.characteristic_length;
+  }
+  const Eigen::SelfAdjointEigenSolver<Mat6> eigen(J.transpose() * J, Eigen::EigenvaluesOnly);
+  const Vec6& lambda = eigen.eigenvalues();  // increasing
+  return lambda[0] > 0.0 ? std::sqrt(lambda[5] / lambda[0]) : std::numeric_limits<double>::infinity();
+}
+
 }  // namespace
+
+double jacobianConditionNumber(const Model& model, const Pose& pose) {
+  return isHexapod(model) ? hexapodConditionNumber(model, pose) : analyzeJacobian(model, pose).condition_number;
+}
 
 JacobianReport analyzeJacobian(const Model& model, const Pose& pose) {
   JacobianReport report;
@@ -64,11 +91,15 @@ JacobianReport analyzeJacobian(const Model& model, const Pose& pose) {
   for (int k = 0; k < basis.cols(); ++k)
     if (basis.col(k).tail<3>().norm() > 0 && basis.col(k).head<3>().norm() == 0)
       basis.col(k) /= model.characteristic_length;
-  MatSmall Jh = report.jacobian * basis;
-  if (model.isRotary())
-    for (int i = 0; i < n; ++i) Jh.row(i) *= model.legs[i].crank_length;
-  const double ic = inverseCondition(Jh);
-  report.condition_number = ic > 0 ? 1.0 / ic : std::numeric_limits<double>::infinity();
+  if (isHexapod(model)) {
+    report.condition_number = hexapodConditionNumber(model, pose);
+  } else {
+    MatSmall Jh = report.jacobian * basis;
+    if (model.isRotary())
+      for (int i = 0; i < n; ++i) Jh.row(i) *= model.legs[i].crank_length;
+    const double ic = inverseCondition(Jh);
+    report.condition_number = ic > 0 ? 1.0 / ic : std::numeric_limits<double>::infinity();
+  }
 
   VecN r;
   MatN6 A;

@@ -147,6 +147,12 @@ struct JacobianReport {
 };
 JacobianReport analyzeJacobian(const Model& model, const Pose& pose);
 
+// analyzeJacobian's condition_number alone (infinity where a leg cannot
+// close). For the 6-UPS hexapod it is built straight from the leg directions
+// and taken from the eigenvalues of J^T J, a few times faster than the whole
+// report: the limit checks evaluate it at every pose.
+double jacobianConditionNumber(const Model& model, const Pose& pose);
+
 // Columns of d(twist)/d(pose coordinates) for the model's free coordinates
 // (6 x dof): the twist per unit rate of each free coordinate.
 using Mat6N = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;

@@ -63,11 +63,15 @@ std::uint32_t violationMask(const Model& model, const Pose& pose, const Oriented
     if (lower_limited && s.dot(detail::lowerAxisInBase(model, leg, q)) < cos_lower * len) mask |= bit(Kind::LowerCone);
     if (upper_limited && s.dot(o.upper_axis[i]) < cos_upper * len) mask |= bit(Kind::UpperCone);
   }
-  if (model.motion_limits.anyRange() || model.motion_limits.max_condition_number > 0.0) {
-    std::vector<LimitViolation> motion;
-    detail::appendMotionLimitViolations(model, pose, motion);
-    for (const LimitViolation& v : motion) mask |= bit(v.kind);
+  const MotionLimits& ml = model.motion_limits;
+  if (ml.anyRange()) {
+    const Pose offset = offsetFromHome(model, pose);
+    for (int c = 0; c < 6; ++c)
+      if (offset[c] < ml.min[c] || offset[c] > ml.max[c]) mask |= bit(Kind::PoseRange);
   }
+  // The condition number, the costly check, only where every other limit holds.
+  if (mask == 0 && ml.max_condition_number > 0.0 && jacobianConditionNumber(model, pose) > ml.max_condition_number)
+    mask |= bit(Kind::ConditionNumber);
   return mask;
 }
 

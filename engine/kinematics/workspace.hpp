@@ -31,7 +31,9 @@ struct WorkspaceResult {
   // m^k (position) or rad^k (orientation), k = number of such axes.
   double measure = 0.0;
   int measure_dimension = 0;
-  // How many grid points failed on each kind of limit (a point can fail several).
+  // How many grid points failed on each kind of limit (a point can fail
+  // several). The condition bound, the costly check, is counted only at
+  // points within every other limit.
   std::array<std::int64_t, LimitViolation::kKindCount> violation_counts{};
   // Bounding box of the reachable points (lower/upper), valid if reachable_count > 0.
   std::array<double, 3> reachable_lower{}, reachable_upper{};

@@ -13,6 +13,7 @@
 // b_i is the base joint (prismatic) or the crank/arm pivot (rotary); the crank
 // turns about axis u_i x v_i and q_i is its angle from u_i towards v_i.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <optional>
@@ -80,6 +81,13 @@ struct MotionLimits {
   double max_condition_number = 0.0;         // 0 = not limited
 
   bool rangeLimited(int c) const { return std::isfinite(min[c]) || std::isfinite(max[c]); }
+  // What a relative excess of range c is measured against: the range's
+  // width, or for a one-sided range its bound's distance from home (at least
+  // 1 mm or 1 mrad).
+  double rangeScale(int c) const {
+    if (std::isfinite(max[c] - min[c])) return max[c] - min[c];
+    return std::max(std::isfinite(min[c]) ? -min[c] : max[c], 1e-3);
+  }
   bool anyRange() const;
   bool anyRate() const;  // a velocity or acceleration limit
   bool any() const { return anyRange() || anyRate() || max_condition_number > 0.0; }

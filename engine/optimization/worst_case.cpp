@@ -128,7 +128,7 @@ bool checkMotionLimits(const Model& model, const MotionSamples& samples, int k, 
     const std::string name = poseCoordinateName(c);
     const char* unit = c >= 3 ? "rad" : "m";
     if (ml.rangeLimited(c)) {
-      const double width = std::isfinite(ml.max[c] - ml.min[c]) ? ml.max[c] - ml.min[c] : 1.0;
+      const double width = ml.rangeScale(c);
       const bool at_max = offset[c] > 0.0;
       const double bound = at_max ? ml.max[c] : ml.min[c];
       if (std::isfinite(bound)) {
@@ -304,7 +304,7 @@ MotionSamples sampleMotion(const Model& model, const MotorInputs& inputs, const 
     }
     s.twist.row(k) = motion.twist.transpose();
     s.twist_dot.row(k) = motion.twist_dot.transpose();
-    if (model.motion_limits.max_condition_number > 0.0) s.condition[k] = analyzeJacobian(model, pose).condition_number;
+    if (model.motion_limits.max_condition_number > 0.0) s.condition[k] = jacobianConditionNumber(model, pose);
     SerialAxesMotion axes_motion;
     for (int a = 0; a < axes; ++a) {
       axes_motion.angle.push_back(q[6 + a]);

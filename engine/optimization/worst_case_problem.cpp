@@ -77,31 +77,46 @@ Eigen::Matrix<double, 1, 6> inverseConditionGradient(const Model& model, const P
   return gradient;
 }
 
-// The platform's twist and twist derivative (v, w, a, alpha) from the legs'
-// rates at pose p (lu: of d q / d p there), and their derivatives by the
-// legs' (q, q', q''): P = (p, p', p'') follows from L = G(P) (legMotionT),
-// so d y / d L = (d y / d P) (d G / d P)^-1.
-void motionAndDerivatives(const Model& model, const Pose& p, const Eigen::PartialPivLU<Mat6>& lu,
-                          const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, Eigen::Matrix<double, 12, 1>& motion,
-                          Eigen::Matrix<double, 12, 18>& motion_by_legs) {
-  const Vec6 pd = lu.solve(Vec6(qd.head<6>()));
+// The pose rates P = (p, p', p'') from the legs' rates at pose p by two
+// linear solves (lu: of d q / d p there), d G / d P of the leg motion
+// L = (q, q', q'') = G(P) (legMotionT), and the platform's motion as a
+// function of P (AutoDiff by P).
+struct PoseRates {
+  Vec6 pd, pdd;
+  Eigen::Matrix<double, 18, 18> dG;
+  ChainPlatformMotion<AD18> motion;
+};
+
+PoseRates poseRates(const Model& model, const Pose& p, const Eigen::PartialPivLU<Mat6>& lu, const Eigen::VectorXd& qd,
+                    const Eigen::VectorXd& qdd) {
+  PoseRates r;
+  r.pd = lu.solve(Vec6(qd.head<6>()));
   Vec6 q0, qd0, bias;
-  legMotionT<double>(model, chainPlatformMotionFromPoseRates<double>(p, pd, Vec6::Zero()), q0, qd0, bias);
-  const Vec6 pdd = lu.solve(Vec6(qdd.head<6>() - bias));
+  legMotionT<double>(model, chainPlatformMotionFromPoseRates<double>(p, r.pd, Vec6::Zero()), q0, qd0, bias);
+  r.pdd = lu.solve(Vec6(qdd.head<6>() - bias));
   Vec6T<AD18> pa, pda, pdda, qa, qda, qdda;
   for (int c = 0; c < 6; ++c) {
     pa[c] = AD18(p[c], 18, c);
-    pda[c] = AD18(pd[c], 18, 6 + c);
-    pdda[c] = AD18(pdd[c], 18, 12 + c);
+    pda[c] = AD18(r.pd[c], 18, 6 + c);
+    pdda[c] = AD18(r.pdd[c], 18, 12 + c);
   }
-  const ChainPlatformMotion<AD18> m = chainPlatformMotionFromPoseRates<AD18>(pa, pda, pdda);
-  legMotionT<AD18>(model, m, qa, qda, qdda);
-  Eigen::Matrix<double, 18, 18> dG;
+  r.motion = chainPlatformMotionFromPoseRates<AD18>(pa, pda, pdda);
+  legMotionT<AD18>(model, r.motion, qa, qda, qdda);
   for (int i = 0; i < 6; ++i) {
-    dG.row(i) = qa[i].derivatives().transpose();
-    dG.row(6 + i) = qda[i].derivatives().transpose();
-    dG.row(12 + i) = qdda[i].derivatives().transpose();
+    r.dG.row(i) = qa[i].derivatives().transpose();
+    r.dG.row(6 + i) = qda[i].derivatives().transpose();
+    r.dG.row(12 + i) = qdda[i].derivatives().transpose();
   }
+  return r;
+}
+
+// The platform's twist and twist derivative (v, w, a, alpha) and their
+// derivatives by the legs' (q, q', q''): d y / d L = (d y / d P) (d G / d P)^-1.
+void motionAndDerivatives(const Model& model, const Pose& p, const Eigen::PartialPivLU<Mat6>& lu,
+                          const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, Eigen::Matrix<double, 12, 1>& motion,
+                          Eigen::Matrix<double, 12, 18>& motion_by_legs) {
+  const PoseRates r = poseRates(model, p, lu, qd, qdd);
+  const ChainPlatformMotion<AD18>& m = r.motion;
   Eigen::Matrix<double, 12, 18> by_pose;
   for (int c = 0; c < 3; ++c) {
     const AD18* parts[4] = {&m.velocity[c], &m.angular_velocity[c], &m.acceleration[c], &m.angular_acceleration[c]};
@@ -111,7 +126,7 @@ void motionAndDerivatives(const Model& model, const Pose& p, const Eigen::Partia
       by_pose.row(row) = parts[k]->derivatives().transpose();
     }
   }
-  motion_by_legs = dG.transpose().partialPivLu().solve(by_pose.transpose()).transpose();
+  motion_by_legs = r.dG.transpose().partialPivLu().solve(by_pose.transpose()).transpose();
 }
 
 bool solvePose(const Model& model, const Eigen::VectorXd& q_all, Pose& pose) {
@@ -252,9 +267,7 @@ void WorstCaseProblem::addPathRows() {
       row.upper = std::isfinite(ml.max[c]) ? ml.max[c] : kInfinity;
       row.sample = s;
       row.coordinate = c;
-      row.scale = std::isfinite(ml.max[c] - ml.min[c])
-                      ? ml.max[c] - ml.min[c]
-                      : std::max(std::abs(std::isfinite(ml.min[c]) ? ml.min[c] : ml.max[c]), 1e-3);
+      row.scale = ml.rangeScale(c);
       addPathRow(std::move(row), columns);
     }
     for (int acceleration = 0; acceleration < 2; ++acceleration)
@@ -372,24 +385,11 @@ bool WorstCaseProblem::updatePeak(const double* x) {
   if (legs_move) {
     if (!solvePose(model_, q, peak_pose_)) return false;
     p = peak_pose_;
-    const Mat6 J = lengthJacobian(model_, p);
-    const Eigen::PartialPivLU<Mat6> lu(J);
-    pd = lu.solve(Vec6(qd.head<6>()));
-    Vec6 q0, qd0, bias;
-    legMotionT<double>(model_, chainPlatformMotionFromPoseRates<double>(p, pd, Vec6::Zero()), q0, qd0, bias);
-    pdd = lu.solve(Vec6(qdd.head<6>() - bias));
-    Vec6T<AD18> pa, pda, pdda, qa, qda, qdda;
-    for (int c = 0; c < 6; ++c) {
-      pa[c] = AD18(p[c], 18, c);
-      pda[c] = AD18(pd[c], 18, 6 + c);
-      pdda[c] = AD18(pdd[c], 18, 12 + c);
-    }
-    legMotionT<AD18>(model_, chainPlatformMotionFromPoseRates<AD18>(pa, pda, pdda), qa, qda, qdda);
-    for (int i = 0; i < 6; ++i) {
-      dG.row(i) = qa[i].derivatives().transpose();
-      dG.row(6 + i) = qda[i].derivatives().transpose();
-      dG.row(12 + i) = qdda[i].derivatives().transpose();
-    }
+    const Eigen::PartialPivLU<Mat6> lu(lengthJacobian(model_, p));
+    const PoseRates rates = poseRates(model_, p, lu, qd, qdd);
+    pd = rates.pd;
+    pdd = rates.pdd;
+    dG = rates.dG;
   }
 
   Vec6T<AD24> pa, pda, pdda;

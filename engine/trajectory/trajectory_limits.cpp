@@ -79,12 +79,9 @@ LimitSummary::Entry& LimitSummary::at(int index, Kind kind) {
 
 double LimitSummary::worstMargin(Kind kind) const {
   if (kind == Kind::ConditionNumber) return condition.margin;
+  const std::size_t count = TrajectoryViolation::isMotionLimit(kind) ? coordinates.size() : actuators.size();
   double worst = std::numeric_limits<double>::infinity();
-  const auto& rows =
-      TrajectoryViolation::isMotionLimit(kind)
-          ? std::vector<std::array<Entry, TrajectoryViolation::kKindCount>>(coordinates.begin(), coordinates.end())
-          : actuators;
-  for (const auto& a : rows) worst = std::min(worst, a[static_cast<int>(kind)].margin);
+  for (std::size_t i = 0; i < count; ++i) worst = std::min(worst, at(static_cast<int>(i), kind).margin);
   return worst;
 }
 
@@ -324,7 +321,7 @@ void scanMotionLimits(const Model& model, Scanner& scanner, std::span<const doub
     // skipped here (Unreachable reports it).
     Eigen::VectorXd condition(static_cast<Eigen::Index>(poses.size()));
     for (std::size_t k = 0; k < poses.size(); ++k) {
-      const double value = analyzeJacobian(model, poses[k]).condition_number;
+      const double value = jacobianConditionNumber(model, poses[k]);
       condition[static_cast<Eigen::Index>(k)] = std::isfinite(value) ? value : kNaN;
     }
     scanner.scan(Kind::ConditionNumber, 0, condition.data(), 1, {-kInf, ml.max_condition_number});

@@ -183,11 +183,20 @@ void BM_AllAssemblyModesGeneral66(benchmark::State& state) {
 }
 BENCHMARK(BM_AllAssemblyModesGeneral66)->Unit(benchmark::kMillisecond);
 
+// The example's mechanism alone, its motion limits set aside.
+const Model& mechanismModel() {
+  static const Model model = [] {
+    Model m = hexapodModel();
+    m.motion_limits = MotionLimits{};
+    return m;
+  }();
+  return model;
+}
+
 // (6) Reachable positions at zero orientation on a 100 x 100 x 100 grid that
-// encloses the workspace.
-void BM_PositionWorkspace100Cubed(benchmark::State& state) {
+// encloses the workspace, of `model`.
+void positionWorkspace100Cubed(benchmark::State& state, const Model& model) {
   guarded(state, [&] {
-    const Model& model = hexapodModel();
     const Vec3 rpy = Vec3::Zero();
     const WorkspaceGrid grid = automaticPositionGrid(model, rpy, 100);
     std::int64_t reachable = 0;
@@ -201,6 +210,17 @@ void BM_PositionWorkspace100Cubed(benchmark::State& state) {
                             grid.counts[2]);
   });
 }
+// The mechanism's limits alone.
+void BM_PositionWorkspace100Cubed(benchmark::State& state) {
+  positionWorkspace100Cubed(state, mechanismModel());
+}
 BENCHMARK(BM_PositionWorkspace100Cubed)->Unit(benchmark::kMillisecond);
+
+// With the example's motion limits: the pose range and, at every point
+// within the other limits, the Jacobian's condition number.
+void BM_PositionWorkspace100CubedMotionLimits(benchmark::State& state) {
+  positionWorkspace100Cubed(state, hexapodModel());
+}
+BENCHMARK(BM_PositionWorkspace100CubedMotionLimits)->Unit(benchmark::kMillisecond);
 
 }  // namespace

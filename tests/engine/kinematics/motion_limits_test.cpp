@@ -64,15 +64,7 @@ TEST(MotionLimits, BadBlocksNameTheFieldAndTheExpectation) {
 
 TEST(MotionLimits, ABoundTheHomePoseAlreadyBreaksIsRefused) {
   // The steep geometry sits at condition 3.67 at home: a bound of 3 cannot hold anywhere near it.
-  json doc = test::exampleDocument("dlr_8dof.json");
-  json& platform = doc["platform"];
-  platform["geometry"]["base_radius"] = 1.2;
-  platform["geometry"]["platform_radius"] = 0.9;
-  platform["geometry"]["base_pair_angle_deg"] = 20.0;
-  platform["geometry"]["platform_pair_angle_deg"] = 20.0;
-  platform["home"]["position"] = {0.0, 0.0, 2.0};
-  platform["actuators"]["min"] = 1.75;
-  platform["actuators"]["max"] = 2.45;
+  const json doc = test::steepHexapodDocument();
   const std::string message = test::errorOf([&] {
     test::exampleWithMotionLimits({{"max_condition_number", 3.0}}, doc);
   });
