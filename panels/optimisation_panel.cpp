@@ -156,7 +156,7 @@ void drawSettings(workbench::AppState& state, OptimisationPanelState& panel,
           parseWorstCaseObjective(project->model, project->load_cases, objective, "objective");
       const WorstCaseOptions options = optimisationOptions(panel);
       const long revision = state.document.compiledRevision();
-      panel.running_solves = options.starts * static_cast<int>(options.signs.size());
+      panel.running_solves = (options.starts + options.screening_starts) * static_cast<int>(options.signs.size());
       panel.started = std::chrono::steady_clock::now();
       state.log.info("optimisation " + objective + ": N " + std::to_string(options.control_points) + ", t_end " +
                      std::to_string(options.t_end) + " s, " + std::to_string(options.starts) + " start(s) per sign");
@@ -190,11 +190,12 @@ void drawSettings(workbench::AppState& state, OptimisationPanelState& panel,
     for (const workbench::JobInfo& job : state.jobs.running())
       if (job.name == name) {
         ImGui::SameLine();
-        // The solver reports progress once per solve (a start of a sign): say which one runs.
-        const int solve = std::min(panel.running_solves, static_cast<int>(job.progress * panel.running_solves) + 1);
+        // The solves (starts of each sign, screening included) run several at once, one per
+        // core: the bar is their combined progress.
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - panel.started).count();
-        const std::string overlay = "solve " + std::to_string(solve) + " of " + std::to_string(panel.running_solves) +
-                                    ", " + std::to_string(static_cast<int>(elapsed)) + " s";
+        const std::string overlay = std::to_string(static_cast<int>(100.0 * job.progress)) + " % of " +
+                                    std::to_string(panel.running_solves) + " solves, " +
+                                    std::to_string(static_cast<int>(elapsed)) + " s";
         ImGui::ProgressBar(static_cast<float>(job.progress), {200, 0}, overlay.c_str());
         ImGui::SameLine();
         ImGui::BeginDisabled(job.cancel_requested);

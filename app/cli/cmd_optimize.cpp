@@ -34,6 +34,8 @@ struct OptimizeOptions {
   std::vector<std::string> move;  // empty: every motor
   int max_iterations = 1000;
   int stall_iterations = 50;
+  int workers = 0;
+  int screening_starts = 0;
   std::string out;
   bool json = false;
   std::vector<std::string> overrides;
@@ -83,6 +85,11 @@ JobSpec jobFromOptions(const Project& project, const OptimizeOptions& o) {
   spec.options.signs = signsOf(o.sign);
   spec.options.max_iterations = o.max_iterations;
   spec.options.stall_iterations = o.stall_iterations;
+  spec.options.workers = o.workers;
+  spec.options.screening_starts = o.screening_starts;
+  if (o.screening_starts != 0 && o.screening_starts < o.starts)
+    throw InputError(fmt::format("--screening-starts {}: fewer than --starts {}; expected 0 (off) or at least {}",
+                                 o.screening_starts, o.starts, o.starts));
   applyMove(project.model, o.move, spec.options);
   return {jobNameFor(o.objective), "optimize", spec};
 }
@@ -223,8 +230,10 @@ Command addOptimizeCommand(CLI::App& root) {
                   "1..100 (default 1)")
       ->check(wholeIn(1, 100, "starts per sign"))
       ->type_name("K");
-  app->add_option("--seed", options->seed,
-                  "Seed of the random starting motions (every start) and peak instants (starts 2..K), >= 0 (default 1)")
+  app->add_option(
+         "--seed", options->seed,
+         "Seed of the random starting motions and of the shift of the peak instants' quasi-random sequence, >= 0 "
+         "(default 1)")
       ->check(wholeIn(0, 9'007'199'254'740'992LL))  // 2^53: every integer up to it is exact in the text check
       ->type_name("S");
   app->add_option("--sign", options->sign, "Maximise the value, its negative or both (default both)")
@@ -242,6 +251,16 @@ Command addOptimizeCommand(CLI::App& root) {
                   "Stop a solve once its best feasible value has gained under 1e-5 (relative) over this many "
                   "iterations and no iterate went beyond it (status STALLED); 0 = off (default 50)")
       ->check(wholeIn(0, 100000, "iterations"))
+      ->type_name("N");
+  app->add_option("--screening-starts", options->screening_starts,
+                  "Screen this many starts per sign for 30 iterations each and solve the best --starts of them to "
+                  "the end; 0 = off, else at least --starts (default 0)")
+      ->check(wholeIn(0, 1000, "starts"))
+      ->type_name("S");
+  app->add_option("--workers", options->workers,
+                  "Solves at once, each start and sign in its own process, 0..256; 0 = one per available core "
+                  "(default 0). The results do not depend on it")
+      ->check(wholeIn(0, 256, "processes"))
       ->type_name("N");
   app->add_option("--out", options->out, "Output folder (created if needed)")->required()->type_name("DIR");
   app->add_flag("--json", options->json, "Print the job's results.json entry instead of the table");

@@ -70,6 +70,7 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
   motorDutyMetrics(duties, outcome.metrics, outcome.units);
   outcome.tables = {{"runs", worstCaseRunsTable(result)}, {"active_limits", worstCaseActiveLimits(result)}};
   if (!duties.empty()) outcome.tables["motor_duty"] = motorDutyTable(duties);
+  if (!result.screening.empty()) outcome.tables["screening"] = worstCaseScreeningTable(result);
   if (load_case) outcome.tables["load_case"] = load_table;
   outcome.figures = worstCaseFigures(inputs, result, stem);
   if (!duties.empty()) {

@@ -255,6 +255,24 @@ nlohmann::json worstCaseRunsTable(const WorstCaseResult& result) {
   return runs;
 }
 
+nlohmann::json worstCaseScreeningTable(const WorstCaseResult& result) {
+  const std::string u = unitKeySuffix(result.unit);
+  nlohmann::json rows = nlohmann::json::array();
+  for (const WorstCaseRun& run : result.screening) {
+    bool continued = false;
+    for (const WorstCaseRun& full : result.runs)
+      continued = continued || (full.sign == run.sign && full.start == run.start);
+    rows.push_back({{"start", run.start + 1},
+                    {"sign", signWord(run.sign)},
+                    {"peak_instant_s", run.peak_instant_s},
+                    {"value_at_instant_" + u, nullable(run.optimiser_value)},
+                    {"iterations", run.solve.iterations},
+                    {"wall_time_s", run.solve.wall_time_s},
+                    {"continued", continued}});
+  }
+  return rows;
+}
+
 nlohmann::json worstCaseActiveLimits(const WorstCaseResult& result) {
   nlohmann::json limits = nlohmann::json::object();
   for (const WorstCaseSign& sign : result.signs) {
@@ -430,8 +448,12 @@ void worstCaseMetrics(const Model& model, const WorstCaseResult& result, nlohman
     metrics[s + "_ipopt_status"] = signStatus(result, sign);
     if (best) peakStateMetrics(model, sign.motion, best->peak_time_s, s, metrics, units);
   }
-  SolveStatistics total;
-  for (const WorstCaseRun& run : result.runs) {
+  SolveStatistics total;  // every solve, screening included: what the job cost
+  std::vector<const WorstCaseRun*> solves;
+  for (const auto* runs : {&result.screening, &result.runs})
+    for (const WorstCaseRun& run : *runs) solves.push_back(&run);
+  for (const WorstCaseRun* solve : solves) {
+    const WorstCaseRun& run = *solve;
     total.iterations += run.solve.iterations;
     total.objective_evaluations += run.solve.objective_evaluations;
     total.gradient_evaluations += run.solve.gradient_evaluations;
@@ -446,6 +468,7 @@ void worstCaseMetrics(const Model& model, const WorstCaseResult& result, nlohman
   metrics["jacobian_evaluations"] = total.jacobian_evaluations;
   put(metrics, units, "solve_time_s", total.wall_time_s, "s");
   metrics["starts"] = result.options.starts;
+  metrics["screening_starts"] = result.options.screening_starts;
 }
 
 std::vector<SignDuty> worstCaseMotorDuties(const Model& model, const MotorInputs& inputs,

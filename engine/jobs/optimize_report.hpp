@@ -40,6 +40,12 @@ void writeWorstCaseMotionCsv(const Model& model, const MotorInputs& inputs, cons
 // constraint_samples.
 nlohmann::json worstCaseRunsTable(const WorstCaseResult& result);
 
+// One row per screening solve (WorstCaseOptions::screening_starts): start
+// (1-based), sign, peak_instant_s, value_at_instant_<u> (the value at t* it
+// reached, feasible or not), iterations, wall_time_s, continued (one of the
+// starts solved to the end). Empty without screening.
+nlohmann::json worstCaseScreeningTable(const WorstCaseResult& result);
+
 // {"positive": [ActiveLimit objects of the sign's best run], ...}.
 nlohmann::json worstCaseActiveLimits(const WorstCaseResult& result);
 

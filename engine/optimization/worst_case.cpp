@@ -5,16 +5,19 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <sstream>
 
 #include "engine/core/error.hpp"
+#include "engine/core/process_pool.hpp"
 #include "engine/dynamics/inverse_dynamics.hpp"
 #include "engine/dynamics/serial_chain.hpp"
 #include "engine/kinematics/kinematics.hpp"
 #include "engine/optimization/ipopt_solve.hpp"
 #include "engine/optimization/worst_case_eval.hpp"
 #include "engine/optimization/worst_case_problem.hpp"
+#include "engine/optimization/worst_case_wire.hpp"
 
 namespace stewart {
 namespace {
@@ -62,6 +65,10 @@ void checkOptions(const WorstCaseOptions& o) {
   if (o.constraint_samples_per_span < 1) fail("constraint_samples_per_span must be at least 1");
   if (o.verification_density < 1) fail("verification_density must be at least 1");
   if (o.max_iterations < 1) fail("max_iterations must be at least 1");
+  if (o.screening_starts != 0 && o.screening_starts < o.starts)
+    fail(std::to_string(o.screening_starts) + " screening starts, expected 0 (off) or at least starts (" +
+         std::to_string(o.starts) + ")");
+  if (o.screening_iterations < 1) fail("screening_iterations must be at least 1");
   if (o.stall_iterations < 0) fail("stall_iterations must be >= 0 (0 = no stall stop)");
   if (!(o.stall_tolerance > 0.0)) fail("stall_tolerance must be > 0");
   if (!(o.tolerance > 0.0)) fail("tolerance must be > 0");
@@ -465,17 +472,34 @@ double nearestInteriorKnot(const CubicBSpline& spline, double t) {
   return spline.knot(j + CubicBSpline::kDegree);
 }
 
-// Start 0: close to the neutral motion, at the knot nearest t_end / 2; the
-// others: smooth random motions as large as the linear limits allow, at
-// random knots.
-std::vector<StartSetup> startSetups(const MotorInputs& inputs, const WorstCaseOptions& o) {
+// The van der Corput sequence in base 2 (the first coordinate of Halton's and
+// Sobol's): 1/2, 1/4, 3/4, 1/8, 5/8, ...; any first k points split [0, 1)
+// into gaps within a factor of 2 of each other (Niederreiter 1992, ch. 3).
+double vanDerCorput(unsigned k) {
+  double value = 0.0, digit = 0.5;
+  for (; k > 0; k >>= 1, digit *= 0.5)
+    if (k & 1u) value += digit;
+  return value;
+}
+
+// Start k's instant t* is the knot nearest (0.25 + 0.5 u_k) t_end, u_k =
+// frac(vdc(k) + r): the van der Corput sequence turned by a shift r drawn from
+// the seed (a Cranley-Patterson rotation), so that the instants of any
+// number of starts cover the window evenly and every seed gives another set.
+// Start 0 moves close to the neutral motion, the others are smooth random
+// motions as large as the linear limits allow.
+std::vector<StartSetup> startSetups(const MotorInputs& inputs, const WorstCaseOptions& o, int count) {
   std::mt19937_64 rng(o.seed);
-  std::uniform_real_distribution<double> instant(0.25, 0.75);
+  std::mt19937_64 rotation_rng(o.seed ^ 0x9e3779b97f4a7c15ull);  // apart from the motions' draws
+  const double rotation = std::uniform_real_distribution<double>(0.0, 1.0)(rotation_rng);
+  auto instant = [&](int k) {
+    const double u = vanDerCorput(static_cast<unsigned>(k)) + rotation;
+    return 0.25 + 0.5 * (u - std::floor(u));
+  };
   std::vector<StartSetup> starts;
   const int n = inputs.spline.controlPointCount();
-  for (int k = 0; k < o.starts; ++k) {
-    StartSetup s{nearestInteriorKnot(inputs.spline, 0.5 * o.t_end), inputs.neutralControlPoints()};
-    if (k > 0) s.peak_time = nearestInteriorKnot(inputs.spline, instant(rng) * o.t_end);
+  for (int k = 0; k < count; ++k) {
+    StartSetup s{nearestInteriorKnot(inputs.spline, instant(k) * o.t_end), inputs.neutralControlPoints()};
     if (k < static_cast<int>(o.peak_times.size())) s.peak_time = o.peak_times[k];
     // Start 0 moves a tenth of the way: the neutral motion itself is a
     // stationary point of objectives that vanish at rest by symmetry.
@@ -525,7 +549,8 @@ struct RunContext {
   std::function<void(double)> progress;  // fraction of this run
 };
 
-WorstCaseRun solveRun(const RunContext& c, int start, int sign, const StartSetup& setup, MotionSamples& motion) {
+WorstCaseRun solveRun(const RunContext& c, int start, int sign, const StartSetup& setup) {
+  MotionSamples motion;
   WorstCaseRun run;
   run.start = start;
   run.sign = sign;
@@ -548,8 +573,10 @@ WorstCaseRun solveRun(const RunContext& c, int start, int sign, const StartSetup
     settings.log = c.options.ipopt_log;
     settings.print_level = c.options.ipopt_print_level;
     settings.cancel = c.cancel;
+    const int iterations_before = run.solve.iterations;  // of earlier rounds: the fraction never falls back
     settings.on_iteration = [&](int iteration) {
-      if (c.progress) c.progress(std::min(1.0, static_cast<double>(iteration) / c.options.max_iterations));
+      if (c.progress)
+        c.progress(std::min(1.0, static_cast<double>(iterations_before + iteration) / c.options.max_iterations));
     };
     const IpoptOutcome out = optimization_detail::solveWithIpopt(problem, x0, settings);
     const int offset = run.history.empty() ? 0 : run.history.back().iteration + 1;
@@ -610,7 +637,7 @@ WorstCaseRun solveRun(const RunContext& c, int start, int sign, const StartSetup
   return run;
 }
 
-void summariseSign(WorstCaseResult& result, WorstCaseSign& sign, std::vector<MotionSamples>& motions) {
+void summariseSign(WorstCaseResult& result, WorstCaseSign& sign, const RunContext& context) {
   std::vector<double> peaks;
   int best_feasible = -1;
   for (std::size_t r = 0; r < result.runs.size(); ++r) {
@@ -625,7 +652,11 @@ void summariseSign(WorstCaseResult& result, WorstCaseSign& sign, std::vector<Mot
     if (run.ok()) peaks.push_back(run.peak_value);
   }
   sign.best_run = best_feasible;
-  if (best_feasible >= 0) sign.motion = std::move(motions[best_feasible]);
+  // Sampled again from the control points: the same function of the same
+  // numbers as the run's own verification, wherever the run was solved.
+  if (best_feasible >= 0)
+    sign.motion = sampleMotion(context.model, context.inputs, result.runs[best_feasible].control, context.objective,
+                               context.verification_times, context.options.gravity);
   sign.converged_runs = static_cast<int>(peaks.size());
   if (peaks.empty()) return;
   std::sort(peaks.begin(), peaks.end(), [&](double a, double b) { return sign.sign * a > sign.sign * b; });
@@ -633,6 +664,95 @@ void summariseSign(WorstCaseResult& result, WorstCaseSign& sign, std::vector<Mot
   sign.worst = peaks.back();
   const std::size_t mid = peaks.size() / 2;
   sign.median = peaks.size() % 2 ? peaks[mid] : 0.5 * (peaks[mid - 1] + peaks[mid]);
+}
+
+// One solve to do: a start of a sign from its starting motion.
+struct RunRequest {
+  int start;
+  int sign;
+  StartSetup setup;
+};
+
+// One process does the solves one after another (a cancel stops the current
+// solve and skips the rest).
+std::vector<WorstCaseRun> solveRunsHere(RunContext& context, const std::vector<RunRequest>& requests,
+                                        const WorstCaseProgress& progress) {
+  std::vector<WorstCaseRun> runs;
+  for (const RunRequest& request : requests) {
+    if (context.cancel && context.cancel->load()) return runs;
+    const double done = static_cast<double>(runs.size()) / requests.size();
+    context.progress = [&](double f) {
+      if (progress) progress(done + f / requests.size());
+    };
+    runs.push_back(solveRun(context, request.start, request.sign, request.setup));
+  }
+  return runs;
+}
+
+// Each solve in its own worker process, `workers` at a time; the runs come
+// back in request order, as from solveRunsHere. A cancel kills the running
+// solves: they are left out.
+std::vector<WorstCaseRun> solveRunsInProcesses(RunContext& context, const std::vector<RunRequest>& requests,
+                                               int workers, const WorstCaseProgress& progress) {
+  const int total = static_cast<int>(requests.size());
+  const ProcessTask task = [&](int index, const TaskProgress& report) {
+    context.progress = report;
+    const RunRequest& request = requests[index];
+    return optimization_detail::encodeRun(solveRun(context, request.start, request.sign, request.setup));
+  };
+  std::vector<double> fractions(total, 0.0);
+  const auto report = [&](int index, double f) {
+    fractions[index] = f;
+    if (progress) progress(std::accumulate(fractions.begin(), fractions.end(), 0.0) / total);
+  };
+  std::vector<WorstCaseRun> runs;
+  for (ProcessTaskResult& r : runInProcesses(total, workers, task, report, context.cancel)) {
+    if (r.status == ProcessTaskResult::Status::InputError) throw InputError(r.message);
+    if (r.status == ProcessTaskResult::Status::Failed)
+      throw std::runtime_error("worst-case optimisation: a solve failed in its worker process: " + r.message);
+    if (r.status == ProcessTaskResult::Status::Done) runs.push_back(optimization_detail::decodeRun(r.bytes));
+  }
+  return runs;
+}
+
+std::vector<WorstCaseRun> solveRuns(RunContext& context, const std::vector<RunRequest>& requests, int workers,
+                                    const WorstCaseProgress& progress) {
+  if (requests.empty()) return {};
+  return std::min<std::size_t>(workers, requests.size()) <= 1
+             ? solveRunsHere(context, requests, progress)
+             : solveRunsInProcesses(context, requests, workers, progress);
+}
+
+// Every start of every sign, sign-major.
+std::vector<RunRequest> allRequests(const std::vector<int>& signs, const std::vector<StartSetup>& starts) {
+  std::vector<RunRequest> requests;
+  for (int sign : signs)
+    for (std::size_t k = 0; k < starts.size(); ++k) requests.push_back({static_cast<int>(k), sign, starts[k]});
+  return requests;
+}
+
+// Per sign, the `keep` screening runs that reached the largest value at their
+// t* (feasible or not: after a few iterations the point is rarely exactly
+// feasible yet), continued from the motion each reached.
+std::vector<RunRequest> bestScreened(const std::vector<WorstCaseRun>& screening, const std::vector<int>& signs,
+                                     int keep) {
+  std::vector<RunRequest> requests;
+  for (int sign : signs) {
+    std::vector<const WorstCaseRun*> of_sign;
+    for (const WorstCaseRun& run : screening)
+      if (run.sign == sign && std::isfinite(run.optimiser_value)) of_sign.push_back(&run);
+    std::stable_sort(of_sign.begin(), of_sign.end(), [&](const WorstCaseRun* a, const WorstCaseRun* b) {
+      return sign * a->optimiser_value > sign * b->optimiser_value;
+    });
+    for (int k = 0; k < keep && k < static_cast<int>(of_sign.size()); ++k)
+      requests.push_back({of_sign[k]->start, sign, StartSetup{of_sign[k]->peak_instant_s, of_sign[k]->control}});
+  }
+  return requests;
+}
+
+int workerCount(const WorstCaseOptions& o, int solves) {
+  if (o.derivative_test || !o.ipopt_log.empty()) return 1;  // one log file, one checker output
+  return std::clamp(o.workers > 0 ? o.workers : availableCores(), 1, solves);
 }
 
 std::string resultMessage(const WorstCaseResult& result) {
@@ -692,24 +812,38 @@ WorstCaseResult solveWorstCase(const Model& model, const WorstCaseObjective& obj
                      options.t_end / verification_intervals,
                      cancel,
                      {}};
-  const std::vector<StartSetup> starts = startSetups(inputs, options);
-  const int total = static_cast<int>(options.signs.size()) * options.starts;
-  std::vector<MotionSamples> motions;
-  for (int sign : options.signs)
-    for (int k = 0; k < options.starts; ++k) {
-      if (cancel && cancel->load()) break;
-      const double done = static_cast<double>(result.runs.size()) / total;
-      context.progress = [&](double f) {
-        if (progress) progress(done + f / total);
-      };
-      motions.emplace_back();
-      result.runs.push_back(solveRun(context, k, sign, starts[k], motions.back()));
-    }
+  const int screening = options.screening_starts;
+  const std::vector<StartSetup> starts = startSetups(inputs, options, screening > 0 ? screening : options.starts);
+  const int solves =
+      static_cast<int>(options.signs.size()) * (screening > 0 ? screening + options.starts : options.starts);
+  const int workers = workerCount(options, solves);
+  if (screening > 0) {
+    // Screening: every start for a few iterations, as it is (no refinement,
+    // no move of t*), then the best `starts` of each sign solved to the end.
+    WorstCaseOptions screen = options;
+    screen.max_iterations = options.screening_iterations;
+    screen.refinement_rounds = 0;
+    screen.peak_search_rounds = 0;
+    screen.stall_iterations = 0;
+    RunContext screen_context{
+        model, inputs, objective, screen, scale, context.verification_times, context.verification_spacing, cancel, {}};
+    // Progress by iterations: a screen is screening_iterations, a full solve counted as a few times that.
+    const double share = static_cast<double>(screening) / (screening + 4.0 * options.starts);
+    result.screening = solveRuns(screen_context, allRequests(options.signs, starts), workers, [&](double f) {
+      if (progress) progress(share * f);
+    });
+    result.runs =
+        solveRuns(context, bestScreened(result.screening, options.signs, options.starts), workers, [&](double f) {
+          if (progress) progress(share + (1.0 - share) * f);
+        });
+  } else {
+    result.runs = solveRuns(context, allRequests(options.signs, starts), workers, progress);
+  }
   result.ok = true;
   for (int sign : options.signs) {
     WorstCaseSign s;
     s.sign = sign;
-    summariseSign(result, s, motions);
+    summariseSign(result, s, context);
     result.ok = result.ok && s.best_run >= 0 && s.converged_runs > 0;
     result.signs.push_back(std::move(s));
   }

@@ -7,8 +7,8 @@
 // velocity and acceleration limits of every motor and the joint cone limits.
 //
 // The max over time. A solve maximises the value at a fixed instant t*
-// (options.peak_times, or the knot nearest t_end/2 for the first start and
-// knots drawn in [0.25, 0.75] t_end for the others; accelerations are
+// (options.peak_times, or knots spread over [0.25, 0.75] t_end by a turned
+// van der Corput sequence, startSetups in worst_case.cpp; accelerations are
 // piecewise linear, so inertial peaks fall on knots): max over motions of max over t equals
 // max over t* of (max over motions of the value at t*), and each inner
 // problem is smooth. When the solved motion peaks elsewhere on the
@@ -71,8 +71,8 @@ WorstCaseObjective parseWorstCaseObjective(const Model& model, const std::vector
 struct WorstCaseOptions {
   int control_points = 30;           // N per motor (paper 000: 30)
   double t_end = 5.0;                // s (paper 000: 5 s for axis 7, 3 s for axis 8)
-  int starts = 1;                    // K per sign
-  std::uint64_t seed = 1;            // the random starting motions (every start) and peak instants (starts 2..K)
+  int starts = 1;                    // K per sign (solved to the end)
+  std::uint64_t seed = 1;            // the random starting motions and the turn of the instants' sequence
   std::vector<int> signs = {1, -1};  // maximise +value, -value, or both (reported separately)
   std::vector<double> peak_times;    // s: t* of start k (k < size, used as given), else the default above
   bool move_hexapod = true;          // false: legs held at neutral
@@ -92,6 +92,19 @@ struct WorstCaseOptions {
   // went beyond it by more. 0 iterations = off (run to tolerance or limit).
   int stall_iterations = 50;
   double stall_tolerance = 1e-5;
+  // Screening (0 = off): screening_starts starting motions per sign, each
+  // solved for screening_iterations iterations only (no refinement, no move
+  // of t*); the `starts` of each sign that reached the largest value at their
+  // t* go on from where they stopped to a full solve. Where local optima are
+  // many (the example's axis 8: 24 full starts reach 8 different peaks) this
+  // tries many more starting motions and instants for the same time.
+  int screening_starts = 0;
+  int screening_iterations = 30;
+  // Solves run at once, each start and sign in its own process
+  // (engine/core/process_pool.hpp; MUMPS is not thread-safe); 0 = one per
+  // core this process may use. The results do not depend on it. A derivative
+  // test or an Ipopt log runs the solves one after another, in this process.
+  int workers = 0;
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);
   // Test support: run Ipopt's first-order derivative checker before each
   // solve and write Ipopt's output (print level ipopt_print_level) to ipopt_log.
@@ -221,7 +234,10 @@ struct WorstCaseResult {
   std::string unit;       // "N m" or "N"
   StaticEstimate static_estimate;
   WorstCaseOptions options;
-  std::vector<WorstCaseRun> runs;    // sign-major: every start of the first sign, then the second
+  std::vector<WorstCaseRun> runs;  // sign-major: every start of the first sign, then the second
+  // With screening: every screening solve, sign-major (runs then holds the
+  // continued solves; WorstCaseRun::start is the screening start's index).
+  std::vector<WorstCaseRun> screening;
   std::vector<WorstCaseSign> signs;  // in options.signs order
   // Every sign has a feasible best run and at least one start that
   // converged to a feasible point (the best may be another, unconverged one:

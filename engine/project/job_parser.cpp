@@ -531,6 +531,12 @@ JobVariant parseOptimizeJob(ObjectReader& job, const JobContext& context) {
   o.max_wall_time_s = job.number("max_wall_time_s", o.max_wall_time_s, nonNegative("s"));
   o.stall_iterations = job.integer("stall_iterations", o.stall_iterations, 0, 100000);
   o.stall_tolerance = job.number("stall_tolerance", o.stall_tolerance, closedRange(1e-12, 0.1, ""));
+  o.workers = job.integer("workers", o.workers, 0, 256);
+  o.screening_starts = job.integer("screening_starts", o.screening_starts, 0, 1000);
+  if (o.screening_starts != 0 && o.screening_starts < o.starts)
+    fail(job.at("screening_starts"), "fewer than the starts solved to the end", o.screening_starts,
+         "0 (no screening) or at least starts (" + std::to_string(o.starts) + ")");
+  o.screening_iterations = job.integer("screening_iterations", o.screening_iterations, 1, 10000);
   return spec;
 }
 

@@ -456,12 +456,6 @@ std::string largerSign(const json& metrics) {
              : "negative";
 }
 
-// The README's figures for the example's worst cases (`stewart run
-// projects/dlr_8dof.json --jobs worst_case_axis7,worst_case_axis8`, section
-// "Worst-case motor torque"), each to the precision it is printed with:
-// axis 7 7.36 kN m, 6.5 times alpha I = 1134 N m, at 3.70 s, its three starts
-// within 1.0 %; axis 8 5.55 kN m, 4.3 times alpha I + M_L = 1275 N m, its
-// starts from 4.42 kN m.
 // Motor-side sizing of axis 8 alone (the hand-derivable case above) with a
 // catalogue-style motor behind a lossy gear: the job's motor figures equal the
 // gear formula applied by hand to its own trajectory file, and the verdict
@@ -527,6 +521,12 @@ TEST(OptimizeJobMotor, TheMotorDutyFollowsTheGearFromTheTrajectoryFile) {
   EXPECT_NEAR(big.metrics["positive_motor_intermittent_margin"].get<double>(), 0.5, 1e-6);
 }
 
+// The README's figures for the example's worst cases (`stewart run
+// projects/dlr_8dof.json --jobs worst_case_axis7,worst_case_axis8`, section
+// "Worst-case motor torque"), each to the precision it is printed with:
+// axis 7 6.73 kN m, 5.93 times alpha I = 1134 N m, at 1.85 s, its three starts
+// within 1.7 %; axis 8 4.19 kN m, 3.28 times alpha I + M_L = 1275 N m, the
+// three screened starts from 4.17 kN m.
 TEST(OptimizeJobExample, Issue14Case12_WorstCasesOfTheExampleMatchTheReadmeFigures) {
   const Project p = loadProject(test::sourceDir() / "projects" / "dlr_8dof.json");
   test::TempDir dir;
@@ -534,31 +534,55 @@ TEST(OptimizeJobExample, Issue14Case12_WorstCasesOfTheExampleMatchTheReadmeFigur
   ASSERT_EQ(axis7.status, "ok") << axis7.message;
   const json& m7 = axis7.metrics;
   const std::string s7 = largerSign(m7);
-  EXPECT_NEAR(std::abs(m7[s7 + "_peak_N_m"].get<double>()), 6.71e3, 0.005e3) << m7.dump();
-  EXPECT_NEAR(m7[s7 + "_ratio_to_static"].get<double>(), 5.9, 0.05);
+  EXPECT_NEAR(std::abs(m7[s7 + "_peak_N_m"].get<double>()), 6.73e3, 0.005e3) << m7.dump();
+  EXPECT_NEAR(m7[s7 + "_ratio_to_static"].get<double>(), 5.93, 0.005);
   EXPECT_NEAR(m7["static_estimate_N_m"].get<double>(), 1134.0, 0.5);
-  EXPECT_NEAR(m7[s7 + "_peak_time_s"].get<double>(), 3.52, 0.005);
-  // Where the README says the peak is: 0.17 m above home, yawed -12.5 deg, condition 2.06.
-  EXPECT_NEAR(m7[s7 + "_peak_z_offset_m"].get<double>(), 0.17, 0.005);
-  EXPECT_NEAR(m7[s7 + "_peak_yaw_offset_rad"].get<double>() * 180.0 / std::numbers::pi, -12.5, 0.1);
-  EXPECT_NEAR(m7[s7 + "_peak_condition_number"].get<double>(), 2.06, 0.005);
+  EXPECT_NEAR(m7[s7 + "_peak_time_s"].get<double>(), 1.85, 0.005);
+  // Where the README says the peak is: 0.20 m above home, 0.29 m to the side,
+  // rolled -11.5 deg, yawed 9.6 deg, condition 2.08.
+  EXPECT_NEAR(m7[s7 + "_peak_z_offset_m"].get<double>(), 0.20, 0.005);
+  EXPECT_NEAR(m7[s7 + "_peak_x_offset_m"].get<double>(), -0.29, 0.005);
+  EXPECT_NEAR(m7[s7 + "_peak_roll_offset_rad"].get<double>() * 180.0 / std::numbers::pi, -11.5, 0.1);
+  EXPECT_NEAR(m7[s7 + "_peak_yaw_offset_rad"].get<double>() * 180.0 / std::numbers::pi, 9.6, 0.1);
+  EXPECT_NEAR(m7[s7 + "_peak_condition_number"].get<double>(), 2.08, 0.005);
   for (const char* sign : {"positive", "negative"}) {
     SCOPED_TRACE(sign);
     const double best = std::abs(m7[std::string(sign) + "_best_N_m"].get<double>());
     const double worst = std::abs(m7[std::string(sign) + "_worst_N_m"].get<double>());
-    EXPECT_LE((best - worst) / best, 0.014);
+    EXPECT_LE((best - worst) / best, 0.017);
   }
 
   const JobOutcome axis8 = runJob(p, jobNamed(p, "worst_case_axis8"), dir.path());
   ASSERT_EQ(axis8.status, "ok") << axis8.message;
   const json& m8 = axis8.metrics;
   const std::string s8 = largerSign(m8);
-  EXPECT_NEAR(std::abs(m8[s8 + "_peak_N_m"].get<double>()), 3.93e3, 0.005e3) << m8.dump();
-  EXPECT_NEAR(m8[s8 + "_ratio_to_static"].get<double>(), 3.1, 0.05);
+  EXPECT_NEAR(std::abs(m8[s8 + "_peak_N_m"].get<double>()), 4.19e3, 0.005e3) << m8.dump();
+  EXPECT_NEAR(m8[s8 + "_ratio_to_static"].get<double>(), 3.28, 0.005);
   EXPECT_NEAR(m8["static_estimate_N_m"].get<double>(), 1275.0, 0.5);
   const double lowest =
       std::min(std::abs(m8["positive_worst_N_m"].get<double>()), std::abs(m8["negative_worst_N_m"].get<double>()));
-  EXPECT_NEAR(lowest, 3.63e3, 0.005e3);
+  EXPECT_NEAR(lowest, 4.17e3, 0.005e3);  // the three screened starts solved to the end
+  // Axis 8's peak at the edge of the envelope: 0.45 m to the side (y at its limit), 0.29 m below home.
+  EXPECT_NEAR(std::abs(m8[s8 + "_peak_y_offset_m"].get<double>()), 0.45, 0.001);
+  EXPECT_NEAR(m8[s8 + "_peak_z_offset_m"].get<double>(), -0.29, 0.005);
+}
+
+// Global-optimum evidence (issue 16 part 7): with the example's screening, two
+// further seeds find the same axis-8 worst case, both signs, within 0.1 %
+// (the example's own seed 1 is the test above). Without screening, the 3
+// starts of seed 1 reach 4.17 and -3.90 kN m.
+TEST(OptimizeJobExample, Issue16Case7_Axis8WorstCaseIsFoundWithEverySeed) {
+  const Project p = loadProject(test::sourceDir() / "projects" / "dlr_8dof.json");
+  for (int seed : {2, 3}) {
+    SCOPED_TRACE(seed);
+    JobSpec job = jobNamed(p, "worst_case_axis8");
+    std::get<OptimizeJobSpec>(job.spec).options.seed = static_cast<std::uint64_t>(seed);
+    test::TempDir dir;
+    const JobOutcome outcome = runJob(p, job, dir.path());
+    ASSERT_EQ(outcome.status, "ok") << outcome.message;
+    EXPECT_NEAR(outcome.metrics["positive_peak_N_m"].get<double>(), 4187.0, 4.0) << outcome.message;
+    EXPECT_NEAR(outcome.metrics["negative_peak_N_m"].get<double>(), -4187.0, 4.0) << outcome.message;
+  }
 }
 
 TEST(OptimizeJobReport, RoundOffAtRestGivesNoRatio) {

@@ -106,7 +106,9 @@ TEST(MotionLimits, IkReportsTheConditionBoundExactlyWhereTheJacobianExceedsIt) {
     const double condition = analyzeJacobian(model, pose).condition_number;
     const auto found = ofKind(ik, LimitViolation::Kind::ConditionNumber);
     ASSERT_EQ(found.size(), condition > 2.2 ? 1u : 0u) << "condition " << condition;
-    if (!found.empty()) EXPECT_DOUBLE_EQ(found[0].value, condition);
+    if (!found.empty()) {
+      EXPECT_DOUBLE_EQ(found[0].value, condition);
+    }
     (condition > 2.2 ? above : below) += 1;
   }
   EXPECT_GT(above, 20);  // both sides of the bound were visited

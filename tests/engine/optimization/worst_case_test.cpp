@@ -122,6 +122,115 @@ TEST(WorstCase, SingleVerticalAxisFindsAlphaMaxTimesInertia) {
   EXPECT_NEAR(r.runs[r.signs[1].best_run].peak_value, -expected, 1e-4 * expected) << r.message;
 }
 
+// The solves in worker processes give the runs of the solves one after
+// another, bit for bit: the same control points, values, statistics and
+// iterate history, in the same order, and the same best motion.
+TEST(WorstCase, WorkerProcessesGiveTheSameRunsAsOneProcess) {
+  const Model model = dlr();
+  WorstCaseOptions o;
+  o.control_points = 10;
+  o.t_end = 3.0;
+  o.starts = 2;
+  o.max_iterations = 40;
+  o.workers = 1;
+  const WorstCaseResult here = solveWorstCase(model, axisObjective(0), o);
+  o.workers = 3;
+  std::vector<double> progress;
+  const WorstCaseResult spread = solveWorstCase(model, axisObjective(0), o, [&](double f) { progress.push_back(f); });
+  ASSERT_EQ(here.runs.size(), 4u);
+  ASSERT_EQ(spread.runs.size(), here.runs.size());
+  for (std::size_t r = 0; r < here.runs.size(); ++r) {
+    const WorstCaseRun &a = here.runs[r], &b = spread.runs[r];
+    EXPECT_EQ(a.start, b.start);
+    EXPECT_EQ(a.sign, b.sign);
+    EXPECT_EQ(a.control, b.control) << r;
+    EXPECT_EQ(a.peak_value, b.peak_value);
+    EXPECT_EQ(a.peak_time_s, b.peak_time_s);
+    EXPECT_EQ(a.optimiser_value, b.optimiser_value);
+    EXPECT_EQ(a.solve.status, b.solve.status);
+    EXPECT_EQ(a.solve.iterations, b.solve.iterations);
+    EXPECT_EQ(a.feasible, b.feasible);
+    EXPECT_EQ(a.limits.worst, b.limits.worst);
+    EXPECT_EQ(a.limits.active.size(), b.limits.active.size());
+    ASSERT_EQ(a.history.size(), b.history.size());
+    for (std::size_t i = 0; i < a.history.size(); ++i) EXPECT_EQ(a.history[i].objective, b.history[i].objective);
+  }
+  for (std::size_t s = 0; s < here.signs.size(); ++s) {
+    EXPECT_EQ(here.signs[s].best_run, spread.signs[s].best_run);
+    EXPECT_EQ(here.signs[s].motion.value, spread.signs[s].motion.value);
+  }
+  EXPECT_EQ(here.message, spread.message);
+  ASSERT_FALSE(progress.empty());
+  EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
+  EXPECT_EQ(progress.back(), 1.0);
+}
+
+// Screening: every starting motion solved for a few iterations, and the
+// ones that got furthest (largest value at their t*, per sign) go on to a
+// full solve from where they stopped.
+TEST(WorstCase, ScreeningContinuesTheStartsThatGotFurthest) {
+  const Model model = dlr();
+  WorstCaseOptions o;
+  o.control_points = 10;
+  o.t_end = 3.0;
+  o.starts = 2;
+  o.screening_starts = 5;
+  o.screening_iterations = 4;
+  const WorstCaseResult r = solveWorstCase(model, axisObjective(1), o);
+  ASSERT_EQ(r.screening.size(), 10u);
+  ASSERT_EQ(r.runs.size(), 4u);
+  for (const WorstCaseRun& screen : r.screening) EXPECT_LE(screen.solve.iterations, 4);
+  for (int sign : {1, -1}) {
+    std::vector<std::pair<double, int>> reached;  // sign * value, start
+    for (const WorstCaseRun& screen : r.screening)
+      if (screen.sign == sign) reached.push_back({sign * screen.optimiser_value, screen.start});
+    std::sort(reached.rbegin(), reached.rend());
+    std::vector<int> continued;
+    for (const WorstCaseRun& run : r.runs)
+      if (run.sign == sign) continued.push_back(run.start);
+    EXPECT_EQ(continued, (std::vector<int>{reached[0].second, reached[1].second})) << "sign " << sign;
+  }
+  // The full solves go on past the screening's iteration cap, from its motion.
+  EXPECT_GT(r.runs[0].solve.iterations, 4);
+  EXPECT_TRUE(r.ok) << r.message;
+  o.screening_starts = 1;
+  EXPECT_NE(test::errorOf([&] { solveWorstCase(model, axisObjective(1), o); }).find("at least starts (2)"),
+            std::string::npos);
+}
+
+// The instants t* of the starts: knots in [0.25, 0.75] t_end, spread by the
+// turned van der Corput sequence (no two of the first four in one quarter of the
+// window), and another set for another seed.
+TEST(WorstCase, StartInstantsCoverTheWindowEvenly) {
+  const Model model = dlr();
+  WorstCaseOptions o;
+  o.control_points = 30;
+  o.t_end = 5.0;
+  o.starts = 4;
+  o.screening_starts = 4;
+  o.screening_iterations = 1;
+  o.signs = {1};
+  std::vector<double> first;
+  for (std::uint64_t seed : {1u, 2u}) {
+    o.seed = seed;
+    const WorstCaseResult r = solveWorstCase(model, axisObjective(0), o);
+    std::vector<int> quarter_count(4, 0);
+    std::vector<double> instants;
+    for (const WorstCaseRun& screen : r.screening) {
+      const double u = (screen.peak_instant_s / o.t_end - 0.25) / 0.5;
+      EXPECT_GE(u, -0.05);
+      EXPECT_LE(u, 1.05);
+      quarter_count[std::clamp(static_cast<int>(u * 4), 0, 3)] += 1;
+      instants.push_back(screen.peak_instant_s);
+    }
+    EXPECT_EQ(quarter_count, (std::vector<int>{1, 1, 1, 1})) << "seed " << seed;
+    if (seed == 1)
+      first = instants;
+    else
+      EXPECT_NE(instants, first);
+  }
+}
+
 // The whole platform: the hexapod's motion raises the worst case well above
 // alpha I + M_L (paper 000, Figure 2); the optimiser's peak is reproduced
 // by the independent inverse dynamics on a grid ten times as fine, where
@@ -176,13 +285,18 @@ double expectWithinMotionLimits(const Model& model, const MotionSamples& s) {
     for (int c = 0; c < 6; ++c) {
       EXPECT_GE(offset[c], ml.min[c] - 1e-6) << c << " at " << s.time[k];
       EXPECT_LE(offset[c], ml.max[c] + 1e-6) << c << " at " << s.time[k];
-      if (ml.max_velocity[c] > 0.0) EXPECT_LE(std::abs(s.twist(k, c)), ml.max_velocity[c] * (1 + 1e-5)) << c;
-      if (ml.max_acceleration[c] > 0.0)
+      if (ml.max_velocity[c] > 0.0) {
+        EXPECT_LE(std::abs(s.twist(k, c)), ml.max_velocity[c] * (1 + 1e-5)) << c;
+      }
+      if (ml.max_acceleration[c] > 0.0) {
         EXPECT_LE(std::abs(s.twist_dot(k, c)), ml.max_acceleration[c] * (1 + 1e-5)) << c << " at " << s.time[k];
+      }
     }
     worst_condition = std::max(worst_condition, analyzeJacobian(model, s.poses[k]).condition_number);
   }
-  if (ml.max_condition_number > 0.0) EXPECT_LE(worst_condition, ml.max_condition_number * (1 + 1e-5));
+  if (ml.max_condition_number > 0.0) {
+    EXPECT_LE(worst_condition, ml.max_condition_number * (1 + 1e-5));
+  }
   return worst_condition;
 }
 
@@ -242,6 +356,7 @@ TEST(WorstCase, ConeViolationsBetweenSamplesAreRefinedAway) {
   o.t_end = 5.0;
   o.signs = {1};
   o.constraint_samples_per_span = 1;
+  o.peak_times = {30.0 / 11.0};  // the knot nearest the middle
   const WorstCaseResult r = solveWorstCase(model, axisObjective(0), o);
   ASSERT_TRUE(r.ok) << r.message << " " << r.runs.front().limits.worst << " refinements " << r.runs.front().refinements;
   const WorstCaseRun& run = r.runs.front();
@@ -273,8 +388,8 @@ TEST(WorstCase, UnconvergedSolveReturnsTheBestFeasibleIterate) {
 }
 
 // The axial turntable-bearing load on the example's earlier, steeper
-// hexapod with N = 12: start 1 converges (43 iterations, 15.3 kN) and start
-// 2 needs 137 (19.3 kN).
+// hexapod with N = 12 and seed 3: start 1 converges (32 iterations,
+// 15.3 kN) and start 2 needs 269 (19.3 kN).
 struct AxialLoad {
   Project project = test::steepHexapodExample();
   WorstCaseObjective objective =
@@ -285,6 +400,7 @@ struct AxialLoad {
     o.t_end = 5.0;
     o.starts = 2;
     o.signs = {1};
+    o.seed = 3;
     return o;
   }
 };

@@ -63,7 +63,8 @@ TEST(OptimizeJobParser, EverySetting) {
   const Project p = withJobs(R"([{"name": "worst_case_axis8", "kind": "optimize", "objective": "axis8",
     "control_points": 20, "t_end": 3.0, "starts": 3, "seed": 12345678901234, "signs": "negative",
     "peak_times": [1.5, 2.0], "move": ["axis8", "hexapod"], "constraint_samples_per_span": 6,
-    "max_iterations": 250, "tolerance": 1e-6, "max_wall_time_s": 60, "note": "paper 000, axis 8"}])");
+    "max_iterations": 250, "tolerance": 1e-6, "max_wall_time_s": 60, "screening_starts": 12,
+    "screening_iterations": 20, "workers": 3, "note": "paper 000, axis 8"}])");
   const auto& spec = std::get<OptimizeJobSpec>(p.jobs[0].spec);
   EXPECT_EQ(spec.resolved.axis, 1);
   const WorstCaseOptions& o = spec.options;
@@ -79,6 +80,9 @@ TEST(OptimizeJobParser, EverySetting) {
   EXPECT_EQ(o.max_iterations, 250);
   EXPECT_DOUBLE_EQ(o.tolerance, 1e-6);
   EXPECT_DOUBLE_EQ(o.max_wall_time_s, 60.0);
+  EXPECT_EQ(o.screening_starts, 12);
+  EXPECT_EQ(o.screening_iterations, 20);
+  EXPECT_EQ(o.workers, 3);
 }
 
 TEST(OptimizeJobParser, SignsAndMoveSubsets) {
@@ -154,6 +158,12 @@ TEST(OptimizeJobParser, SettingMistakesNameTheirField) {
   EXPECT_THAT(error(R"(, "tolerance": 0)"), HasSubstr("/jobs/0/tolerance: out of range: got 0, expected a number > 0"));
   EXPECT_THAT(error(R"(, "max_wall_time_s": -1)"),
               HasSubstr("/jobs/0/max_wall_time_s: out of range: got -1, expected a number >= 0 (s)"));
+  EXPECT_THAT(error(R"(, "starts": 3, "screening_starts": 2)"),
+              HasSubstr("/jobs/0/screening_starts: fewer than the starts solved to the end: got 2, expected 0 (no "
+                        "screening) or at least starts (3)"));
+  EXPECT_THAT(error(R"(, "screening_iterations": 0)"), HasSubstr("/jobs/0/screening_iterations: out of range"));
+  EXPECT_THAT(error(R"(, "workers": -1)"),
+              HasSubstr("/jobs/0/workers: out of range: got -1, expected an integer in [0, 256]"));
   EXPECT_THAT(error(R"(, "iterations": 10)"), HasSubstr("/jobs/0/iterations: unknown key \"iterations\""));
 }
 
