@@ -41,9 +41,13 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
   const MotorInputs inputs = motorInputs(model, spec.options.control_points, spec.options.t_end,
                                          spec.options.move_hexapod, spec.options.move_axes);
 
+  const std::vector<SignDuty> duties = worstCaseMotorDuties(model, inputs, spec.resolved, result);
   for (const WorstCaseSign& sign : result.signs) {
     if (sign.best_run < 0 || sign.motion.time.empty()) continue;  // nothing feasible to show
-    writeWorstCaseMotionCsv(model, inputs, spec.resolved, sign.motion, trajectory_csv.at(sign.sign));
+    const MotorDuty* duty = nullptr;
+    for (const SignDuty& d : duties)
+      if (d.sign == sign.sign) duty = &d.duty;
+    writeWorstCaseMotionCsv(model, inputs, spec.resolved, sign.motion, trajectory_csv.at(sign.sign), duty);
     outcome.files.push_back(trajectory_csv.at(sign.sign).filename().string());
   }
   writeWorstCaseRunsCsv(result, runs_csv);
@@ -66,7 +70,6 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
   }
 
   worstCaseMetrics(context.project.model, result, outcome.metrics, outcome.units);
-  const std::vector<SignDuty> duties = worstCaseMotorDuties(model, inputs, spec.resolved, result);
   motorDutyMetrics(duties, outcome.metrics, outcome.units);
   outcome.tables = {{"runs", worstCaseRunsTable(result)}, {"active_limits", worstCaseActiveLimits(result)}};
   if (!duties.empty()) outcome.tables["motor_duty"] = motorDutyTable(duties);

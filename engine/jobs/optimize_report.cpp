@@ -1,9 +1,11 @@
 #include "engine/jobs/optimize_report.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
+#include <numbers>
 #include <sstream>
 #include <vector>
 
@@ -226,8 +228,15 @@ std::string unitKeySuffix(const std::string& unit) {
 }
 
 void writeWorstCaseMotionCsv(const Model& model, const MotorInputs& inputs, const WorstCaseObjective& objective,
-                             const MotionSamples& motion, const std::filesystem::path& path) {
-  std::string out = joinCsv(motionHeader(model, inputs, objective, motion));
+                             const MotionSamples& motion, const std::filesystem::path& path, const MotorDuty* duty) {
+  assert(!duty || duty->time.size() == motion.time.size());
+  std::vector<std::string> header = motionHeader(model, inputs, objective, motion);
+  if (duty) {
+    const std::string axis = serialAxisId(objective.axis);
+    header.push_back(axis + "_motor_rpm");
+    header.push_back(axis + "_motor_torque_N_m");
+  }
+  std::string out = joinCsv(header);
   const Eigen::Index motors = motion.position.cols();
   for (std::size_t s = 0; s < motion.time.size(); ++s) {
     const auto k = static_cast<Eigen::Index>(s);
@@ -243,6 +252,12 @@ void writeWorstCaseMotionCsv(const Model& model, const MotorInputs& inputs, cons
     for (const Eigen::MatrixXd* m :
          {&motion.load_wrench, &motion.point_acceleration, &motion.angular_acceleration, &motion.gravity})
       if (m->rows() > k) appendRow(out, *m, k);
+    if (duty) {
+      out += ',';
+      out += formatShortest(duty->speed[s] * 60.0 / (2.0 * std::numbers::pi));
+      out += ',';
+      out += formatShortest(duty->torque[s]);
+    }
     out += '\n';
   }
   writeTextFileAtomically(out, path);

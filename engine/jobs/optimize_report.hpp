@@ -27,10 +27,14 @@ std::string unitKeySuffix(const std::string& unit);
 // <id>_m_per_s2 or _rad...); <axis id>_torque_N_m of every serial axis;
 // value_<u>; for a load case also the wrench (fx_N .. mz_N_m), the point's
 // acceleration (ax_m_per_s2 ..), the angular acceleration (alphax_rad_per_s2
-// ..) and gravity (gx_m_per_s2 ..), all in the load frame. Written atomically;
-// InputError if it cannot be written.
+// ..) and gravity (gx_m_per_s2 ..), all in the load frame; with a motor duty
+// (an axis objective: worstCaseMotorDuties, on the same samples) the objective
+// axis's motor speed and torque, motor side (<axis id>_motor_rpm,
+// <axis id>_motor_torque_N_m). Written atomically; InputError if it cannot
+// be written.
 void writeWorstCaseMotionCsv(const Model& model, const MotorInputs& inputs, const WorstCaseObjective& objective,
-                             const MotionSamples& motion, const std::filesystem::path& path);
+                             const MotionSamples& motion, const std::filesystem::path& path,
+                             const MotorDuty* duty = nullptr);
 
 // One object per run (sign-major, as WorstCaseResult::runs): sign, start,
 // peak_instant_s, ipopt_status, converged, feasible, best_iterate, iterations,

@@ -185,18 +185,20 @@ TEST_F(OptimizeJob, Axis8WritesTrajectoriesRunsAndHistory) {
     EXPECT_EQ(spans, 17);
     ASSERT_EQ(rows.size(), 1u + spans * defaults.constraint_samples_per_span * defaults.verification_density + 1u);
     const std::vector<std::string> header = cells(rows[0]);
-    ASSERT_EQ(header.size(), 1u + 8u * 3u + 2u + 1u);  // t, 8 motors x 3, 2 axis torques, the value
+    // t, 8 motors x 3, 2 axis torques, the value, the objective axis's motor speed and torque
+    ASSERT_EQ(header.size(), 1u + 8u * 3u + 2u + 1u + 2u);
     EXPECT_EQ(rows[0].rfind("t_s,leg1_m,leg1_m_per_s,leg1_m_per_s2,leg2_m,", 0), 0u);
     EXPECT_THAT(rows[0], HasSubstr(",axis7_rad,axis7_rad_per_s,axis7_rad_per_s2,axis8_rad,axis8_rad_per_s,"
-                                   "axis8_rad_per_s2,axis7_torque_N_m,axis8_torque_N_m,value_N_m"));
-    EXPECT_EQ(header.back(), "value_N_m");
+                                   "axis8_rad_per_s2,axis7_torque_N_m,axis8_torque_N_m,value_N_m,axis8_motor_rpm,"
+                                   "axis8_motor_torque_N_m"));
+    EXPECT_EQ(header.back(), "axis8_motor_torque_N_m");
     EXPECT_EQ(cells(rows[1])[0], "0");
     EXPECT_NEAR(std::stod(cells(rows.back())[0]), 5.0, 1e-9);
     double extreme = 0.0, largest_acceleration = 0.0;
     for (std::size_t r = 1; r < rows.size(); ++r) {
       const std::vector<std::string> c = cells(rows[r]);
       ASSERT_EQ(c.size(), header.size()) << "row " << r;
-      const double value = std::stod(c.back()), axis8_torque = std::stod(c[c.size() - 2]);
+      const double value = std::stod(c[c.size() - 3]), axis8_torque = std::stod(c[c.size() - 4]);
       EXPECT_DOUBLE_EQ(value, axis8_torque);                              // the objective is axis 8's torque
       EXPECT_NEAR(std::stod(c[1]), std::stod(cells(rows[1])[1]), 1e-12);  // leg 1 held at its neutral length
       extreme = std::string(sign) == "positive" ? std::max(extreme, value) : std::min(extreme, value);
@@ -486,8 +488,11 @@ TEST(OptimizeJobMotor, TheMotorDutyFollowsTheGearFromTheTrajectoryFile) {
     return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
   };
   const std::size_t w_col = column("axis8_rad_per_s"), a_col = column("axis8_rad_per_s2"),
-                    tau_col = column("axis8_torque_N_m");
+                    tau_col = column("axis8_torque_N_m"), motor_col = column("axis8_motor_torque_N_m"),
+                    rpm_col = column("axis8_motor_rpm");
   ASSERT_LT(tau_col, header.size());
+  ASSERT_LT(motor_col, header.size());
+  ASSERT_LT(rpm_col, header.size());
   const double n = 80.0, j = 0.008 + 0.0015;
   double peak = 0.0, peak_speed = 0.0;
   for (std::size_t r = 1; r < rows.size(); ++r) {
@@ -495,6 +500,9 @@ TEST(OptimizeJobMotor, TheMotorDutyFollowsTheGearFromTheTrajectoryFile) {
     const double w = std::stod(c[w_col]), a = std::stod(c[a_col]), tau = std::stod(c[tau_col]);
     const double load = tau - n * n * j * a;
     const double motor = j * n * a + (load * w < 0.0 ? load * 0.8 / n : load / (n * 0.9));
+    // The file's own motor columns: the same formula, sample by sample.
+    EXPECT_NEAR(std::stod(c[motor_col]), motor, 1e-9 * (1.0 + std::abs(motor))) << "row " << r;
+    EXPECT_NEAR(std::stod(c[rpm_col]), n * w * 60.0 / (2.0 * std::numbers::pi), 1e-9 * (1.0 + std::abs(n * w)));
     peak = std::max(peak, std::abs(motor));
     peak_speed = std::max(peak_speed, std::abs(n * w));
   }
