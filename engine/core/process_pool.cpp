@@ -91,7 +91,7 @@ void sendFrame(int fd, Frame type, const std::string& payload) {
   writeAll(fd, frame.data(), frame.size());
 }
 
-[[noreturn]] void runChild(int fd, int index, const ProcessTask& task) {
+[[noreturn]] void runChild(int fd, const std::function<std::string(const TaskProgress&)>& task) {
   int code = 0;
   try {
     double reported = -1.0;
@@ -102,7 +102,7 @@ void sendFrame(int fd, Frame type, const std::string& payload) {
       w.put(f);
       sendFrame(fd, kProgress, w.bytes());
     };
-    sendFrame(fd, kResult, task(index, progress));
+    sendFrame(fd, kResult, task(progress));
   } catch (const InputError& e) {
     sendFrame(fd, kInputError, e.what());
     code = 1;
@@ -123,6 +123,7 @@ struct Child {
   int task = 0;
   std::string buffer;  // bytes read but not yet parsed
   bool reported = false;
+  ProcessTaskResult result;
 };
 
 // Parses the complete frames at the front of the child's buffer.
@@ -170,7 +171,7 @@ void reap(Child& child, ProcessTaskResult& result, bool killed) {
   }
 }
 
-Child spawn(int index, const ProcessTask& task) {
+Child spawn(int id, const std::function<std::string(const TaskProgress&)>& task) {
   int fds[2];
   if (::pipe(fds) != 0) throw std::system_error(errno, std::generic_category(), "process pool: pipe");
   // Empty stdio's buffers first: a child must not write the parent's pending
@@ -185,38 +186,43 @@ Child spawn(int index, const ProcessTask& task) {
   }
   if (pid == 0) {
     ::close(fds[0]);
-    runChild(fds[1], index, task);
+    runChild(fds[1], task);
   }
   ::close(fds[1]);
   Child child;
   child.pid = pid;
   child.fd = fds[0];
-  child.task = index;
+  child.task = id;
   return child;
 }
 
 }  // namespace
 
-std::vector<ProcessTaskResult> runInProcesses(int count, int workers, const ProcessTask& task,
-                                              const std::function<void(int, double)>& progress,
-                                              const std::atomic<bool>* cancel) {
-  if (workers < 1) throw std::logic_error("runInProcesses: workers must be at least 1");
-  std::vector<ProcessTaskResult> results(static_cast<std::size_t>(std::max(count, 0)));
+void runProcessQueue(int workers, const NextTask& next, const TaskDone& done,
+                     const std::function<void(int, double)>& progress, const std::atomic<bool>* cancel) {
+  if (workers < 1) throw std::logic_error("runProcessQueue: workers must be at least 1");
   std::vector<Child> running;
-  int next = 0;
   auto cancelled = [&] { return cancel && cancel->load(); };
+  auto killAll = [&] {
+    for (Child& c : running) {
+      ::kill(c.pid, SIGKILL);
+      reap(c, c.result, true);  // a task that had already reported keeps its result
+      if (c.result.status != ProcessTaskResult::Status::NotRun) done(c.task, std::move(c.result));
+    }
+    running.clear();
+  };
   try {
-    while (next < count || !running.empty()) {
-      while (!cancelled() && next < count && static_cast<int>(running.size()) < workers)
-        running.push_back(spawn(next++, task));
-      if (cancelled()) {
-        for (Child& c : running) {
-          ::kill(c.pid, SIGKILL);
-          reap(c, results[c.task], true);
-        }
-        running.clear();
-        break;
+    for (;;) {
+      while (!cancelled() && static_cast<int>(running.size()) < workers) {
+        std::optional<QueuedTask> queued = next();
+        if (!queued) break;
+        running.push_back(spawn(queued->id, queued->run));
       }
+      if (cancelled()) {
+        killAll();
+        return;
+      }
+      if (running.empty()) return;  // nothing runs and nothing is left to start
       std::vector<pollfd> fds;
       for (const Child& c : running) fds.push_back({c.fd, POLLIN, 0});
       // A timeout, so that a cancel is seen while every child computes.
@@ -230,20 +236,39 @@ std::vector<ProcessTaskResult> runInProcesses(int count, int workers, const Proc
         if (n < 0 && errno == EINTR) continue;
         if (n > 0) {
           c.buffer.append(chunk, static_cast<std::size_t>(n));
-          parseFrames(c, results[c.task], progress);
+          parseFrames(c, c.result, progress);
           continue;
         }
-        reap(c, results[c.task], false);  // end of file: the child has finished
+        // End of file: the child has finished. done() may queue more work.
+        Child finished = std::move(c);
         running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
+        reap(finished, finished.result, false);
+        done(finished.task, std::move(finished.result));
       }
     }
   } catch (...) {
     for (Child& c : running) {
       ::kill(c.pid, SIGKILL);
-      reap(c, results[c.task], true);
+      ProcessTaskResult ignored;
+      reap(c, ignored, true);
     }
     throw;
   }
+}
+
+std::vector<ProcessTaskResult> runInProcesses(int count, int workers, const ProcessTask& task,
+                                              const std::function<void(int, double)>& progress,
+                                              const std::atomic<bool>* cancel) {
+  std::vector<ProcessTaskResult> results(static_cast<std::size_t>(std::max(count, 0)));
+  int next = 0;
+  runProcessQueue(
+      workers,
+      [&]() -> std::optional<QueuedTask> {
+        if (next >= count) return std::nullopt;
+        const int index = next++;
+        return QueuedTask{index, [&task, index](const TaskProgress& report) { return task(index, report); }};
+      },
+      [&](int index, ProcessTaskResult r) { results[index] = std::move(r); }, progress, cancel);
   return results;
 }
 

@@ -19,6 +19,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -85,5 +86,20 @@ using ProcessTask = std::function<std::string(int task, const TaskProgress& prog
 std::vector<ProcessTaskResult> runInProcesses(int count, int workers, const ProcessTask& task,
                                               const std::function<void(int task, double fraction)>& progress = {},
                                               const std::atomic<bool>* cancel = nullptr);
+
+// The queue form, for work that is found as results come in: whenever a
+// worker is free, next() is asked for a task (nullopt: nothing to start now);
+// done(id, result) is called as each task ends, and may make next() return
+// more. Ends when nothing runs and next() has nothing; a cancel kills the
+// running tasks (done is not called for them) and ends it.
+struct QueuedTask {
+  int id = 0;  // passed back to done() and progress
+  std::function<std::string(const TaskProgress& progress)> run;
+};
+using NextTask = std::function<std::optional<QueuedTask>()>;
+using TaskDone = std::function<void(int id, ProcessTaskResult result)>;
+void runProcessQueue(int workers, const NextTask& next, const TaskDone& done,
+                     const std::function<void(int id, double fraction)>& progress = {},
+                     const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace stewart

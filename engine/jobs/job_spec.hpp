@@ -111,6 +111,9 @@ struct OptimizeJobSpec {
   std::string objective;        // as written: "axis7", "axis8" or "load:NAME"
   WorstCaseObjective resolved;  // the axis, or a copy of the project's load case
   WorstCaseOptions options;
+  // An axis objective: each sign's best motion followed in the Bullet
+  // simulation with all eight motors (tables.simulation).
+  bool simulate = true;
 };
 
 struct JobSpec {

@@ -3,6 +3,7 @@
 #include <map>
 
 #include "engine/jobs/optimize_report.hpp"
+#include "engine/jobs/worst_case_simulation.hpp"
 #include "engine/plot/optimization_charts.hpp"
 
 namespace stewart {
@@ -16,6 +17,46 @@ std::string motorVerdict(const std::vector<SignDuty>& duties) {
       text = "; motor " + d.duty.motor + ": " +
              (d.duty.pass ? std::string("pass") : std::string(signWord(d.sign)) + " " + d.duty.verdict);
   return text;
+}
+
+// Each sign's best motion followed in the Bullet simulation with all eight
+// motors: the delivered axis torque beside the inverse dynamics'.
+void simulateBestMotions(const Model& model, const MotorInputs& inputs, const OptimizeJobSpec& spec,
+                         const WorstCaseResult& result, JobOutcome& outcome) {
+  nlohmann::json table = nlohmann::json::array();
+  for (const WorstCaseSign& sign : result.signs) {
+    if (sign.best_run < 0) continue;
+    const WorstCaseSimulation sim = simulateWorstCaseMotion(
+        model, inputs, spec.resolved, result.runs[sign.best_run].control, sign.sign, spec.options.gravity);
+    const std::string s = std::string(signWord(sign.sign)) + "_simulated_";
+    auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    outcome.metrics[s + "status"] = simulationStatusName(sim.simulation.status);
+    outcome.metrics[s + "peak_N_m"] = number(sim.delivered_peak);
+    outcome.units[s + "peak_N_m"] = "N m";
+    outcome.metrics[s + "peak_difference"] = number(sim.peak_difference);
+    outcome.metrics[s + "rms_difference"] = number(sim.rms_difference);
+    outcome.metrics[s + "largest_difference"] = number(sim.largest_difference);
+    outcome.metrics[s + "saturated_samples"] = sim.saturated_samples;
+    outcome.metrics[s + "max_axis_error_rad"] = number(sim.max_axis_error_rad);
+    outcome.units[s + "max_axis_error_rad"] = "rad";
+    table.push_back({{"sign", signWord(sign.sign)},
+                     {"status", simulationStatusName(sim.simulation.status)},
+                     {"message", sim.simulation.message},
+                     {"delivered_peak_N_m", number(sim.delivered_peak)},
+                     {"delivered_peak_time_s", number(sim.delivered_peak_time)},
+                     {"inverse_dynamics_peak_N_m", number(sim.id_peak)},
+                     {"inverse_dynamics_peak_time_s", number(sim.id_peak_time)},
+                     {"peak_difference", number(sim.peak_difference)},
+                     {"rms_difference", number(sim.rms_difference)},
+                     {"largest_difference", number(sim.largest_difference)},
+                     {"largest_difference_time_s", number(sim.largest_difference_time)},
+                     {"max_axis_error_rad", number(sim.max_axis_error_rad)},
+                     {"max_leg_error", number(sim.max_leg_error)},
+                     {"max_leg_error_time_s", number(sim.max_leg_error_time)},
+                     {"saturated_samples", sim.saturated_samples},
+                     {"max_loop_drift_m", sim.simulation.max_loop_drift_m}});
+  }
+  outcome.tables["simulation"] = table;
 }
 
 }  // namespace
@@ -74,6 +115,7 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
   outcome.tables = {{"runs", worstCaseRunsTable(result)}, {"active_limits", worstCaseActiveLimits(result)}};
   if (!duties.empty()) outcome.tables["motor_duty"] = motorDutyTable(duties);
   if (!result.screening.empty()) outcome.tables["screening"] = worstCaseScreeningTable(result);
+  if (spec.simulate && !load_case) simulateBestMotions(model, inputs, spec, result, outcome);
   if (load_case) outcome.tables["load_case"] = load_table;
   outcome.figures = worstCaseFigures(inputs, result, stem);
   if (!duties.empty()) {

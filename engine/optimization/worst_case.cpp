@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -750,6 +752,110 @@ std::vector<RunRequest> bestScreened(const std::vector<WorstCaseRun>& screening,
   return requests;
 }
 
+struct ScreenedRuns {
+  std::vector<WorstCaseRun> screening;  // sign-major, in start order
+  std::vector<WorstCaseRun> runs;       // sign-major, the best screens first
+};
+
+// Progress by iterations: a screen is screening_iterations, a full solve
+// counted as a few times that.
+constexpr double kFullSolveWeight = 4.0;
+
+// In this process: every screen, then the continued solves.
+ScreenedRuns solveScreenedHere(RunContext& screen_context, RunContext& context, const std::vector<StartSetup>& starts,
+                               const WorstCaseProgress& progress) {
+  const WorstCaseOptions& o = context.options;
+  const double share = starts.size() / (starts.size() + kFullSolveWeight * o.starts);
+  ScreenedRuns out;
+  out.screening = solveRunsHere(screen_context, allRequests(o.signs, starts), [&](double f) {
+    if (progress) progress(share * f);
+  });
+  out.runs = solveRunsHere(context, bestScreened(out.screening, o.signs, o.starts), [&](double f) {
+    if (progress) progress(share + (1.0 - share) * f);
+  });
+  return out;
+}
+
+// In worker processes, one queue: a sign's continued solves start as soon as
+// its own screening is complete, ahead of the other sign's screens, so that
+// no core waits for the slowest screen of all. The choice of the continued
+// starts depends only on that sign's screens: the same runs as
+// solveScreenedHere, in the same order.
+ScreenedRuns solveScreenedInProcesses(RunContext& screen_context, RunContext& context,
+                                      const std::vector<StartSetup>& starts, int workers,
+                                      const WorstCaseProgress& progress) {
+  const std::vector<int>& signs = context.options.signs;
+  const int per_sign = static_cast<int>(starts.size()), keep = context.options.starts;
+  const int screens = static_cast<int>(signs.size()) * per_sign;
+  struct Pending {
+    int id;
+    bool screen;
+    RunRequest request;
+  };
+  // The signs' screens alternate, so that both signs' screenings end at
+  // about the same time and their continued solves run side by side.
+  std::deque<Pending> queue;
+  const std::vector<RunRequest> screen_requests = allRequests(signs, starts);
+  for (int k = 0; k < per_sign; ++k)
+    for (std::size_t g = 0; g < signs.size(); ++g) {
+      const int id = static_cast<int>(g) * per_sign + k;
+      queue.push_back({id, true, screen_requests[id]});
+    }
+  std::vector<std::optional<WorstCaseRun>> screened(screens);
+  std::vector<std::vector<std::optional<WorstCaseRun>>> continued(signs.size());
+  std::vector<int> screens_done(signs.size(), 0);
+  std::vector<double> fractions(screens + signs.size() * keep, 0.0);
+  const double total_weight = screens + kFullSolveWeight * signs.size() * keep;
+  auto weight = [&](int id) { return id < screens ? 1.0 : kFullSolveWeight; };
+
+  const NextTask next = [&]() -> std::optional<QueuedTask> {
+    if (queue.empty()) return std::nullopt;
+    const Pending p = queue.front();
+    queue.pop_front();
+    RunContext& c = p.screen ? screen_context : context;
+    return QueuedTask{
+        p.id, [&c, p](const TaskProgress& report) {
+          c.progress = report;
+          return optimization_detail::encodeRun(solveRun(c, p.request.start, p.request.sign, p.request.setup));
+        }};
+  };
+  const TaskDone done = [&](int id, ProcessTaskResult r) {
+    if (r.status == ProcessTaskResult::Status::InputError) throw InputError(r.message);
+    if (r.status != ProcessTaskResult::Status::Done)
+      throw std::runtime_error("worst-case optimisation: a solve failed in its worker process: " + r.message);
+    fractions[id] = 1.0;
+    WorstCaseRun run = optimization_detail::decodeRun(r.bytes);
+    if (id >= screens) {
+      const int g = (id - screens) / keep, j = (id - screens) % keep;
+      continued[g][j] = std::move(run);
+      return;
+    }
+    const int g = id / per_sign;
+    screened[id] = std::move(run);
+    if (++screens_done[g] < per_sign) return;
+    std::vector<WorstCaseRun> of_sign;
+    for (int k = 0; k < per_sign; ++k) of_sign.push_back(*screened[g * per_sign + k]);
+    const std::vector<RunRequest> best = bestScreened(of_sign, {signs[g]}, keep);
+    continued[g].resize(best.size());
+    for (int j = static_cast<int>(best.size()); j-- > 0;) queue.push_front({screens + g * keep + j, false, best[j]});
+  };
+  const auto report = [&](int id, double f) {
+    fractions[id] = f;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < fractions.size(); ++i) sum += weight(static_cast<int>(i)) * fractions[i];
+    if (progress) progress(sum / total_weight);
+  };
+  runProcessQueue(workers, next, done, report, context.cancel);
+
+  ScreenedRuns out;
+  for (std::optional<WorstCaseRun>& run : screened)
+    if (run) out.screening.push_back(std::move(*run));
+  for (auto& of_sign : continued)
+    for (std::optional<WorstCaseRun>& run : of_sign)
+      if (run) out.runs.push_back(std::move(*run));
+  return out;
+}
+
 int workerCount(const WorstCaseOptions& o, int solves) {
   if (o.derivative_test || !o.ipopt_log.empty()) return 1;  // one log file, one checker output
   return std::clamp(o.workers > 0 ? o.workers : availableCores(), 1, solves);
@@ -827,15 +933,10 @@ WorstCaseResult solveWorstCase(const Model& model, const WorstCaseObjective& obj
     screen.stall_iterations = 0;
     RunContext screen_context{
         model, inputs, objective, screen, scale, context.verification_times, context.verification_spacing, cancel, {}};
-    // Progress by iterations: a screen is screening_iterations, a full solve counted as a few times that.
-    const double share = static_cast<double>(screening) / (screening + 4.0 * options.starts);
-    result.screening = solveRuns(screen_context, allRequests(options.signs, starts), workers, [&](double f) {
-      if (progress) progress(share * f);
-    });
-    result.runs =
-        solveRuns(context, bestScreened(result.screening, options.signs, options.starts), workers, [&](double f) {
-          if (progress) progress(share + (1.0 - share) * f);
-        });
+    ScreenedRuns screened = workers > 1 ? solveScreenedInProcesses(screen_context, context, starts, workers, progress)
+                                        : solveScreenedHere(screen_context, context, starts, progress);
+    result.screening = std::move(screened.screening);
+    result.runs = std::move(screened.runs);
   } else {
     result.runs = solveRuns(context, allRequests(options.signs, starts), workers, progress);
   }

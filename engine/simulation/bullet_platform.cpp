@@ -258,6 +258,8 @@ struct BulletPlatform::World {
     btTransform joint_on_child;   // rotated joint frame in the child's com frame
     double unwrapped = 0.0;       // rad, relative to the parent
     double last_wrapped = 0.0;
+    double reflected_inertia = 0.0;          // kg m^2: the drive's, in the body about the joint axis
+    btVector3 parent_omega_before{0, 0, 0};  // the parent's angular velocity one step ago
   };
 
   Model model;
@@ -610,9 +612,11 @@ void BulletPlatform::World::buildSerialAxes(const Pose& pose, const std::vector<
     if (k == count - 1) mp.add(model.cabin);
     // The drive's rotor and gear, reflected to the axis side, turn with the
     // axis: added as inertia about the joint axis (a massless term, the same
-    // about any point of the axis). The inverse dynamics uses the relative
-    // acceleration for it; the two agree while the parent does not turn
-    // about this axis.
+    // about any point of the axis). That inertia would answer the axis's
+    // absolute acceleration; the drive's answers the acceleration relative
+    // to the parent (N^2 J qdd, as in the inverse dynamics), so step() adds
+    // the difference, the reflected inertia times the parent's angular
+    // acceleration about the axis, as a torque between the two.
     mp.inertia += sa.reflectedInertia() * Vec3::UnitZ() * Vec3::UnitZ().transpose();
     const Iso J = serialAxisFrame(model, pose, angles, k);
     Axis& a = axes[k];
@@ -622,10 +626,12 @@ void BulletPlatform::World::buildSerialAxes(const Pose& pose, const std::vector<
     a.joint_on_child = bt(a.body.com_frame.inverse());
     a.unwrapped = angles[k];
     a.last_wrapped = wrapToPi(angles[k]);
+    a.reflected_inertia = sa.reflectedInertia();
     // At rest relative to the platform: the platform's rigid motion.
     const Vec3 w = twist.tail<3>();
     const Vec3 v_origin = twist.head<3>() + w.cross(J.translation() - pose.head<3>());
     setVelocity(a.body, v_origin, w);
+    a.parent_omega_before = a.parent->rb->getAngularVelocity();
 
     // Hinge: A = child (rotated joint frame), B = parent (unrotated joint
     // frame); Bullet's hinge angle is then the axis angle.
@@ -707,11 +713,18 @@ void BulletPlatform::step(const VecN& efforts, const std::vector<double>& axis_t
       }
     }
   }
-  for (std::size_t k = 0; k < axis_torques.size(); ++k) {
+  for (std::size_t k = 0; k < w.axes.size(); ++k) {
     World::Axis& a = w.axes[k];
     const btVector3 axis = (a.body.rb->getCenterOfMassTransform() * a.joint_on_child).getBasis().getColumn(2);
-    a.body.rb->applyTorque(axis_torques[k] * axis);
-    a.parent->rb->applyTorque(-axis_torques[k] * axis);
+    // The reflected inertia answers the relative acceleration only: the
+    // parent's angular acceleration over the last step (explicit, one step
+    // behind; the parent's inertia is far larger than the drive's).
+    const btVector3 parent_alpha = (a.parent->rb->getAngularVelocity() - a.parent_omega_before) / dt;
+    const double torque =
+        (k < axis_torques.size() ? axis_torques[k] : 0.0) + a.reflected_inertia * parent_alpha.dot(axis);
+    a.body.rb->applyTorque(torque * axis);
+    a.parent->rb->applyTorque(-torque * axis);
+    a.parent_omega_before = a.parent->rb->getAngularVelocity();
   }
 
   w.world->stepSimulation(dt, 1, dt);

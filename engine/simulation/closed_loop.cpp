@@ -144,7 +144,8 @@ bool usesStablePd(const Model& model, const std::vector<PidGains>& gains, double
   return false;
 }
 
-ClosedLoop::ClosedLoop(const Model& model, const LoopSettings& settings, const Pose& pose, const Twist& twist)
+ClosedLoop::ClosedLoop(const Model& model, const LoopSettings& settings, const Pose& pose, const Twist& twist,
+                       const std::vector<double>& axis_angles)
     : model_(model),
       settings_(settings),
       plant_model_(plantModel(model, settings.plant)),
@@ -153,7 +154,7 @@ ClosedLoop::ClosedLoop(const Model& model, const LoopSettings& settings, const P
       axes_(static_cast<int>(model.serial_axes.size())),
       to_mechanism_(controllerToMechanism(model)),
       gains_(resolvedGains(model, settings.control.gains)),
-      platform_(plant_model_, pose, plantPhysics(settings), {}, twist),
+      platform_(plant_model_, pose, plantPhysics(settings), axis_angles, twist),
       pid_(n_),
       drive_(n_),
       axis_pid_(axes_) {
@@ -587,9 +588,10 @@ void ClosedLoop::controlAxes(const LoopReference& r) {
     }
     const double angle = entry(state_.axis_angles, k);
     const double rate = entry(state_.axis_velocities, k);
-    output_.axis_torque[k] = pidUpdateWithRate(axis_gains_, axis_pid_[k], entry(r.axis_angle, k) - angle, -rate, dt_,
-                                               entry(r.axis_feedforward, k), -axis_limit_[k], axis_limit_[k])
-                                 .output;
+    output_.axis_torque[k] =
+        pidUpdateWithRate(axis_gains_, axis_pid_[k], entry(r.axis_angle, k) - angle, entry(r.axis_velocity, k) - rate,
+                          dt_, entry(r.axis_feedforward, k), -axis_limit_[k], axis_limit_[k])
+            .output;
   }
 }
 

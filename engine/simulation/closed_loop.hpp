@@ -96,6 +96,7 @@ struct LoopReference {
   // model does not know (a disturbance, an unmodelled load).
   VecN disturbance_effort;
   std::vector<double> axis_angle;        // serial axes' commanded angle [rad]
+  std::vector<double> axis_velocity;     // and rate [rad/s] (the D term acts on the rate error)
   std::vector<double> axis_feedforward;  // N m at the axis
 };
 
@@ -140,7 +141,10 @@ class ClosedLoop {
   // at rest. Gains as ControllerSettings (empty = defaultGains). Throws
   // InputError if the pose cannot be assembled or the gains do not match the
   // actuators.
-  ClosedLoop(const Model& model, const LoopSettings& settings, const Pose& pose, const Twist& twist = Twist::Zero());
+  // Starts at `pose` moving with `twist`, the serial axes at `axis_angles`
+  // (empty: 0), at rest relative to their parents.
+  ClosedLoop(const Model& model, const LoopSettings& settings, const Pose& pose, const Twist& twist = Twist::Zero(),
+             const std::vector<double>& axis_angles = {});
 
   // The mechanism's state now (before the next step): the truth, not what
   // the controller measures (measuredPosition, measuredVelocity).

@@ -83,7 +83,31 @@ void checkTrajectory(const PoseTrajectory& commanded) {
                        " s");
 }
 
+std::vector<double> axisAnglesAt(const SerialAxesCommand& c, Eigen::Index row) {
+  std::vector<double> angles(static_cast<std::size_t>(c.angle.cols()));
+  for (Eigen::Index a = 0; a < c.angle.cols(); ++a) angles[a] = c.angle(row, a);
+  return angles;
+}
+
+void checkAxesCommand(const SerialAxesCommand& c, const Model& model) {
+  if (c.empty()) return;
+  const auto samples = static_cast<Eigen::Index>(c.times.size());
+  const auto axes = static_cast<Eigen::Index>(model.serial_axes.size());
+  for (const Eigen::MatrixXd* m : {&c.angle, &c.velocity, &c.acceleration})
+    if (m->rows() != samples || m->cols() != axes)
+      throw InputError("simulation: the serial axes' command has " + std::to_string(m->rows()) + " x " +
+                       std::to_string(m->cols()) + " values, expected " + std::to_string(samples) + " samples x " +
+                       std::to_string(axes) + " axes");
+  for (Eigen::Index k = 1; k < samples; ++k)
+    if (!(c.times[k] > c.times[k - 1]))
+      throw InputError("simulation: the serial axes' command times must increase strictly; sample " +
+                       std::to_string(k) + " at " + numberText(c.times[k]) + " s");
+  if (!c.angle.allFinite() || !c.velocity.allFinite() || !c.acceleration.allFinite())
+    throw InputError("simulation: the serial axes' command has a non-finite value");
+}
+
 void checkOptions(const SimulationOptions& options, const Model& model) {
+  checkAxesCommand(options.axes, model);
   if (!(options.physics.step_s > 0.0))
     throw InputError("simulation: step_s must be > 0 (got " + std::to_string(options.physics.step_s) + ")");
   const double drift = options.loop_drift_tolerance_m;
@@ -155,7 +179,8 @@ class Simulation {
         command_(commanded),
         n_(model.legCount()),
         axes_(static_cast<int>(model.serial_axes.size())),
-        loop_(model, loopSettings(options), commanded.poses.front(), command_.startTwist()) {}
+        loop_(model, loopSettings(options), commanded.poses.front(), command_.startTwist(),
+              options.axes.empty() ? std::vector<double>{} : axisAnglesAt(options.axes, 0)) {}
 
   SimulationResult run(double start_time, double duration, const SimulationProgress& progress,
                        const std::atomic<bool>* cancel) {
@@ -218,10 +243,13 @@ class Simulation {
     }
     r.feedforward_effort = VecN::Zero(n_);
     r.axis_feedforward.assign(axes_, 0.0);
+    const SerialAxesMotion axes = axisCommand(t);
+    r.axis_angle = axes.angle;
+    r.axis_velocity = axes.velocity;
     if (options_.actuated && options_.control.feedforward) {
       InverseDynamicsOptions gravity;
       gravity.gravity = options_.physics.gravity;
-      const InverseDynamicsResult id = inverseDynamics(model_, motion, {}, gravity);
+      const InverseDynamicsResult id = inverseDynamics(model_, motion, axes, gravity);
       if (!id.valid) {
         failure_ = formatted("inverse dynamics failed at t = %.4f s: ", t) + id.failure;
         return false;
@@ -231,6 +259,31 @@ class Simulation {
         r.axis_feedforward[k] = id.axes[k].joint_torque;
     }
     return true;
+  }
+
+  // The serial axes' command at t: linear between the samples (clamped to
+  // their span); all at rest at 0 without a command.
+  SerialAxesMotion axisCommand(double t) {
+    SerialAxesMotion m;
+    m.angle.assign(axes_, 0.0);
+    m.velocity.assign(axes_, 0.0);
+    m.acceleration.assign(axes_, 0.0);
+    const SerialAxesCommand& c = options_.axes;
+    if (c.empty()) return m;
+    t = std::clamp(t, c.times.front(), c.times.back());
+    while (axis_segment_ + 2 < c.times.size() && t > c.times[axis_segment_ + 1]) ++axis_segment_;
+    while (axis_segment_ > 0 && t < c.times[axis_segment_]) --axis_segment_;
+    const std::size_t k = axis_segment_;
+    const double h = c.times.size() > 1 ? c.times[k + 1] - c.times[k] : 1.0;
+    const double w = c.times.size() > 1 ? (t - c.times[k]) / h : 0.0;
+    const auto row = static_cast<Eigen::Index>(k),
+               next = static_cast<Eigen::Index>(std::min(k + 1, c.times.size() - 1));
+    for (int a = 0; a < axes_; ++a) {
+      m.angle[a] = (1.0 - w) * c.angle(row, a) + w * c.angle(next, a);
+      m.velocity[a] = (1.0 - w) * c.velocity(row, a) + w * c.velocity(next, a);
+      m.acceleration[a] = (1.0 - w) * c.acceleration(row, a) + w * c.acceleration(next, a);
+    }
+    return m;
   }
 
   // One row: the measured state s before a step and what the controller
@@ -258,7 +311,7 @@ class Simulation {
     r.commanded_pose.push_back(commanded_pose_);
     r.actual_pose.push_back(s.pose);
     for (int k = 0; k < axes_; ++k) {
-      r.axis_commanded(row, k) = 0.0;
+      r.axis_commanded(row, k) = k < static_cast<int>(reference_.axis_angle.size()) ? reference_.axis_angle[k] : 0.0;
       r.axis_actual(row, k) = k < static_cast<int>(s.axis_angles.size()) ? s.axis_angles[k] : 0.0;
       r.axis_torque(row, k) = out.axis_torque[k];
     }
@@ -268,6 +321,7 @@ class Simulation {
 
   const Model& model_;
   const SimulationOptions& options_;
+  std::size_t axis_segment_ = 0;
   CommandInterpolator command_;
   const int n_, axes_;
   ClosedLoop loop_;

@@ -3,8 +3,11 @@
 // the Bullet mechanism driven by one PID or stable PD per actuator through
 // the actuator models) with optional inverse-dynamics feed-forward, at a
 // fixed step. The serial axes of
-// the hexapod are held at their commanded angle (0 unless given) by PIDs of
-// their own with feed-forward from the serial-axis inverse dynamics.
+// the hexapod follow their commanded angle (SimulationOptions::axes; held at
+// 0 unless given) under PIDs of their own, with feed-forward from the
+// serial-axis inverse dynamics of the commanded motion, through their torque
+// limit (max_torque times the gear ratio; the reflected drive inertia is in
+// their bodies).
 //
 // The command: the pose trajectory is interpolated to the step (cubic Hermite
 // through the samples, rates by second-order differences), actuator positions
@@ -30,6 +33,16 @@
 
 namespace stewart {
 
+// The serial axes' commanded motion, so that all eight motors of an 8-DOF
+// platform follow a motion (a worst-case motion). Linear interpolation
+// between the samples (sample at the step for an exact command); the axes
+// start at their first angle, at rest. Empty: every axis held at 0.
+struct SerialAxesCommand {
+  std::vector<double> times;                      // s, increasing
+  Eigen::MatrixXd angle, velocity, acceleration;  // samples x serial axes: rad, rad/s, rad/s^2 (to the parent)
+  bool empty() const { return times.empty(); }
+};
+
 struct SimulationOptions {
   BulletSettings physics;  // step_s is the control and physics step
   ControllerSettings control;
@@ -37,6 +50,7 @@ struct SimulationOptions {
   int record_every = 1;                  // record every k-th step (and the last)
   bool actuated = true;                  // false: zero efforts, controllers off (passive runs, energy checks)
   Plant plant;                           // the simulated machine's differences from the model (plant.hpp)
+  SerialAxesCommand axes;                // the serial axes' command; empty: held at 0
 };
 
 // The same run on the ideal plant (the controller's model itself): the plant

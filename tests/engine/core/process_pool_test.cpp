@@ -10,6 +10,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <deque>
+#include <map>
 #include <set>
 
 #include "engine/core/error.hpp"
@@ -122,6 +124,28 @@ TEST(ProcessPool, ACancelKillsTheRunningTasksAndStartsNoMore) {
   // Task 0 may be killed before its result is read: either is right.
   EXPECT_NE(results[0].status, ProcessTaskResult::Status::Failed);
   for (int k = 1; k < 5; ++k) EXPECT_EQ(results[k].status, ProcessTaskResult::Status::NotRun) << k;
+}
+
+// The queue form: a finished task may queue more, which start while the
+// others still run; ids come back with their results.
+TEST(ProcessPool, AQueueTakesTasksFoundAsResultsComeIn) {
+  std::deque<int> queue{1, 2, 3};
+  std::map<int, std::string> finished;
+  runProcessQueue(
+      2,
+      [&]() -> std::optional<QueuedTask> {
+        if (queue.empty()) return std::nullopt;
+        const int id = queue.front();
+        queue.pop_front();
+        return QueuedTask{id, [id](const TaskProgress&) { return "result " + std::to_string(id); }};
+      },
+      [&](int id, ProcessTaskResult r) {
+        ASSERT_EQ(r.status, ProcessTaskResult::Status::Done);
+        finished[id] = r.bytes;
+        if (id < 10) queue.push_front(id * 10);  // each first-round task queues a follow-up
+      });
+  ASSERT_EQ(finished.size(), 6u);
+  for (int id : {1, 2, 3, 10, 20, 30}) EXPECT_EQ(finished[id], "result " + std::to_string(id));
 }
 
 TEST(ProcessPool, AvailableCoresIsAtLeastOne) {

@@ -125,22 +125,10 @@ TEST(WorstCase, SingleVerticalAxisFindsAlphaMaxTimesInertia) {
 // The solves in worker processes give the runs of the solves one after
 // another, bit for bit: the same control points, values, statistics and
 // iterate history, in the same order, and the same best motion.
-TEST(WorstCase, WorkerProcessesGiveTheSameRunsAsOneProcess) {
-  const Model model = dlr();
-  WorstCaseOptions o;
-  o.control_points = 10;
-  o.t_end = 3.0;
-  o.starts = 2;
-  o.max_iterations = 40;
-  o.workers = 1;
-  const WorstCaseResult here = solveWorstCase(model, axisObjective(0), o);
-  o.workers = 3;
-  std::vector<double> progress;
-  const WorstCaseResult spread = solveWorstCase(model, axisObjective(0), o, [&](double f) { progress.push_back(f); });
-  ASSERT_EQ(here.runs.size(), 4u);
-  ASSERT_EQ(spread.runs.size(), here.runs.size());
-  for (std::size_t r = 0; r < here.runs.size(); ++r) {
-    const WorstCaseRun &a = here.runs[r], &b = spread.runs[r];
+void expectSameRuns(const std::vector<WorstCaseRun>& here, const std::vector<WorstCaseRun>& spread) {
+  ASSERT_EQ(spread.size(), here.size());
+  for (std::size_t r = 0; r < here.size(); ++r) {
+    const WorstCaseRun &a = here[r], &b = spread[r];
     EXPECT_EQ(a.start, b.start);
     EXPECT_EQ(a.sign, b.sign);
     EXPECT_EQ(a.control, b.control) << r;
@@ -155,14 +143,37 @@ TEST(WorstCase, WorkerProcessesGiveTheSameRunsAsOneProcess) {
     ASSERT_EQ(a.history.size(), b.history.size());
     for (std::size_t i = 0; i < a.history.size(); ++i) EXPECT_EQ(a.history[i].objective, b.history[i].objective);
   }
-  for (std::size_t s = 0; s < here.signs.size(); ++s) {
-    EXPECT_EQ(here.signs[s].best_run, spread.signs[s].best_run);
-    EXPECT_EQ(here.signs[s].motion.value, spread.signs[s].motion.value);
+}
+
+TEST(WorstCase, WorkerProcessesGiveTheSameRunsAsOneProcess) {
+  const Model model = dlr();
+  for (int screening : {0, 3}) {
+    SCOPED_TRACE(screening);
+    WorstCaseOptions o;
+    o.control_points = 10;
+    o.t_end = 3.0;
+    o.starts = 2;
+    o.max_iterations = 40;
+    o.screening_starts = screening;
+    o.screening_iterations = 5;
+    o.workers = 1;
+    const WorstCaseResult here = solveWorstCase(model, axisObjective(0), o);
+    o.workers = 3;
+    std::vector<double> progress;
+    const WorstCaseResult spread = solveWorstCase(model, axisObjective(0), o, [&](double f) { progress.push_back(f); });
+    ASSERT_EQ(here.runs.size(), 4u);
+    EXPECT_EQ(here.screening.size(), 2u * screening);
+    expectSameRuns(here.runs, spread.runs);
+    expectSameRuns(here.screening, spread.screening);
+    for (std::size_t s = 0; s < here.signs.size(); ++s) {
+      EXPECT_EQ(here.signs[s].best_run, spread.signs[s].best_run);
+      EXPECT_EQ(here.signs[s].motion.value, spread.signs[s].motion.value);
+    }
+    EXPECT_EQ(here.message, spread.message);
+    ASSERT_FALSE(progress.empty());
+    EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
+    EXPECT_EQ(progress.back(), 1.0);
   }
-  EXPECT_EQ(here.message, spread.message);
-  ASSERT_FALSE(progress.empty());
-  EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
-  EXPECT_EQ(progress.back(), 1.0);
 }
 
 // Screening: every starting motion solved for a few iterations, and the

@@ -1,0 +1,91 @@
+// Issue 16 part 6: a worst-case motion followed in the Bullet simulation with
+// all eight motors. With actuators strong enough to follow it, the axis
+// torque the simulated drive delivers equals the optimiser's inverse dynamics
+// (an independent multibody integration against the Newton-Euler of the
+// serial chain) within 2 %; with the example's 20 kN actuators the legs
+// saturate and the check shows the motion cannot be delivered.
+
+#include "engine/jobs/worst_case_simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include "engine/core/error.hpp"
+#include "engine/project/project.hpp"
+#include "tests/test_support.hpp"
+
+namespace stewart {
+namespace {
+
+struct Solved {
+  Model model;
+  WorstCaseObjective objective;
+  WorstCaseOptions options;
+  WorstCaseResult result;
+};
+
+Solved solveAxis(Model model, int axis, double t_end) {
+  Solved s{std::move(model), {}, {}, {}};
+  s.objective.axis = axis;
+  s.options.control_points = 30;
+  s.options.t_end = t_end;
+  s.options.signs = {1};
+  s.result = solveWorstCase(s.model, s.objective, s.options);
+  return s;
+}
+
+WorstCaseSimulation simulateBest(const Solved& s) {
+  const MotorInputs inputs = motorInputs(s.model, s.options.control_points, s.options.t_end);
+  const WorstCaseRun& best = s.result.runs.at(s.result.signs.at(0).best_run);
+  return simulateWorstCaseMotion(s.model, inputs, s.objective, best.control, 1, s.options.gravity);
+}
+
+Model exampleModel() {
+  return loadProject(test::exampleProject("dlr_8dof.json")).model;
+}
+
+TEST(WorstCaseSimulation, DeliveredAxisTorquesMatchTheInverseDynamicsWhenTheLegsCanFollow) {
+  Model strong = exampleModel();
+  for (ActuatorLimits& limits : strong.actuator_limits) limits.max_force = 0.0;  // the legs can follow any motion
+  for (const auto& [axis, t_end] : {std::pair{0, 5.0}, std::pair{1, 3.0}}) {
+    SCOPED_TRACE(axis);
+    const Solved s = solveAxis(strong, axis, t_end);
+    ASSERT_TRUE(s.result.ok) << s.result.message;
+    const WorstCaseSimulation sim = simulateBest(s);
+    ASSERT_TRUE(sim.completed()) << sim.simulation.message;
+    EXPECT_EQ(sim.saturated_samples, 0);
+    EXPECT_LT(sim.max_leg_error, 2e-4);  // m: the hexapod follows the motion
+    EXPECT_LT(sim.max_axis_error_rad, 5e-4);
+    // The peak within 2 %, the whole motion within 1 % RMS (of the peak) and
+    // every sample within 5 % (the PID's answer to a jerk step at a knot):
+    // the drive's reflected inertia answers the acceleration relative to the
+    // parent, as in the inverse dynamics (as inertia of the axis body alone
+    // it took 3.3 % more at the example's axis-7 peak, where the platform
+    // yaws at 400 deg/s^2).
+    EXPECT_LE(std::abs(sim.peak_difference), 0.02) << sim.delivered_peak << " N m against " << sim.id_peak;
+    EXPECT_LE(sim.rms_difference, 0.01);
+    EXPECT_LE(sim.largest_difference, 0.05) << "at " << sim.largest_difference_time << " s";
+    EXPECT_NEAR(sim.id_peak_time, sim.delivered_peak_time, 0.01);
+  }
+}
+
+TEST(WorstCaseSimulation, TheExamplesActuatorsCannotDeliverTheAxis8WorstCase) {
+  const Solved s = solveAxis(exampleModel(), 1, 3.0);
+  ASSERT_TRUE(s.result.ok) << s.result.message;
+  const WorstCaseSimulation sim = simulateBest(s);
+  ASSERT_TRUE(sim.completed()) << sim.simulation.message;
+  EXPECT_GT(sim.saturated_samples, 100);  // of 3001: the legs reach their 20 kN
+  EXPECT_GT(sim.max_leg_error, 0.01);     // m
+  EXPECT_GT(std::abs(sim.peak_difference), 0.05) << sim.delivered_peak << " N m against " << sim.id_peak;
+}
+
+TEST(WorstCaseSimulation, ALoadCaseObjectiveIsRefused) {
+  const Model model = exampleModel();
+  const MotorInputs inputs = motorInputs(model, 10, 3.0);
+  WorstCaseObjective load;
+  load.kind = WorstCaseObjective::Kind::Load;
+  EXPECT_THROW(simulateWorstCaseMotion(model, inputs, load, inputs.neutralControlPoints(), 1, Vec3(0, 0, -9.81)),
+               InputError);
+}
+
+}  // namespace
+}  // namespace stewart
