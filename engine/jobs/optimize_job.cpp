@@ -1,6 +1,9 @@
 #include "engine/jobs/optimize_job.hpp"
 
+#include <cmath>
+#include <iomanip>
 #include <map>
+#include <sstream>
 
 #include "engine/jobs/optimize_report.hpp"
 #include "engine/jobs/worst_case_simulation.hpp"
@@ -19,11 +22,32 @@ std::string motorVerdict(const std::vector<SignDuty>& duties) {
   return text;
 }
 
+// "; simulated: ..." for the job's message: the sign whose delivered peak
+// is furthest from the inverse dynamics', and whether actuators saturated.
+std::string simulationVerdict(const std::vector<std::pair<int, WorstCaseSimulation>>& runs) {
+  const std::pair<int, WorstCaseSimulation>* worst = nullptr;
+  for (const auto& run : runs)
+    if (!worst || !(std::abs(run.second.peak_difference) <= std::abs(worst->second.peak_difference))) worst = &run;
+  if (!worst) return "";
+  const WorstCaseSimulation& sim = worst->second;
+  if (!sim.completed()) return "; simulated " + std::string(signWord(worst->first)) + ": " + sim.simulation.message;
+  std::ostringstream text;
+  text.precision(4);
+  text << "; simulated with all motors: " << signWord(worst->first) << " peak " << sim.delivered_peak << " N m ("
+       << std::showpos << std::fixed << std::setprecision(1) << 100.0 * sim.peak_difference << std::noshowpos
+       << " % of the inverse dynamics)";
+  if (sim.saturated_samples > 0)
+    text << ", actuators at their limit in " << sim.saturated_samples << " of " << sim.simulation.samples() << " steps";
+  return text.str();
+}
+
 // Each sign's best motion followed in the Bullet simulation with all eight
-// motors: the delivered axis torque beside the inverse dynamics'.
-void simulateBestMotions(const Model& model, const MotorInputs& inputs, const OptimizeJobSpec& spec,
-                         const WorstCaseResult& result, JobOutcome& outcome) {
+// motors: the delivered axis torque beside the inverse dynamics'. Returns
+// the verdict for the job's message.
+std::string simulateBestMotions(const Model& model, const MotorInputs& inputs, const OptimizeJobSpec& spec,
+                                const WorstCaseResult& result, JobOutcome& outcome) {
   nlohmann::json table = nlohmann::json::array();
+  std::vector<std::pair<int, WorstCaseSimulation>> runs;
   for (const WorstCaseSign& sign : result.signs) {
     if (sign.best_run < 0) continue;
     const WorstCaseSimulation sim = simulateWorstCaseMotion(
@@ -55,8 +79,10 @@ void simulateBestMotions(const Model& model, const MotorInputs& inputs, const Op
                      {"max_leg_error_time_s", number(sim.max_leg_error_time)},
                      {"saturated_samples", sim.saturated_samples},
                      {"max_loop_drift_m", sim.simulation.max_loop_drift_m}});
+    runs.emplace_back(sign.sign, sim);
   }
   outcome.tables["simulation"] = table;
+  return simulationVerdict(runs);
 }
 
 }  // namespace
@@ -115,7 +141,8 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
   outcome.tables = {{"runs", worstCaseRunsTable(result)}, {"active_limits", worstCaseActiveLimits(result)}};
   if (!duties.empty()) outcome.tables["motor_duty"] = motorDutyTable(duties);
   if (!result.screening.empty()) outcome.tables["screening"] = worstCaseScreeningTable(result);
-  if (spec.simulate && !load_case) simulateBestMotions(model, inputs, spec, result, outcome);
+  const std::string simulated =
+      spec.simulate && !load_case ? simulateBestMotions(model, inputs, spec, result, outcome) : std::string();
   if (load_case) outcome.tables["load_case"] = load_table;
   outcome.figures = worstCaseFigures(inputs, result, stem);
   if (!duties.empty()) {
@@ -124,7 +151,7 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
     outcome.figures.push_back(motorDutyFigure(model.serial_axes[spec.resolved.axis], traces, stem));
   }
   for (const Figure& figure : outcome.figures) context.outputFile(figure.file);
-  outcome.message = worstCaseSummary(result) + motorVerdict(duties);
+  outcome.message = worstCaseSummary(result) + motorVerdict(duties) + simulated;
   if (!result.ok) outcome.status = "failed";
   context.report(1.0);
 }

@@ -58,7 +58,7 @@ WorstCaseSimulation simulateWorstCaseMotion(const Model& model, const MotorInput
     }
   }
   if (std::isfinite(out.id_peak) && out.id_peak != 0.0) {
-    out.peak_difference = (out.delivered_peak - out.id_peak) / std::abs(out.id_peak);
+    out.peak_difference = sign * (out.delivered_peak - out.id_peak) / std::abs(out.id_peak);
     out.largest_difference = largest / std::abs(out.id_peak);
     out.rms_difference = std::sqrt(sum_squares / r.samples()) / std::abs(out.id_peak);
   }

@@ -28,7 +28,7 @@ struct WorstCaseSimulation {
   double delivered_peak_time = kNaN;
   double id_peak = kNaN;  // N m: the inverse dynamics' extreme on the same rows
   double id_peak_time = kNaN;
-  double peak_difference = kNaN;     // (delivered_peak - id_peak) / |id_peak|
+  double peak_difference = kNaN;     // sign (delivered_peak - id_peak) / |id_peak|: > 0, the drive delivers more
   double rms_difference = kNaN;      // RMS over rows of (delivered - id) / |id_peak|
   double largest_difference = kNaN;  // max over rows |delivered - id| / |id_peak|
   double largest_difference_time = kNaN;

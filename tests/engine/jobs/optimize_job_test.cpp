@@ -570,6 +570,16 @@ TEST(OptimizeJobExample, Issue14Case12_WorstCasesOfTheExampleMatchTheReadmeFigur
   const double lowest =
       std::min(std::abs(m8["positive_worst_N_m"].get<double>()), std::abs(m8["negative_worst_N_m"].get<double>()));
   EXPECT_NEAR(lowest, 4.17e3, 0.005e3);  // the three screened starts solved to the end
+  // Followed in the simulation with all eight motors on the example's 20 kN
+  // actuators (the README's figures): axis 7's peak is delivered although the
+  // legs saturate in 584 steps; axis 8's drive delivers 2.75 kN m of 4.17.
+  EXPECT_EQ(m7["positive_simulated_status"], "completed");
+  EXPECT_LT(std::abs(m7["positive_simulated_peak_difference"].get<double>()), 1e-3);
+  EXPECT_NEAR(m7["positive_simulated_saturated_samples"].get<double>(), 584, 5);
+  EXPECT_NEAR(m8["positive_simulated_peak_N_m"].get<double>(), 2.75e3, 0.005e3);
+  EXPECT_NEAR(m8["positive_simulated_saturated_samples"].get<double>(), 875, 5);
+  EXPECT_THAT(axis8.message, HasSubstr("; simulated with all motors: "));
+  EXPECT_THAT(axis8.message, HasSubstr("actuators at their limit in "));
   // Axis 8's peak at the edge of the envelope: 0.45 m to the side (y at its limit), 0.29 m below home.
   EXPECT_NEAR(std::abs(m8[s8 + "_peak_y_offset_m"].get<double>()), 0.45, 0.001);
   EXPECT_NEAR(m8[s8 + "_peak_z_offset_m"].get<double>(), -0.29, 0.005);
