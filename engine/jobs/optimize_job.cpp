@@ -78,6 +78,8 @@ std::string simulateBestMotions(const Model& model, const MotorInputs& inputs, c
                      {"max_leg_error", number(sim.max_leg_error)},
                      {"max_leg_error_time_s", number(sim.max_leg_error_time)},
                      {"saturated_samples", sim.saturated_samples},
+                     {"max_leg_command", number(sim.max_leg_command)},
+                     {"max_leg_command_time_s", number(sim.max_leg_command_time)},
                      {"max_loop_drift_m", sim.simulation.max_loop_drift_m}});
     runs.emplace_back(sign.sign, sim);
   }
@@ -151,7 +153,7 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
     outcome.figures.push_back(motorDutyFigure(model.serial_axes[spec.resolved.axis], traces, stem));
   }
   for (const Figure& figure : outcome.figures) context.outputFile(figure.file);
-  outcome.message = worstCaseSummary(result) + motorVerdict(duties) + simulated;
+  outcome.message = worstCaseSummary(result) + motorVerdict(duties) + legForceVerdict(model, result) + simulated;
   if (!result.ok) outcome.status = "failed";
   context.report(1.0);
 }

@@ -263,6 +263,50 @@ void writeWorstCaseMotionCsv(const Model& model, const MotorInputs& inputs, cons
   writeTextFileAtomically(out, path);
 }
 
+PeakLegForce peakLegForce(const MotionSamples& motion) {
+  PeakLegForce peak;
+  for (Eigen::Index k = 0; k < motion.leg_forces.rows(); ++k)
+    for (Eigen::Index i = 0; i < motion.leg_forces.cols(); ++i) {
+      const double f = motion.leg_forces(k, i);
+      if (std::isfinite(f) && (peak.leg < 0 || std::abs(f) > std::abs(peak.force))) {
+        peak.force = f;
+        peak.leg = static_cast<int>(i);
+        peak.time_s = motion.time[k];
+      }
+    }
+  return peak;
+}
+
+void legForceMetrics(const Model& model, const PeakLegForce& peak, const std::string& sign_prefix,
+                     nlohmann::json& metrics, nlohmann::json& units) {
+  if (peak.leg < 0) return;
+  const char* unit = model.isRotary() ? "N m" : "N";
+  const std::string suffix = model.isRotary() ? "_N_m" : "_N";
+  put(metrics, units, sign_prefix + "_peak_leg_force" + suffix, peak.force, unit);
+  put(metrics, units, sign_prefix + "_peak_leg_force_time_s", peak.time_s, "s");
+  metrics[sign_prefix + "_peak_leg_force_leg"] = peak.leg + 1;
+  const double limit = model.actuator_limits.at(peak.leg).max_force;
+  if (limit > 0.0) metrics[sign_prefix + "_leg_force_margin"] = 1.0 - std::abs(peak.force) / limit;
+}
+
+std::string legForceVerdict(const Model& model, const WorstCaseResult& result) {
+  std::string text;
+  for (const WorstCaseSign& sign : result.signs) {
+    if (sign.best_run < 0) continue;
+    const PeakLegForce peak = peakLegForce(sign.motion);
+    if (peak.leg < 0) continue;
+    const double limit = model.actuator_limits.at(peak.leg).max_force;
+    if (!(limit > 0.0 && std::abs(peak.force) > limit)) continue;
+    std::ostringstream s;
+    s.precision(3);
+    s << "; " << signWord(sign.sign) << ": leg " << peak.leg + 1 << " needs " << std::abs(peak.force)
+      << (model.isRotary() ? " N m" : " N") << " at " << peak.time_s << " s, above its " << limit
+      << (model.isRotary() ? " N m" : " N") << " (the optimiser does not bound leg forces)";
+    text += s.str();
+  }
+  return text;
+}
+
 nlohmann::json worstCaseRunsTable(const WorstCaseResult& result) {
   const std::string u = unitKeySuffix(result.unit);
   nlohmann::json runs = nlohmann::json::array();
@@ -462,6 +506,7 @@ void worstCaseMetrics(const Model& model, const WorstCaseResult& result, nlohman
     put(metrics, units, s + "_median_" + u, spread ? sign.median : nan, result.unit);
     metrics[s + "_ipopt_status"] = signStatus(result, sign);
     if (best) peakStateMetrics(model, sign.motion, best->peak_time_s, s, metrics, units);
+    if (best) legForceMetrics(model, peakLegForce(sign.motion), s, metrics, units);
   }
   SolveStatistics total;  // every solve, screening included: what the job cost
   std::vector<const WorstCaseRun*> solves;

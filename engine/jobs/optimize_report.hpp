@@ -44,6 +44,22 @@ void writeWorstCaseMotionCsv(const Model& model, const MotorInputs& inputs, cons
 // constraint_samples.
 nlohmann::json worstCaseRunsTable(const WorstCaseResult& result);
 
+// The largest |force| any leg's actuator must deliver over a motion
+// (MotionSamples::leg_forces); leg -1 if none is finite.
+struct PeakLegForce {
+  double force = 0.0;  // N or N m, signed
+  int leg = -1;        // 0-based
+  double time_s = 0.0;
+};
+PeakLegForce peakLegForce(const MotionSamples& motion);
+// <sign>_peak_leg_force_N (or _N_m), _peak_leg_force_time_s, _peak_leg_force_leg
+// (1-based) and, for a limited actuator, _leg_force_margin (1 - |force| / max_force).
+void legForceMetrics(const Model& model, const PeakLegForce& peak, const std::string& sign_prefix,
+                     nlohmann::json& metrics, nlohmann::json& units);
+// "; positive: leg 3 needs 3.12e+04 N at 1.85 s, above its 2e+04 N (...)" per sign whose
+// best motion asks a leg for more than its max_force; "" if none does.
+std::string legForceVerdict(const Model& model, const WorstCaseResult& result);
+
 // One row per screening solve (WorstCaseOptions::screening_starts): start
 // (1-based), sign, peak_instant_s, value_at_instant_<u> (the value at t* it
 // reached, feasible or not), iterations, wall_time_s, continued (one of the

@@ -68,6 +68,8 @@ WorstCaseSimulation simulateWorstCaseMotion(const Model& model, const MotorInput
     out.max_leg_error = (r.commanded_position - r.actual_position).cwiseAbs().maxCoeff(&row, &column);
     out.max_leg_error_time = r.time[row];
     out.saturated_samples = (r.saturated.rowwise().maxCoeff().array() > 0).count();
+    out.max_leg_command = r.command.cwiseAbs().maxCoeff(&row, &column);
+    out.max_leg_command_time = r.time[row];
   }
   return out;
 }

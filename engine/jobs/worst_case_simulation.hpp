@@ -36,6 +36,8 @@ struct WorstCaseSimulation {
   double max_leg_error = kNaN;       // m or rad: largest |commanded - actual| actuator position
   double max_leg_error_time = kNaN;  // s
   long saturated_samples = 0;        // rows where an actuator's limit cut its command
+  double max_leg_command = kNaN;     // largest |command| of any leg's controller (before its limit)
+  double max_leg_command_time = kNaN;
   bool completed() const { return simulation.completed(); }
 };
 

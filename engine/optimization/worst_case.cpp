@@ -265,6 +265,7 @@ MotionSamples sampleMotion(const Model& model, const MotorInputs& inputs, const 
   s.axis_torques.resize(n, axes);
   s.lower_cone.resize(n, 6);
   s.upper_cone.resize(n, 6);
+  s.leg_forces = Eigen::MatrixXd::Constant(n, 6, kNaN);
   s.twist = Eigen::MatrixXd::Constant(n, 6, kNaN);
   s.twist_dot = Eigen::MatrixXd::Constant(n, 6, kNaN);
   s.condition.assign(n, kNaN);
@@ -275,7 +276,6 @@ MotionSamples sampleMotion(const Model& model, const MotorInputs& inputs, const 
   }
   InverseDynamicsOptions id_options;
   id_options.gravity = gravity;
-  id_options.include_legs = false;
   Pose pose = model.home;
   Eigen::VectorXd q, qd, qdd;
   for (int k = 0; k < n; ++k) {
@@ -322,6 +322,7 @@ MotionSamples sampleMotion(const Model& model, const MotorInputs& inputs, const 
     }
     const InverseDynamicsResult id = inverseDynamics(model, motion, axes_motion, id_options);
     for (int a = 0; a < axes; ++a) s.axis_torques(k, a) = id.axes[a].joint_torque;
+    s.leg_forces.row(k) = id.actuator_efforts.transpose();
     VecN lower, upper;
     jointConeAngles(model, pose, legs, lower, upper);
     s.lower_cone.row(k) = lower.transpose();

@@ -172,7 +172,11 @@ struct MotionSamples {
   Eigen::MatrixXd lower_cone, upper_cone;            // samples x legs, rad
   Eigen::MatrixXd twist, twist_dot;                  // samples x 6: (v, w) and (a, alpha), base frame
   std::vector<double> condition;                     // the Jacobian's condition number (NaN unless bounded)
-  std::vector<double> value;                         // the objective's quantity (no sign): N m or N
+  // samples x legs: the force each leg's actuator must deliver (N along the
+  // leg, or N m about a crank; the inverse dynamics with the legs' masses).
+  // Paper 000's problem does not bound it: compare with the actuators' max_force.
+  Eigen::MatrixXd leg_forces;
+  std::vector<double> value;  // the objective's quantity (no sign): N m or N
   // Load case only (else empty): the acceleration of the load point (a point
   // fixed in the load frame) and the angular acceleration of that frame's
   // body, without gravity, and gravity, all in the load frame.

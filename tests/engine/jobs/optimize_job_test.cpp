@@ -576,6 +576,9 @@ TEST(OptimizeJobExample, Issue14Case12_WorstCasesOfTheExampleMatchTheReadmeFigur
   EXPECT_EQ(m7["positive_simulated_status"], "completed");
   EXPECT_LT(std::abs(m7["positive_simulated_peak_difference"].get<double>()), 1e-3);
   EXPECT_NEAR(m7["positive_simulated_saturated_samples"].get<double>(), 584, 5);
+  // The legs need at most 13.9 kN of their 20 kN: the saturation is the force-speed derating.
+  EXPECT_NEAR(m7["negative_peak_leg_force_N"].get<double>(), 13.9e3, 0.05e3);
+  EXPECT_GT(m7["negative_leg_force_margin"].get<double>(), 0.0);
   EXPECT_NEAR(m8["positive_simulated_peak_N_m"].get<double>(), 2.75e3, 0.005e3);
   EXPECT_NEAR(m8["positive_simulated_saturated_samples"].get<double>(), 875, 5);
   EXPECT_THAT(axis8.message, HasSubstr("; simulated with all motors: "));

@@ -2,14 +2,16 @@
 // all eight motors. With actuators strong enough to follow it, the axis
 // torque the simulated drive delivers equals the optimiser's inverse dynamics
 // (an independent multibody integration against the Newton-Euler of the
-// serial chain) within 2 %; with the example's 20 kN actuators the legs
-// saturate and the check shows the motion cannot be delivered.
+// serial chain) within 2 %; with the example's actuators, whose force is
+// derated to zero at their 0.6 m/s limit, the legs saturate and the check
+// shows the motion cannot be delivered.
 
 #include "engine/jobs/worst_case_simulation.hpp"
 
 #include <gtest/gtest.h>
 
 #include "engine/core/error.hpp"
+#include "engine/jobs/optimize_report.hpp"
 #include "engine/project/project.hpp"
 #include "tests/test_support.hpp"
 
@@ -65,6 +67,11 @@ TEST(WorstCaseSimulation, DeliveredAxisTorquesMatchTheInverseDynamicsWhenTheLegs
     EXPECT_LE(sim.rms_difference, 0.01);
     EXPECT_LE(sim.largest_difference, 0.05) << "at " << sim.largest_difference_time << " s";
     EXPECT_NEAR(sim.id_peak_time, sim.delivered_peak_time, 0.01);
+    // The legs' forces two ways: the largest the simulated controllers
+    // commanded, and the optimiser's inverse dynamics with the legs' masses.
+    const PeakLegForce needed = peakLegForce(s.result.signs[0].motion);
+    ASSERT_GE(needed.leg, 0);
+    EXPECT_NEAR(sim.max_leg_command, std::abs(needed.force), 0.02 * std::abs(needed.force));
   }
 }
 
@@ -73,7 +80,7 @@ TEST(WorstCaseSimulation, TheExamplesActuatorsCannotDeliverTheAxis8WorstCase) {
   ASSERT_TRUE(s.result.ok) << s.result.message;
   const WorstCaseSimulation sim = simulateBest(s);
   ASSERT_TRUE(sim.completed()) << sim.simulation.message;
-  EXPECT_GT(sim.saturated_samples, 100);  // of 3001: the legs reach their 20 kN
+  EXPECT_GT(sim.saturated_samples, 100);  // of 3001: the legs reach their speed-derated force
   EXPECT_GT(sim.max_leg_error, 0.01);     // m
   EXPECT_GT(std::abs(sim.peak_difference), 0.05) << sim.delivered_peak << " N m against " << sim.id_peak;
 }
