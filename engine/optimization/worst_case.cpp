@@ -477,7 +477,8 @@ double nearestInteriorKnot(const CubicBSpline& spline, double t) {
 
 // The van der Corput sequence in base 2 (the first coordinate of Halton's and
 // Sobol's): 1/2, 1/4, 3/4, 1/8, 5/8, ...; any first k points split [0, 1)
-// into gaps within a factor of 2 of each other (Niederreiter 1992, ch. 3).
+// into gaps within a factor of 2 of each other (van der Corput 1935; the
+// random turn is Cranley and Patterson's, 1976).
 double vanDerCorput(unsigned k) {
   double value = 0.0, digit = 0.5;
   for (; k > 0; k >>= 1, digit *= 0.5)
