@@ -638,4 +638,74 @@ std::string worstCaseSummary(const WorstCaseResult& result) {
   return text + "; " + convergenceSummary(result);
 }
 
+std::vector<SignSimulation> worstCaseSimulations(const Model& model, const MotorInputs& inputs,
+                                                 const WorstCaseObjective& objective, const WorstCaseResult& result,
+                                                 const Vec3& gravity) {
+  std::vector<SignSimulation> simulations;
+  if (objective.kind != WorstCaseObjective::Kind::AxisTorque) return simulations;
+  for (const WorstCaseSign& sign : result.signs)
+    if (sign.best_run >= 0)
+      simulations.push_back(
+          {sign.sign,
+           simulateWorstCaseMotion(model, inputs, objective, result.runs[sign.best_run].control, sign.sign, gravity)});
+  return simulations;
+}
+
+void simulationMetrics(const std::vector<SignSimulation>& simulations, nlohmann::json& metrics, nlohmann::json& units) {
+  for (const SignSimulation& s : simulations) {
+    const WorstCaseSimulation& sim = s.simulation;
+    const std::string k = std::string(signWord(s.sign)) + "_simulated_";
+    metrics[k + "status"] = simulationStatusName(sim.simulation.status);
+    put(metrics, units, k + "peak_N_m", sim.delivered_peak, "N m");
+    put(metrics, units, k + "peak_difference", sim.peak_difference, "");
+    put(metrics, units, k + "rms_difference", sim.rms_difference, "");
+    put(metrics, units, k + "largest_difference", sim.largest_difference, "");
+    metrics[k + "saturated_samples"] = sim.saturated_samples;
+    put(metrics, units, k + "max_axis_error_rad", sim.max_axis_error_rad, "rad");
+  }
+}
+
+nlohmann::json simulationTable(const std::vector<SignSimulation>& simulations) {
+  nlohmann::json table = nlohmann::json::array();
+  for (const SignSimulation& s : simulations) {
+    const WorstCaseSimulation& sim = s.simulation;
+    table.push_back({{"sign", signWord(s.sign)},
+                     {"status", simulationStatusName(sim.simulation.status)},
+                     {"message", sim.simulation.message},
+                     {"delivered_peak_N_m", nullable(sim.delivered_peak)},
+                     {"delivered_peak_time_s", nullable(sim.delivered_peak_time)},
+                     {"inverse_dynamics_peak_N_m", nullable(sim.id_peak)},
+                     {"inverse_dynamics_peak_time_s", nullable(sim.id_peak_time)},
+                     {"peak_difference", nullable(sim.peak_difference)},
+                     {"rms_difference", nullable(sim.rms_difference)},
+                     {"largest_difference", nullable(sim.largest_difference)},
+                     {"largest_difference_time_s", nullable(sim.largest_difference_time)},
+                     {"max_axis_error_rad", nullable(sim.max_axis_error_rad)},
+                     {"max_leg_error", nullable(sim.max_leg_error)},
+                     {"max_leg_error_time_s", nullable(sim.max_leg_error_time)},
+                     {"saturated_samples", sim.saturated_samples},
+                     {"max_leg_command", nullable(sim.max_leg_command)},
+                     {"max_leg_command_time_s", nullable(sim.max_leg_command_time)},
+                     {"max_loop_drift_m", sim.simulation.max_loop_drift_m}});
+  }
+  return table;
+}
+
+std::string simulationVerdict(const std::vector<SignSimulation>& simulations) {
+  const SignSimulation* worst = nullptr;
+  for (const SignSimulation& s : simulations)
+    if (!worst || !(std::abs(s.simulation.peak_difference) <= std::abs(worst->simulation.peak_difference))) worst = &s;
+  if (!worst) return "";
+  const WorstCaseSimulation& sim = worst->simulation;
+  if (!sim.completed()) return "; simulated " + std::string(signWord(worst->sign)) + ": " + sim.simulation.message;
+  std::ostringstream text;
+  text.precision(4);
+  text << "; simulated with all motors: " << signWord(worst->sign) << " peak " << sim.delivered_peak << " N m ("
+       << std::showpos << std::fixed << std::setprecision(1) << 100.0 * sim.peak_difference << std::noshowpos
+       << " % of the inverse dynamics)";
+  if (sim.saturated_samples > 0)
+    text << ", actuators at their limit in " << sim.saturated_samples << " of " << sim.simulation.samples() << " steps";
+  return text.str();
+}
+
 }  // namespace stewart

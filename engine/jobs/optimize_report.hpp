@@ -10,6 +10,7 @@
 #include <string>
 
 #include "engine/dynamics/motor_duty.hpp"
+#include "engine/jobs/worst_case_simulation.hpp"
 #include "engine/model/model.hpp"
 #include "engine/optimization/motor_inputs.hpp"
 #include "engine/optimization/worst_case.hpp"
@@ -119,6 +120,27 @@ std::vector<SignDuty> worstCaseMotorDuties(const Model& model, const MotorInputs
 void motorDutyMetrics(const std::vector<SignDuty>& duties, nlohmann::json& metrics, nlohmann::json& units);
 // One row per sign: the figures above and the verdict.
 nlohmann::json motorDutyTable(const std::vector<SignDuty>& duties);
+
+// Each sign's best motion followed in the Bullet simulation with all eight
+// motors (engine/jobs/worst_case_simulation.hpp); none for a load case.
+struct SignSimulation {
+  int sign = 1;
+  WorstCaseSimulation simulation;
+};
+std::vector<SignSimulation> worstCaseSimulations(const Model& model, const MotorInputs& inputs,
+                                                 const WorstCaseObjective& objective, const WorstCaseResult& result,
+                                                 const Vec3& gravity);
+// <sign>_simulated_status, _peak_N_m, _peak_difference, _rms_difference,
+// _largest_difference, _saturated_samples, _max_axis_error_rad.
+void simulationMetrics(const std::vector<SignSimulation>& simulations, nlohmann::json& metrics, nlohmann::json& units);
+// One object per sign: status, message, the delivered and inverse-dynamics
+// peaks and their times, the differences, following errors, saturated steps,
+// the largest leg command and the loop drift.
+nlohmann::json simulationTable(const std::vector<SignSimulation>& simulations);
+// "; simulated with all motors: <sign> peak ... N m (+x.x % of the inverse
+// dynamics)[, actuators at their limit in n of m steps]" for the sign
+// furthest from the inverse dynamics; "" without simulations.
+std::string simulationVerdict(const std::vector<SignSimulation>& simulations);
 
 // One line: "axis7: +2345 N m at 2.48 s, -2290 N m at 2.51 s; static estimate
 // 1523 N m (x1.54); 3 starts per sign all converged", or what failed.

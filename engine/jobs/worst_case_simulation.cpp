@@ -37,12 +37,10 @@ WorstCaseSimulation simulateWorstCaseMotion(const Model& model, const MotorInput
   const SimulationResult& r = out.simulation;
 
   const int a = objective.axis;
-  out.id_torque.resize(r.time.size());
   double largest = 0.0, sum_squares = 0.0;
   for (int row = 0; row < r.samples(); ++row) {
     const auto k = static_cast<Eigen::Index>(std::min<long>(std::lround(r.time[row] / step_s), steps));
     const double id = motion.axis_torques(k, a), delivered = r.axis_torque(row, a);
-    out.id_torque[row] = id;
     if (!std::isfinite(out.id_peak) || sign * id > sign * out.id_peak) {
       out.id_peak = id;
       out.id_peak_time = r.time[row];

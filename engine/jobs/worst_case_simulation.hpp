@@ -21,8 +21,7 @@
 namespace stewart {
 
 struct WorstCaseSimulation {
-  SimulationResult simulation;    // one row per step
-  std::vector<double> id_torque;  // N m: the inverse dynamics' axis torque at the rows' times
+  SimulationResult simulation;  // one row per step
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   double delivered_peak = kNaN;  // N m: the delivered torque's extreme in the sign's direction
   double delivered_peak_time = kNaN;

@@ -693,6 +693,15 @@ std::vector<WorstCaseRun> solveRunsHere(RunContext& context, const std::vector<R
   return runs;
 }
 
+// A solve's run as its worker process sent it; its failure as the exception
+// the solve would have thrown in this process.
+WorstCaseRun runFromWorker(const ProcessTaskResult& r) {
+  if (r.status == ProcessTaskResult::Status::InputError) throw InputError(r.message);
+  if (r.status != ProcessTaskResult::Status::Done)
+    throw std::runtime_error("worst-case optimisation: a solve failed in its worker process: " + r.message);
+  return optimization_detail::decodeRun(r.bytes);
+}
+
 // Each solve in its own worker process, `workers` at a time; the runs come
 // back in request order, as from solveRunsHere. A cancel kills the running
 // solves: they are left out.
@@ -710,12 +719,8 @@ std::vector<WorstCaseRun> solveRunsInProcesses(RunContext& context, const std::v
     if (progress) progress(std::accumulate(fractions.begin(), fractions.end(), 0.0) / total);
   };
   std::vector<WorstCaseRun> runs;
-  for (ProcessTaskResult& r : runInProcesses(total, workers, task, report, context.cancel)) {
-    if (r.status == ProcessTaskResult::Status::InputError) throw InputError(r.message);
-    if (r.status == ProcessTaskResult::Status::Failed)
-      throw std::runtime_error("worst-case optimisation: a solve failed in its worker process: " + r.message);
-    if (r.status == ProcessTaskResult::Status::Done) runs.push_back(optimization_detail::decodeRun(r.bytes));
-  }
+  for (const ProcessTaskResult& r : runInProcesses(total, workers, task, report, context.cancel))
+    if (r.status != ProcessTaskResult::Status::NotRun) runs.push_back(runFromWorker(r));  // NotRun: cancelled
   return runs;
 }
 
@@ -822,11 +827,8 @@ ScreenedRuns solveScreenedInProcesses(RunContext& screen_context, RunContext& co
         }};
   };
   const TaskDone done = [&](int id, ProcessTaskResult r) {
-    if (r.status == ProcessTaskResult::Status::InputError) throw InputError(r.message);
-    if (r.status != ProcessTaskResult::Status::Done)
-      throw std::runtime_error("worst-case optimisation: a solve failed in its worker process: " + r.message);
     fractions[id] = 1.0;
-    WorstCaseRun run = optimization_detail::decodeRun(r.bytes);
+    WorstCaseRun run = runFromWorker(r);
     if (id >= screens) {
       const int g = (id - screens) / keep, j = (id - screens) % keep;
       continued[g][j] = std::move(run);

@@ -583,6 +583,9 @@ TEST(OptimizeJobExample, Issue14Case12_WorstCasesOfTheExampleMatchTheReadmeFigur
   EXPECT_NEAR(m8["positive_simulated_saturated_samples"].get<double>(), 875, 5);
   EXPECT_THAT(axis8.message, HasSubstr("; simulated with all motors: "));
   EXPECT_THAT(axis8.message, HasSubstr("actuators at their limit in "));
+  // Axis 8's motion asks a leg for 30.2 kN, above its 20 kN (README).
+  EXPECT_NEAR(std::abs(m8["positive_peak_leg_force_N"].get<double>()), 30.2e3, 0.05e3);
+  EXPECT_THAT(axis8.message, HasSubstr("above its 2e+04 N"));
   // Axis 8's peak at the edge of the envelope: 0.45 m to the side (y at its limit), 0.29 m below home.
   EXPECT_NEAR(std::abs(m8[s8 + "_peak_y_offset_m"].get<double>()), 0.45, 0.001);
   EXPECT_NEAR(m8[s8 + "_peak_z_offset_m"].get<double>(), -0.29, 0.005);

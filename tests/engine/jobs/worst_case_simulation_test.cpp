@@ -2,9 +2,9 @@
 // all eight motors. With actuators strong enough to follow it, the axis
 // torque the simulated drive delivers equals the optimiser's inverse dynamics
 // (an independent multibody integration against the Newton-Euler of the
-// serial chain) within 2 %; with the example's actuators, whose force is
-// derated to zero at their 0.6 m/s limit, the legs saturate and the check
-// shows the motion cannot be delivered.
+// serial chain) within 2 %; with the example's 20 kN actuators, whose force
+// is also derated to zero at their 0.6 m/s limit, the legs saturate and the
+// check shows the motion cannot be delivered.
 
 #include "engine/jobs/worst_case_simulation.hpp"
 
@@ -80,7 +80,7 @@ TEST(WorstCaseSimulation, TheExamplesActuatorsCannotDeliverTheAxis8WorstCase) {
   ASSERT_TRUE(s.result.ok) << s.result.message;
   const WorstCaseSimulation sim = simulateBest(s);
   ASSERT_TRUE(sim.completed()) << sim.simulation.message;
-  EXPECT_GT(sim.saturated_samples, 100);  // of 3001: the legs reach their speed-derated force
+  EXPECT_GT(sim.saturated_samples, 100);  // of 3001: the legs reach their (speed-derated) 20 kN
   EXPECT_GT(sim.max_leg_error, 0.01);     // m
   EXPECT_GT(std::abs(sim.peak_difference), 0.05) << sim.delivered_peak << " N m against " << sim.id_peak;
 }
