@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <sched.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -171,12 +172,24 @@ void reap(Child& child, ProcessTaskResult& result, bool killed) {
   }
 }
 
+// A child must not outlive the process that started it (a killed run would
+// leave solves running on its cores), nor hold that process's other files
+// open: a run's folder lock (flock) lasts while any process holds its
+// descriptor, so a child of a killed run would block the next run.
+void detachChild(int keep_fd, pid_t parent) {
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) _exit(1);  // the parent died before the prctl
+  if (keep_fd > 3) ::close_range(3, static_cast<unsigned>(keep_fd) - 1, 0);
+  ::close_range(static_cast<unsigned>(keep_fd) + 1, ~0U, 0);
+}
+
 Child spawn(int id, const std::function<std::string(const TaskProgress&)>& task) {
   int fds[2];
   if (::pipe(fds) != 0) throw std::system_error(errno, std::generic_category(), "process pool: pipe");
   // Empty stdio's buffers first: a child must not write the parent's pending
   // output a second time (Ipopt's libraries flush stdio in the child).
   std::fflush(nullptr);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int error = errno;
@@ -186,6 +199,7 @@ Child spawn(int id, const std::function<std::string(const TaskProgress&)>& task)
   }
   if (pid == 0) {
     ::close(fds[0]);
+    detachChild(fds[1], parent);
     runChild(fds[1], task);
   }
   ::close(fds[1]);

@@ -5,6 +5,7 @@
 
 #include "engine/core/process_pool.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -15,6 +16,8 @@
 #include <set>
 
 #include "engine/core/error.hpp"
+#include "engine/core/folder_lock.hpp"
+#include "tests/test_support.hpp"
 
 namespace stewart {
 namespace {
@@ -146,6 +149,30 @@ TEST(ProcessPool, AQueueTakesTasksFoundAsResultsComeIn) {
       });
   ASSERT_EQ(finished.size(), 6u);
   for (int id : {1, 2, 3, 10, 20, 30}) EXPECT_EQ(finished[id], "result " + std::to_string(id));
+}
+
+// A run's folder lock (flock) lasts while any process holds its descriptor:
+// a child that kept it would block the next run after a killed one. The
+// children hold none of the parent's files.
+TEST(ProcessPool, ChildrenHoldNoneOfTheParentsFiles) {
+  test::TempDir dir;
+  const FolderLock lock(dir.path(), "test", "--out");
+  std::vector<int> open_in_parent;
+  for (int fd = 3; fd < 64; ++fd)
+    if (::fcntl(fd, F_GETFD) != -1) open_in_parent.push_back(fd);
+  ASSERT_FALSE(open_in_parent.empty());  // the lock at least
+  const auto results = runInProcesses(2, 2, [&](int, const TaskProgress&) {
+    ByteWriter w;
+    int still_open = 0;
+    for (int fd : open_in_parent) still_open += ::fcntl(fd, F_GETFD) != -1;
+    w.put(still_open);
+    return w.bytes();
+  });
+  for (const ProcessTaskResult& r : results) {
+    ASSERT_EQ(r.status, ProcessTaskResult::Status::Done) << r.message;
+    ByteReader reader(r.bytes);
+    EXPECT_EQ(reader.integer(), 0);  // its own result pipe is not among the parent's files
+  }
 }
 
 TEST(ProcessPool, AvailableCoresIsAtLeastOne) {
