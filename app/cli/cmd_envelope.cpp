@@ -13,6 +13,7 @@
 #include "app/cli/cli_common.hpp"
 #include "engine/jobs/report.hpp"
 #include "engine/kinematics/envelope.hpp"
+#include "engine/optimization/combined_envelope.hpp"
 
 namespace stewart::cli {
 namespace {
@@ -47,17 +48,30 @@ std::string envelopeText(const Project& project, const MotionEnvelope& e, bool m
       "  (velocity in mm/s or deg/s, acceleration in mm/s^2 or deg/s^2; Jacobian condition number at "
       "home {:.3g})\n",
       e.condition_number);
+  if (!e.combined_available) return text + fmt::format("combined excursions: none ({})\n", e.combined_reason);
+  text += "combined excursions (the other coordinates free, each way; what ends each):\n";
+  text += fmt::format("  {:<6} {:<4} {:>9} {:>9}   {}\n", "dof", "unit", "min", "max", "limited by (min / max)");
+  for (const DofEnvelope& d : e.dofs) {
+    const bool angle = d.coordinate >= 3;
+    const double scale = angle ? 180.0 / std::numbers::pi : 1000.0;
+    text += fmt::format("  {:<6} {:<4} {:>9.4g} {:>9.4g}   {} / {}\n", poseCoordinateName(d.coordinate),
+                        angle ? "deg" : "mm", d.combined_min * scale, d.combined_max * scale, d.combined_min_limit,
+                        d.combined_max_limit);
+  }
   return text;
 }
 
 int runEnvelope(const EnvelopeOptions& o) {
   const Project project = loadProjectChecked(o.project, o.overrides);
-  const MotionEnvelope envelope = motionEnvelope(project.model, 1e-7, o.mechanical);
+  MotionEnvelope envelope = motionEnvelope(project.model, 1e-7, o.mechanical);
+  addCombinedExcursions(project.model, o.mechanical, envelope);
   if (o.json)
     printJson({{"project", project.name},
                {"about", "home, one degree of freedom at a time, the others at home"},
                {"mechanical", o.mechanical},
                {"condition_number_at_home", envelope.condition_number},
+               {"combined_available", envelope.combined_available},
+               {"combined_reason", envelope.combined_reason},
                {"dofs", envelopeDofsJson(envelope)}});
   else
     fmt::print("{}", envelopeText(project, envelope, o.mechanical));
@@ -79,7 +93,9 @@ Command addEnvelopeCommand(CLI::App& root) {
       "Excursions are found by marching out from home and bisecting to 1e-7 m or rad, within every limit that "
       "`stewart ik` checks (the motion limits' ranges and condition bound included); velocities and accelerations "
       "are the largest rates of one coordinate at home that keep every actuator, and the motion limits, within "
-      "their limits.\nExit codes: 0 computed, 2 bad input (or a home pose outside the limits).");
+      "their limits. Combined excursions (6-UPS hexapods) let the other five coordinates take any values within "
+      "the limits: each is solved by Ipopt from 16 starts and verified by the inverse kinematics.\nExit codes: 0 "
+      "computed, 2 bad input (or a home pose outside the limits).");
   return {app, [options] { return runEnvelope(*options); }};
 }
 

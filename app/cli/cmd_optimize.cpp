@@ -36,6 +36,7 @@ struct OptimizeOptions {
   int stall_iterations = 50;
   int workers = 0;
   int screening_starts = 0;
+  bool ignore_leg_forces = false;
   std::string out;
   bool json = false;
   std::vector<std::string> overrides;
@@ -87,6 +88,7 @@ JobSpec jobFromOptions(const Project& project, const OptimizeOptions& o) {
   spec.options.stall_iterations = o.stall_iterations;
   spec.options.workers = o.workers;
   spec.options.screening_starts = o.screening_starts;
+  spec.options.limit_leg_forces = !o.ignore_leg_forces;
   if (o.screening_starts != 0 && o.screening_starts < o.starts)
     throw InputError(fmt::format("--screening-starts {}: fewer than --starts {}; expected 0 (off) or at least {}",
                                  o.screening_starts, o.starts, o.starts));
@@ -262,6 +264,9 @@ Command addOptimizeCommand(CLI::App& root) {
                   "(default 0). The results do not depend on it")
       ->check(wholeIn(0, 256, "processes"))
       ->type_name("N");
+  app->add_flag("--ignore-leg-forces", options->ignore_leg_forces,
+                "Do not bound the legs' forces by the actuators' max_force and force-speed derating (paper 000's "
+                "problem bounds only stroke, velocity and acceleration)");
   app->add_option("--out", options->out, "Output folder (created if needed)")->required()->type_name("DIR");
   app->add_flag("--json", options->json, "Print the job's results.json entry instead of the table");
   addOverrideOption(*app, options->overrides);

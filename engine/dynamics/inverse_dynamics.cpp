@@ -1,15 +1,7 @@
 // Rigid-body inverse dynamics by the principle of virtual work (Tsai 2000)
 // for the legs and the platform, recursive Newton-Euler (serial_chain.hpp)
 // for the hexapod's serial axes.
-//
-// Every moving body's inertial-minus-gravity wrench (F = m (a_com - g),
-// M = I alpha + w x I w about its centre of mass) is mapped to the platform
-// twist through the body's velocity Jacobian. The legs' parts are functions
-// of the platform joint velocity Pdot (and, on rotary legs, the crank tip
-// velocity Cdot = r t qdot), so each leg reduces to a force f_P acting
-// through Pdot, i.e. the wrench [f_P; R p x f_P] on the platform, plus a
-// torque acting through its own crank rate (crank inertia and the rod's
-// share at the crank tip), which goes straight into that actuator's effort.
+// (engine/dynamics/leg_dynamics.hpp explains the legs' part).
 
 #include "engine/dynamics/inverse_dynamics.hpp"
 
@@ -21,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/dynamics/leg_dynamics.hpp"
 #include "engine/dynamics/serial_chain.hpp"
 
 namespace stewart {
@@ -34,144 +27,14 @@ constexpr int kMaxLegs = 6;  // checkModelConsistency: 3 or 6 legs
 using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 
-// Motion of one rigid part of a leg. Its inertia is a scalar: legs and rods
-// turn without spin about their own axis (so w and alpha are perpendicular
-// to it and the tensor acts as the transverse inertia); cranks and arms turn
-// about their fixed pivot axis (only the inertia about that axis counts, the
-// pivot takes the rest).
-struct PartMotion {
-  double mass = 0.0;
-  double inertia = 0.0;  // kg m^2 about the com
-  Vec3 com = Vec3::Zero();
-  Vec3 velocity = Vec3::Zero();
-  Vec3 acceleration = Vec3::Zero();
-  Vec3 angular_velocity = Vec3::Zero();
-  Vec3 angular_acceleration = Vec3::Zero();
+using LegMotion = leg_dynamics::LegMotion<double>;
+using LegLoad = leg_dynamics::LegLoad<double>;
+using leg_dynamics::perpendicular;
 
-  Vec3 force(const Vec3& g) const { return mass * (acceleration - g); }
-  Vec3 moment() const { return inertia * angular_acceleration; }  // about the com
-  double kinetic() const {
-    return 0.5 * mass * velocity.squaredNorm() + 0.5 * inertia * angular_velocity.squaredNorm();
-  }
-  double potential(const Vec3& g) const { return -mass * g.dot(com); }
-};
-
-struct LegMotion {
-  Vec3 rp = Vec3::Zero();                                     // R p_i
-  Vec3 lower = Vec3::Zero();                                  // base joint (prismatic) or crank tip C (rotary)
-  Vec3 u = Vec3::UnitZ();                                     // unit direction lower -> P
-  double length = 0.0;                                        // |P - lower|
-  double lower_com_distance = 0.0, upper_com_distance = 0.0;  // m, LegInertia's
-  Vec3 crank_e = Vec3::Zero(), crank_t = Vec3::Zero(), crank_n = Vec3::Zero();  // rotary
-  PartMotion lower_part, upper_part;
-};
-
-Vec3 perpendicular(const Vec3& x, const Vec3& u) {
-  return x - x.dot(u) * u;
-}
-
-// Exact positions, velocities and accelerations of both parts of leg i.
 LegMotion legMotion(const Model& model, int i, const LegInertia& li, const PlatformMotion& motion, double q, double qd,
                     double qdd) {
-  const Leg& leg = model.legs[i];
-  const Mat3 R = rotationOf(motion.pose);
-  const Vec3 v = motion.twist.head<3>(), w = motion.twist.tail<3>();
-  const Vec3 a = motion.twist_dot.head<3>(), alpha = motion.twist_dot.tail<3>();
-  LegMotion m;
-  m.lower_com_distance = li.lower_com_distance;
-  m.upper_com_distance = li.upper_com_distance;
-  m.rp = R * leg.platform;
-  const Vec3 P = motion.pose.head<3>() + m.rp;
-  const Vec3 Pd = v + w.cross(m.rp);
-  const Vec3 Pdd = a + alpha.cross(m.rp) + w.cross(w.cross(m.rp));
-
-  Vec3 lower_d = Vec3::Zero(), lower_dd = Vec3::Zero();
-  if (model.isRotary()) {
-    const double r = leg.crank_length;
-    m.crank_e = std::cos(q) * leg.crank_u + std::sin(q) * leg.crank_v;
-    m.crank_t = -std::sin(q) * leg.crank_u + std::cos(q) * leg.crank_v;
-    m.crank_n = leg.crank_u.cross(leg.crank_v);
-    m.lower = leg.base + r * m.crank_e;
-    lower_d = r * qd * m.crank_t;
-    lower_dd = r * (qdd * m.crank_t - qd * qd * m.crank_e);
-    PartMotion& crank = m.lower_part;
-    crank.mass = li.lower_mass;
-    crank.inertia = li.lower_inertia + li.drive_inertia;
-    crank.com = leg.base + li.lower_com_distance * m.crank_e;
-    crank.velocity = li.lower_com_distance * qd * m.crank_t;
-    crank.acceleration = li.lower_com_distance * (qdd * m.crank_t - qd * qd * m.crank_e);
-    crank.angular_velocity = qd * m.crank_n;
-    crank.angular_acceleration = qdd * m.crank_n;
-  } else {
-    m.lower = leg.base;
-  }
-
-  // The leg (prismatic) or rod (rotary) from `lower` to P, without spin:
-  // w_L = u x sdot / L, with s = P - lower = L u.
-  const Vec3 s = P - m.lower;
-  const Vec3 sd = Pd - lower_d, sdd = Pdd - lower_dd;
-  m.length = s.norm();
-  const double L = m.length;
-  m.u = s / L;
-  const Vec3& u = m.u;
-  const double Ld = u.dot(sd);  // leg extension rate; 0 on a rod
-  const Vec3 wL = u.cross(sd) / L;
-  const Vec3 ud = wL.cross(u);
-  const Vec3 alphaL = (ud.cross(sd) + u.cross(sdd) - Ld * wL) / L;
-  const Vec3 udd = alphaL.cross(u) + wL.cross(ud);
-
-  PartMotion& upper = m.upper_part;
-  upper.mass = li.upper_mass;
-  upper.inertia = li.upper_inertia;
-  upper.com = P - li.upper_com_distance * u;
-  upper.velocity = Pd - li.upper_com_distance * ud;
-  upper.acceleration = Pdd - li.upper_com_distance * udd;
-  upper.angular_velocity = wL;
-  upper.angular_acceleration = alphaL;
-  if (!model.isRotary()) {
-    PartMotion& cylinder = m.lower_part;
-    cylinder.mass = li.lower_mass;
-    cylinder.inertia = li.lower_inertia;
-    cylinder.com = leg.base + li.lower_com_distance * u;
-    cylinder.velocity = li.lower_com_distance * ud;
-    cylinder.acceleration = li.lower_com_distance * udd;
-    cylinder.angular_velocity = wL;
-    cylinder.angular_acceleration = alphaL;
-  }
-  return m;
-}
-
-// What one leg needs, split by the velocity it works through.
-struct LegLoad {
-  Vec3 at_platform_joint = Vec3::Zero();  // N, conjugate to Pdot
-  double at_actuator = 0.0;               // N m, conjugate to the crank rate (rotary)
-  double crank_torque = 0.0;              // N m, the crank/arm alone about its pivot (rotary)
-};
-
-LegLoad legLoad(const Model& model, const Leg& leg, const LegMotion& m, const Vec3& g) {
-  LegLoad load;
-  const Vec3& u = m.u;
-  const double L = m.length;
-  const Vec3 F1 = m.lower_part.force(g), F2 = m.upper_part.force(g);
-  const Vec3 M2 = m.upper_part.moment();
-  if (!model.isRotary()) {
-    // Cylinder com velocity d1/L Pdot_perp, piston's Pdot - d2/L Pdot_perp,
-    // common angular velocity u x Pdot / L.
-    const double d1 = m.lower_com_distance, d2 = m.upper_com_distance;
-    const Vec3 M = m.lower_part.moment() + M2;
-    load.at_platform_joint = M.cross(u) / L + (d1 / L) * perpendicular(F1, u) + F2 - (d2 / L) * perpendicular(F2, u);
-    return load;
-  }
-  // Rod: com velocity Pdot - d2/d sdot, angular velocity u x sdot / d, with
-  // sdot = Pdot - Cdot perpendicular to u.
-  const double d2 = m.upper_com_distance;
-  const Vec3 through_s = -(d2 / L) * perpendicular(F2, u) + M2.cross(u) / L;  // conjugate to sdot
-  load.at_platform_joint = F2 + through_s;
-  // Crank: torque about its pivot axis n through the base pivot.
-  load.crank_torque = m.crank_n.dot((m.lower_part.com - leg.base).cross(F1)) +
-                      m.lower_part.inertia * m.crank_n.dot(m.lower_part.angular_acceleration);
-  load.at_actuator = load.crank_torque - leg.crank_length * m.crank_t.dot(through_s);
-  return load;
+  return leg_dynamics::legMotion<double>(model, i, li, chainPlatformMotion(motion.pose, motion.twist, motion.twist_dot),
+                                         q, qd, qdd);
 }
 
 // Force the platform exerts on leg i at its platform joint, from the leg's
@@ -198,22 +61,6 @@ Vec3 platformJointForceOnLeg(const Model& model, const Leg& leg, const LegMotion
   // f + rt . (F_platform_on_rod - F2) = crank torque.
   const double axial = (load.crank_torque - f + rt.dot(F2) - rt.dot(transverse)) / rt.dot(u);
   return transverse + axial * u;
-}
-
-// Inertial-minus-gravity wrench of a rigid body fixed to the platform, about
-// the platform origin: [F; M].
-Vec6 platformBodyWrench(const RigidBodyInertia& body, const PlatformMotion& motion, const Vec3& g) {
-  const Mat3 R = rotationOf(motion.pose);
-  const Vec3 w = motion.twist.tail<3>();
-  const Vec3 a = motion.twist_dot.head<3>(), alpha = motion.twist_dot.tail<3>();
-  const Vec3 rc = R * body.com;
-  const Mat3 I = R * body.inertia * R.transpose();
-  const Vec3 ac = a + alpha.cross(rc) + w.cross(w.cross(rc));
-  const Vec3 F = body.mass * (ac - g);
-  Vec6 out;
-  out.head<3>() = F;
-  out.tail<3>() = I * alpha + w.cross(I * w) + rc.cross(F);
-  return out;
 }
 
 void addBodyEnergy(const RigidBodyInertia& body, const PlatformMotion& motion, const Vec3& g, MechanicalEnergy& e) {
@@ -298,24 +145,15 @@ InverseDynamicsResult inverseDynamics(const Model& model, const PlatformMotion& 
   result.actuator_velocities = qd;
   result.actuator_accelerations = qdd;
 
-  // What the legs must deliver to the platform: platform, payload and the
-  // reaction of the serial chain.
-  Vec6 platform_need = platformBodyWrench(model.platform, motion, g) + platformBodyWrench(model.payload, motion, g);
-  platform_need.head<3>() -= chain.on_platform.force;
-  platform_need.tail<3>() -= chain.on_platform.moment;
-
-  // Generalised force in twist space: the platform's need plus every leg's share.
-  Vec6 F = platform_need;
+  // What the legs must deliver to the platform (platform, payload, the serial
+  // chain's reaction) plus every leg's share, in twist space.
   VecN direct = VecN::Zero(n);
   std::array<LegMotion, kMaxLegs> legs;
   std::array<LegLoad, kMaxLegs> loads;
-  for (int i = 0; i < n; ++i) {
-    legs[i] = legMotion(model, i, legInertiaOf(model, i, options), motion, q[i], qd[i], qdd[i]);
-    loads[i] = legLoad(model, model.legs[i], legs[i], g);
-    F.head<3>() += loads[i].at_platform_joint;
-    F.tail<3>() += legs[i].rp.cross(loads[i].at_platform_joint);
-    direct[i] = loads[i].at_actuator;
-  }
+  const ChainPlatformMotion<double> platform = chainPlatformMotion(motion.pose, motion.twist, motion.twist_dot);
+  for (int i = 0; i < n; ++i)
+    legs[i] = leg_dynamics::legMotion<double>(model, i, legInertiaOf(model, i, options), platform, q[i], qd[i], qdd[i]);
+  const Vec6 F = leg_dynamics::generalisedLegForce(model, platform, chain.on_platform, g, legs, loads, direct);
 
   // J^T f = F (6 legs) or, on the free coordinates only, (J B)^T f = B^T F.
   const MatN6 J = actuatorJacobian(model, motion.pose, q);

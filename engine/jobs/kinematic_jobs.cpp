@@ -17,6 +17,7 @@
 #include "engine/jobs/report.hpp"
 #include "engine/kinematics/kinematics.hpp"
 #include "engine/kinematics/workspace.hpp"
+#include "engine/optimization/combined_envelope.hpp"
 #include "engine/trajectory/trajectory_build.hpp"
 
 namespace stewart {
@@ -269,7 +270,9 @@ void runEnvelopeJob(const JobContext& context, const EnvelopeJobSpec& spec, JobO
   const Model& model = context.project.model;
   const std::string file_name = fileStemForJob(context.job.name) + "_envelope.csv";
   const std::filesystem::path csv = context.outputFile(file_name);
-  const MotionEnvelope envelope = motionEnvelope(model, 1e-7, spec.mechanical);
+  MotionEnvelope envelope = motionEnvelope(model, 1e-7, spec.mechanical);
+  context.report(0.1);
+  addCombinedExcursions(model, spec.mechanical, envelope);
   writeEnvelopeCsv(envelope, csv);
   outcome.files.push_back(file_name);
   envelopeMetrics(envelope, outcome.metrics, outcome.units);
@@ -282,6 +285,8 @@ void runEnvelopeJob(const JobContext& context, const EnvelopeJobSpec& spec, JobO
     const double scale = angle ? 180.0 / std::numbers::pi : 1000.0;
     message << (d.coordinate == envelope.dofs.front().coordinate ? " " : ", ") << poseCoordinateName(d.coordinate)
             << ' ' << d.min * scale << ".." << d.max * scale << (angle ? " deg" : " mm");
+    if (envelope.combined_available)
+      message << " (combined " << d.combined_min * scale << ".." << d.combined_max * scale << ")";
   }
   message << "; condition number at home " << envelope.condition_number;
   outcome.message = message.str();

@@ -296,12 +296,15 @@ std::string legForceVerdict(const Model& model, const WorstCaseResult& result) {
     const PeakLegForce peak = peakLegForce(sign.motion);
     if (peak.leg < 0) continue;
     const double limit = model.actuator_limits.at(peak.leg).max_force;
-    if (!(limit > 0.0 && std::abs(peak.force) > limit)) continue;
+    // Bounded leg forces meet their limit within the constraint tolerance.
+    const double allowed =
+        result.options.limit_leg_forces ? limit * (1.0 + result.options.constraint_tolerance) : limit;
+    if (!(limit > 0.0 && std::abs(peak.force) > allowed)) continue;
     std::ostringstream s;
     s.precision(3);
     s << "; " << signWord(sign.sign) << ": leg " << peak.leg + 1 << " needs " << std::abs(peak.force)
       << (model.isRotary() ? " N m" : " N") << " at " << peak.time_s << " s, above its " << limit
-      << (model.isRotary() ? " N m" : " N") << " (the optimiser does not bound leg forces)";
+      << (model.isRotary() ? " N m" : " N") << (result.options.limit_leg_forces ? "" : " (limit_leg_forces is off)");
     text += s.str();
   }
   return text;
@@ -529,6 +532,7 @@ void worstCaseMetrics(const Model& model, const WorstCaseResult& result, nlohman
   put(metrics, units, "solve_time_s", total.wall_time_s, "s");
   metrics["starts"] = result.options.starts;
   metrics["screening_starts"] = result.options.screening_starts;
+  metrics["limit_leg_forces"] = result.options.limit_leg_forces;
 }
 
 std::vector<SignDuty> worstCaseMotorDuties(const Model& model, const MotorInputs& inputs,

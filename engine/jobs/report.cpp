@@ -241,6 +241,14 @@ nlohmann::json envelopeDofsJson(const MotionEnvelope& envelope) {
                     {"velocity_limited_by", d.velocity_limit},
                     {"max_acceleration_" + u + "_per_s2", finiteOrNull(d.max_acceleration)},
                     {"acceleration_limited_by", d.acceleration_limit}});
+    if (!envelope.combined_available) continue;
+    nlohmann::json& row = dofs.back();
+    row["combined_min_" + u] = d.combined_min;
+    row["combined_max_" + u] = d.combined_max;
+    row["combined_min_limited_by"] = d.combined_min_limit;
+    row["combined_max_limited_by"] = d.combined_max_limit;
+    row["combined_min_pose"] = std::vector<double>(d.combined_min_pose.begin(), d.combined_min_pose.end());
+    row["combined_max_pose"] = std::vector<double>(d.combined_max_pose.begin(), d.combined_max_pose.end());
   }
   return dofs;
 }
@@ -257,6 +265,9 @@ void envelopeMetrics(const MotionEnvelope& envelope, nlohmann::json& metrics, nl
     put(dof + "_max_" + u, d.max, u);
     put(dof + "_max_velocity_" + u + "_per_s", d.max_velocity, u + "/s");
     put(dof + "_max_acceleration_" + u + "_per_s2", d.max_acceleration, u + "/s^2");
+    if (!envelope.combined_available) continue;
+    put(dof + "_combined_min_" + u, d.combined_min, u);
+    put(dof + "_combined_max_" + u, d.combined_max, u);
   }
   metrics["condition_number_at_home"] = envelope.condition_number;
 }
@@ -264,13 +275,14 @@ void envelopeMetrics(const MotionEnvelope& envelope, nlohmann::json& metrics, nl
 void writeEnvelopeCsv(const MotionEnvelope& envelope, const std::filesystem::path& path) {
   std::string text =
       "dof,unit,min,max,min_limited_by,max_limited_by,max_velocity_per_s,velocity_limited_by,max_acceleration_per_s2,"
-      "acceleration_limited_by\n";
+      "acceleration_limited_by,combined_min,combined_max,combined_min_limited_by,combined_max_limited_by\n";
   for (const DofEnvelope& d : envelope.dofs) {
-    const auto rate = [](double v) { return std::isfinite(v) ? formatShortest(v) : std::string(); };
+    const auto finite = [](double v) { return std::isfinite(v) ? formatShortest(v) : std::string(); };
     text += std::string(kPoseNames[d.coordinate]) + "," + (d.coordinate >= 3 ? "rad" : "m") + "," +
             formatShortest(d.min) + "," + formatShortest(d.max) + "," + d.min_limit + "," + d.max_limit + "," +
-            rate(d.max_velocity) + "," + d.velocity_limit + "," + rate(d.max_acceleration) + "," +
-            d.acceleration_limit + "\n";
+            finite(d.max_velocity) + "," + d.velocity_limit + "," + finite(d.max_acceleration) + "," +
+            d.acceleration_limit + "," + finite(d.combined_min) + "," + finite(d.combined_max) + "," +
+            csvCell(d.combined_min_limit) + "," + csvCell(d.combined_max_limit) + "\n";
   }
   writeTextFileAtomically(text, path);
 }

@@ -16,6 +16,7 @@
 // Units: m, m/s, m/s^2 for x y z; rad, rad/s, rad/s^2 for roll pitch yaw
 // (Euler-angle rates; at home they are the angular velocity's components).
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -33,11 +34,21 @@ struct DofEnvelope {
   double max_acceleration = 0.0;     // at home, from rest
   int acceleration_actuator = -1;
   std::string acceleration_limit;
+  // Combined (engine/optimization/combined_envelope.hpp): the excursion with
+  // the other coordinates free, each way, the pose there and what ends it
+  // (the limits active there, e.g. "leg 2 stroke max, leg 5 upper joint
+  // cone"). NaN until computed.
+  double combined_min = std::numeric_limits<double>::quiet_NaN();
+  double combined_max = std::numeric_limits<double>::quiet_NaN();
+  Pose combined_min_pose = Pose::Zero(), combined_max_pose = Pose::Zero();
+  std::string combined_min_limit, combined_max_limit;
 };
 
 struct MotionEnvelope {
-  std::vector<DofEnvelope> dofs;  // the model's free coordinates, in order
-  double condition_number = 0.0;  // of the homogenised Jacobian at home
+  std::vector<DofEnvelope> dofs;    // the model's free coordinates, in order
+  double condition_number = 0.0;    // of the homogenised Jacobian at home
+  bool combined_available = false;  // DofEnvelope::combined_* computed
+  std::string combined_reason;      // why not, when not
 };
 
 // Throws InputError if the home pose is not within the limits (there is no

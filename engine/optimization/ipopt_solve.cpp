@@ -53,10 +53,9 @@ const char* solverReturnName(Ipopt::SolverReturn status) {
   }
 }
 
-class WorstCaseTnlp : public Ipopt::TNLP {
+class ProgramTnlp : public Ipopt::TNLP {
  public:
-  WorstCaseTnlp(WorstCaseProblem& problem, const std::vector<double>& x0, const IpoptSettings& settings,
-                IpoptOutcome& out)
+  ProgramTnlp(SmoothProgram& problem, const std::vector<double>& x0, const IpoptSettings& settings, IpoptOutcome& out)
       : problem_(problem), x0_(x0), settings_(settings), out_(out), started_(Clock::now()) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& index_style) override {
@@ -168,7 +167,7 @@ class WorstCaseTnlp : public Ipopt::TNLP {
     return true;
   }
 
-  WorstCaseProblem& problem_;
+  SmoothProgram& problem_;
   const std::vector<double>& x0_;
   const IpoptSettings& settings_;
   IpoptOutcome& out_;
@@ -179,7 +178,7 @@ class WorstCaseTnlp : public Ipopt::TNLP {
 
 }  // namespace
 
-IpoptOutcome solveWithIpopt(WorstCaseProblem& problem, const std::vector<double>& x0, const IpoptSettings& settings) {
+IpoptOutcome solveWithIpopt(SmoothProgram& problem, const std::vector<double>& x0, const IpoptSettings& settings) {
   IpoptOutcome out;
   const auto started = Clock::now();
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -210,7 +209,7 @@ IpoptOutcome solveWithIpopt(WorstCaseProblem& problem, const std::vector<double>
     out.statistics.status = "INVALID_OPTION";
     return out;
   }
-  Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new WorstCaseTnlp(problem, x0, settings, out);
+  Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new ProgramTnlp(problem, x0, settings, out);
   const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(tnlp);
   if (out.statistics.status.empty())
     out.statistics.status = status == Ipopt::Invalid_Number_Detected ? "INVALID_NUMBER_DETECTED" : "ERROR";

@@ -1,6 +1,6 @@
 #pragma once
-// Internal to engine/optimization: one Ipopt solve of a WorstCaseProblem
-// through Ipopt's TNLP interface (MUMPS, limited-memory Hessian). The only
+// Internal to engine/optimization: one Ipopt solve of a SmoothProgram (the
+// worst-case motion, a combined excursion) through Ipopt's TNLP interface (MUMPS, limited-memory Hessian). The only
 // place that includes Ipopt's headers.
 
 #include <atomic>
@@ -8,8 +8,8 @@
 #include <functional>
 #include <vector>
 
+#include "engine/optimization/smooth_program.hpp"
 #include "engine/optimization/worst_case.hpp"
-#include "engine/optimization/worst_case_problem.hpp"
 
 namespace stewart::optimization_detail {
 
@@ -45,6 +45,6 @@ struct IpoptOutcome {
   bool cancelled = false;
 };
 
-IpoptOutcome solveWithIpopt(WorstCaseProblem& problem, const std::vector<double>& x0, const IpoptSettings& settings);
+IpoptOutcome solveWithIpopt(SmoothProgram& problem, const std::vector<double>& x0, const IpoptSettings& settings);
 
 }  // namespace stewart::optimization_detail

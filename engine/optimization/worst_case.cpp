@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 
+#include "engine/control/actuator_model.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/process_pool.hpp"
 #include "engine/dynamics/inverse_dynamics.hpp"
@@ -114,6 +115,18 @@ Usage rangeUsage(double v, double min, double max, bool& at_max) {
 Usage magnitudeUsage(double v, double limit) {
   const double r = std::abs(v) / limit - 1.0;
   return {r, r > -kActiveFraction};
+}
+
+// Leg force f at rate v against the actuator model's range (commandRange:
+// +-max_force, the side in the direction of motion derated linearly to zero
+// at max_velocity), relative to max_force; `derated` where that side binds.
+Usage legForceUsage(const Model& model, int leg, double f, double v, bool& derated) {
+  const double limit = model.actuator_limits[leg].max_force;
+  const CommandRange range = commandRange(model, leg, v);
+  const double available = f >= 0.0 ? range.max : -range.min;
+  derated = available < limit;
+  const double excess = (std::abs(f) - available) / limit;
+  return {excess, excess > -kActiveFraction};
 }
 
 bool failed(const MotionSamples& samples, int k) {
@@ -359,7 +372,7 @@ MotionSamples sampleMotion(const Model& model, const MotorInputs& inputs, const 
 }
 
 LimitCheck checkLimits(const Model& model, const MotorInputs& inputs, const MotionSamples& samples, double tolerance,
-                       double peak_time) {
+                       double peak_time, bool leg_forces) {
   LimitCheck check;
   std::vector<LimitTracker> trackers;
   const int n = static_cast<int>(samples.time.size());
@@ -402,6 +415,13 @@ LimitCheck checkLimits(const Model& model, const MotorInputs& inputs, const Moti
         if (!std::isfinite(angle)) continue;
         const Usage u = magnitudeUsage(angle, limit);
         consider(u, motor, upper ? "upper_cone" : "lower_cone", k, angle, limit, "rad");
+        path_violated = path_violated || u.relative_violation > tolerance;
+      }
+      const double force = samples.leg_forces(k, m);
+      if (leg_forces && motor.moving && model.actuator_limits[m].max_force > 0.0 && std::isfinite(force)) {
+        bool derated = false;
+        const Usage u = legForceUsage(model, m, force, samples.velocity(k, m), derated);
+        consider(u, motor, derated ? "force_speed" : "force", k, force, model.actuator_limits[m].max_force, "N");
         path_violated = path_violated || u.relative_violation > tolerance;
       }
     }
@@ -563,7 +583,8 @@ WorstCaseRun solveRun(const RunContext& c, int start, int sign, const StartSetup
   Eigen::MatrixXd control = setup.control;
   for (;;) {
     run.peak_instant_s = peak_time;
-    WorstCaseProblem problem(c.model, c.inputs, c.objective, sign, peak_time, c.scale, path_times, c.options.gravity);
+    WorstCaseProblem problem(c.model, c.inputs, c.objective, sign, peak_time, c.scale, path_times, c.options.gravity,
+                             c.options.limit_leg_forces);
     std::vector<double> x0(problem.variableCount());
     problem.variables(control, x0.data());
     optimization_detail::IpoptSettings settings;
@@ -603,7 +624,8 @@ WorstCaseRun solveRun(const RunContext& c, int start, int sign, const StartSetup
     run.optimiser_value = problem.value(chosen->data());
     motion = sampleMotion(c.model, c.inputs, control, c.objective, c.verification_times, c.options.gravity);
     findPeak(motion, sign, run);
-    run.limits = checkLimits(c.model, c.inputs, motion, c.options.constraint_tolerance, run.peak_time_s);
+    run.limits = checkLimits(c.model, c.inputs, motion, c.options.constraint_tolerance, run.peak_time_s,
+                             c.options.limit_leg_forces);
     run.feasible = point_feasible && motion.failed_samples.empty() &&
                    run.limits.max_relative_violation <= c.options.constraint_tolerance;
     if (out.cancelled || !motion.failed_samples.empty()) break;

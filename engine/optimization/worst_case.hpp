@@ -4,7 +4,8 @@
 // actuators and the serial axes 7 and 8, each a cubic B-spline of
 // motor_inputs.hpp) that maximises the torque of one serial axis, or one load
 // component (load_case.hpp), at its worst instant, subject to the stroke,
-// velocity and acceleration limits of every motor and the joint cone limits.
+// velocity and acceleration limits of every motor and the joint cone limits,
+// the model's motion limits and (limit_leg_forces) the legs' force limits.
 //
 // The max over time. A solve maximises the value at a fixed instant t*
 // (options.peak_times, or knots spread over [0.25, 0.75] t_end by a turned
@@ -35,8 +36,9 @@
 //
 // Derivatives are exact: Eigen's AutoDiff through the leg-length and cone
 // functions, the map from pose rates to actuator rates (inverted by the
-// implicit function theorem) and the serial-axes Newton-Euler of
-// engine/dynamics/serial_chain.hpp. The solver is Ipopt (MUMPS,
+// implicit function theorem), the serial-axes Newton-Euler of
+// engine/dynamics/serial_chain.hpp and the legs' and platform's dynamics of
+// engine/dynamics/leg_dynamics.hpp (the leg forces). The solver is Ipopt (MUMPS,
 // limited-memory Hessian).
 
 #include <atomic>
@@ -105,6 +107,14 @@ struct WorstCaseOptions {
   // core this process may use. The results do not depend on it. A derivative
   // test or an Ipopt log runs the solves one after another, in this process.
   int workers = 0;
+  // Also bound the legs' forces (the inverse dynamics with the legs' masses)
+  // at the path instants by the actuator model of
+  // engine/control/actuator_model.hpp: |f| <= max_force, the side in the
+  // direction of motion derated linearly to zero at max_velocity, so that
+  // the worst case is one the actuators can deliver. Paper 000's problem
+  // bounds only stroke, velocity and acceleration (false). No effect where
+  // no leg has a max_force.
+  bool limit_leg_forces = true;
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);
   // Test support: run Ipopt's first-order derivative checker before each
   // solve and write Ipopt's output (print level ipopt_print_level) to ipopt_log.
@@ -154,7 +164,8 @@ struct ActiveLimit {
   std::string motor;  // MotorInput::id, e.g. "leg3"
   std::string limit;  // "stroke_min", "stroke_max", "range_min", "range_max", "velocity", "acceleration",
                       // "lower_cone", "upper_cone"; motor "platform": "x_min", "yaw_max", "yaw_velocity",
-                      // "z_acceleration", ..., "condition_number" (the motion limits)
+                      // "z_acceleration", ..., "condition_number" (the motion limits); a leg
+                      // also "force", "force_speed" (limit_leg_forces)
   double first_s = 0.0, last_s = 0.0;  // first and last time at the limit
   double fraction = 0.0;               // of the verification samples at the limit
   bool at_peak = false;                // at the limit at the peak instant
@@ -196,8 +207,11 @@ struct LimitCheck {
   std::vector<double> path_violation_times;
   std::vector<ActiveLimit> active;
 };
+// leg_forces: also the legs' forces against the actuator model's force and
+// force-speed limits (limit "force", or "force_speed" where the side in the
+// direction of motion is derated; the bound named is max_force).
 LimitCheck checkLimits(const Model& model, const MotorInputs& inputs, const MotionSamples& samples, double tolerance,
-                       double peak_time);
+                       double peak_time, bool leg_forces = false);
 
 // One solve: one start, one sign.
 struct WorstCaseRun {

@@ -1,6 +1,5 @@
 #include "engine/optimization/worst_case_problem.hpp"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -8,74 +7,20 @@
 #include <unsupported/Eigen/AutoDiff>
 #include <utility>
 
+#include "engine/dynamics/leg_dynamics.hpp"
 #include "engine/kinematics/kinematics.hpp"
+#include "engine/optimization/pose_derivatives.hpp"
 #include "engine/optimization/worst_case_eval.hpp"
 
 namespace stewart::optimization_detail {
 namespace {
 
 constexpr double kInfinity = 1e19;  // Ipopt's default nlp_upper_bound_inf
-using AD6 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 6, 1>>;
 using AD18 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 18, 1>>;
 // Pose coordinates, their rates and accelerations (18), then angle, rate and
 // acceleration of up to two serial axes.
 constexpr int kValueDerivatives = 24;
 using AD24 = Eigen::AutoDiffScalar<Eigen::Matrix<double, kValueDerivatives, 1>>;
-using Mat6 = Eigen::Matrix<double, 6, 6>;
-
-template <typename AD, int Size>
-AD variable(double value, int index) {
-  return AD(value, Size, index);
-}
-
-// d q / d p (6 x 6) and the cone cosines' gradients at pose coordinates p.
-void lengthsAndCosines(const Model& model, const Pose& p, Mat6& dq_dp, Eigen::Matrix<double, 6, 12>& dcos_dp,
-                       Eigen::Matrix<double, 6, 1>& lower, Eigen::Matrix<double, 6, 1>& upper) {
-  Vec6T<AD6> pa, q, lc, uc;
-  for (int c = 0; c < 6; ++c) pa[c] = variable<AD6, 6>(p[c], c);
-  legLengthsAndConeCosinesT(model, pa, q, lc, uc);
-  for (int i = 0; i < 6; ++i) {
-    dq_dp.row(i) = q[i].derivatives().transpose();
-    dcos_dp.col(i) = lc[i].derivatives();
-    dcos_dp.col(6 + i) = uc[i].derivatives();
-    lower[i] = lc[i].value();
-    upper[i] = uc[i].value();
-  }
-}
-
-Mat6 lengthJacobian(const Model& model, const Pose& p) {
-  Mat6 J;
-  Eigen::Matrix<double, 6, 12> unused;
-  Eigen::Matrix<double, 6, 1> l, u;
-  lengthsAndCosines(model, p, J, unused, l, u);
-  return J;
-}
-
-// The inverse condition number sigma_min / sigma_max of homogenisedJacobianT
-// at p and its gradient by p: d sigma_k = u_k^T dJ v_k (distinct singular
-// values; the derivative of J by AutoDiff).
-Eigen::Matrix<double, 1, 6> inverseConditionGradient(const Model& model, const Pose& p, double& inverse_condition) {
-  Vec6T<AD6> pa;
-  for (int c = 0; c < 6; ++c) pa[c] = variable<AD6, 6>(p[c], c);
-  const Eigen::Matrix<AD6, 6, 6> Ja = homogenisedJacobianT<AD6>(model, pa);
-  Mat6 J;
-  for (int r = 0; r < 6; ++r)
-    for (int c = 0; c < 6; ++c) J(r, c) = Ja(r, c).value();
-  const Eigen::JacobiSVD<Mat6> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Vec6 sigma = svd.singularValues();
-  const Eigen::Matrix<double, 6, 1> u_max = svd.matrixU().col(0), v_max = svd.matrixV().col(0);
-  const Eigen::Matrix<double, 6, 1> u_min = svd.matrixU().col(5), v_min = svd.matrixV().col(5);
-  inverse_condition = sigma[5] / sigma[0];
-  Eigen::Matrix<double, 1, 6> gradient;
-  for (int k = 0; k < 6; ++k) {
-    Mat6 dJ;
-    for (int r = 0; r < 6; ++r)
-      for (int c = 0; c < 6; ++c) dJ(r, c) = Ja(r, c).derivatives()[k];
-    const double d_max = u_max.dot(dJ * v_max), d_min = u_min.dot(dJ * v_min);
-    gradient[k] = (d_min * sigma[0] - sigma[5] * d_max) / (sigma[0] * sigma[0]);
-  }
-  return gradient;
-}
 
 // The pose rates P = (p, p', p'') from the legs' rates at pose p by two
 // linear solves (lu: of d q / d p there), d G / d P of the leg motion
@@ -112,10 +57,8 @@ PoseRates poseRates(const Model& model, const Pose& p, const Eigen::PartialPivLU
 
 // The platform's twist and twist derivative (v, w, a, alpha) and their
 // derivatives by the legs' (q, q', q''): d y / d L = (d y / d P) (d G / d P)^-1.
-void motionAndDerivatives(const Model& model, const Pose& p, const Eigen::PartialPivLU<Mat6>& lu,
-                          const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, Eigen::Matrix<double, 12, 1>& motion,
+void motionAndDerivatives(const PoseRates& r, Eigen::Matrix<double, 12, 1>& motion,
                           Eigen::Matrix<double, 12, 18>& motion_by_legs) {
-  const PoseRates r = poseRates(model, p, lu, qd, qdd);
   const ChainPlatformMotion<AD18>& m = r.motion;
   Eigen::Matrix<double, 12, 18> by_pose;
   for (int c = 0; c < 3; ++c) {
@@ -127,6 +70,104 @@ void motionAndDerivatives(const Model& model, const Pose& p, const Eigen::Partia
     }
   }
   motion_by_legs = r.dG.transpose().partialPivLu().solve(by_pose.transpose()).transpose();
+}
+
+// The platform's motion from pose coordinates P = (p, p', p'') and the axes'
+// angles, rates and accelerations (motors leg_count.. of q, qd, qdd) as
+// AutoDiff variables: P is 0..17, axis k's (angle, rate, acceleration) 18 + 3 k.
+struct ChainInputs {
+  ChainPlatformMotion<AD24> platform;
+  std::vector<AD24> angle, rate, acceleration;
+};
+
+ChainInputs chainInputs(const Vec6& p, const Vec6& pd, const Vec6& pdd, const Eigen::VectorXd& q,
+                        const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, int leg_count, int axes) {
+  Vec6T<AD24> pa, pda, pdda;
+  for (int c = 0; c < 6; ++c) {
+    pa[c] = AD24(p[c], kValueDerivatives, c);
+    pda[c] = AD24(pd[c], kValueDerivatives, 6 + c);
+    pdda[c] = AD24(pdd[c], kValueDerivatives, 12 + c);
+  }
+  ChainInputs in;
+  in.platform = chainPlatformMotionFromPoseRates<AD24>(pa, pda, pdda);
+  for (int k = 0; k < axes; ++k) {
+    const int m = leg_count + k;
+    in.angle.push_back(AD24(q[m], kValueDerivatives, 18 + 3 * k));
+    in.rate.push_back(AD24(qd[m], kValueDerivatives, 19 + 3 * k));
+    in.acceleration.push_back(AD24(qdd[m], kValueDerivatives, 20 + 3 * k));
+  }
+  return in;
+}
+
+SerialChainResult<AD24> chainDynamics(const Model& model, const ChainInputs& in, const Vec3& gravity) {
+  return serialChainDynamics<AD24>(model.serial_axes, model.cabin, in.platform, in.angle, in.rate, in.acceleration,
+                                   gravity);
+}
+
+// The legs' forces f = J^-T F (leg_dynamics.hpp's generalised force F with
+// the legs' masses; 6-UPS: J's rows are [u_i, (R p_i) x u_i]) and their
+// derivatives by the 24 variables of chainInputs: df = J^-T (dF - dJ^T f).
+struct LegForces {
+  Vec6 value;
+  Eigen::Matrix<double, 6, kValueDerivatives> derivatives;
+};
+
+LegForces legForces(const Model& model, const ChainInputs& in, const SerialChainResult<AD24>& chain,
+                    const Vec3& gravity) {
+  static const LegInertia kMassless{};
+  std::array<leg_dynamics::LegMotion<AD24>, 6> legs;
+  std::array<leg_dynamics::LegLoad<AD24>, 6> loads;
+  Vec6T<AD24> direct;
+  const AD24 unused(0.0);  // the actuator coordinate: rotary legs only
+  for (int i = 0; i < 6; ++i) {
+    const LegInertia& li = i < static_cast<int>(model.leg_inertia.size()) ? model.leg_inertia[i] : kMassless;
+    legs[i] = leg_dynamics::legMotion<AD24>(model, i, li, in.platform, unused, unused, unused);
+  }
+  const Vec3T<AD24> g = detail::toScalar<AD24>(gravity);
+  const Vec6T<AD24> F =
+      leg_dynamics::generalisedLegForce(model, in.platform, chain.on_platform, g, legs, loads, direct);
+  Eigen::Matrix<AD24, 6, 6> A;  // J^T
+  for (int i = 0; i < 6; ++i) {
+    A.block<3, 1>(0, i) = legs[i].u;
+    A.block<3, 1>(3, i) = legs[i].rp.cross(legs[i].u);
+  }
+  Mat6 A_value;
+  Vec6 F_value;
+  for (int r = 0; r < 6; ++r) {
+    F_value[r] = F[r].value();
+    for (int c = 0; c < 6; ++c) A_value(r, c) = A(r, c).value();
+  }
+  const Eigen::PartialPivLU<Mat6> lu(A_value);
+  LegForces out;
+  out.value = lu.solve(F_value);
+  Eigen::Matrix<double, 6, kValueDerivatives> rhs;
+  for (int r = 0; r < 6; ++r) {
+    rhs.row(r) = F[r].derivatives().transpose();
+    for (int c = 0; c < 6; ++c) rhs.row(r) -= out.value[c] * A(r, c).derivatives().transpose();
+  }
+  out.derivatives = lu.solve(rhs);
+  return out;
+}
+
+// The legs' forces at pose p moving as `rates` with the axes' motion in q,
+// qd, qdd, and their derivatives: by the legs' motion L through P
+// (d f / d L = (d f / d P) (d G / d P)^-1) and by the axes directly.
+struct LegForcesByMotion {
+  Vec6 force;
+  Eigen::Matrix<double, 6, 18> by_legs;
+  Eigen::Matrix<double, 6, 6> by_axes;
+};
+
+LegForcesByMotion legForcesByMotion(const Model& model, const Pose& p, const PoseRates& rates, const Eigen::VectorXd& q,
+                                    const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, int leg_count, int axes,
+                                    const Vec3& gravity) {
+  const ChainInputs in = chainInputs(p, rates.pd, rates.pdd, q, qd, qdd, leg_count, axes);
+  const LegForces f = legForces(model, in, chainDynamics(model, in, gravity), gravity);
+  LegForcesByMotion out;
+  out.force = f.value;
+  out.by_legs = rates.dG.transpose().partialPivLu().solve(f.derivatives.leftCols<18>().transpose()).transpose();
+  out.by_axes = f.derivatives.rightCols<6>();
+  return out;
 }
 
 bool solvePose(const Model& model, const Eigen::VectorXd& q_all, Pose& pose) {
@@ -142,7 +183,7 @@ bool solvePose(const Model& model, const Eigen::VectorXd& q_all, Pose& pose) {
 
 WorstCaseProblem::WorstCaseProblem(const Model& model, const MotorInputs& inputs, const WorstCaseObjective& objective,
                                    int sign, double peak_time, double objective_scale, std::vector<double> path_times,
-                                   const Vec3& gravity)
+                                   const Vec3& gravity, bool limit_leg_forces)
     : model_(model),
       inputs_(inputs),
       objective_(objective),
@@ -151,6 +192,7 @@ WorstCaseProblem::WorstCaseProblem(const Model& model, const MotorInputs& inputs
       scale_(objective_scale),
       path_times_(std::move(path_times)),
       gravity_(gravity),
+      leg_forces_limited_(limit_leg_forces),
       peak_pose_(model.home) {
   assert(inputs.axisCount() <= 2);
   const int n = inputs_.spline.controlPointCount();
@@ -225,14 +267,18 @@ void WorstCaseProblem::addPathRow(Row row, const std::vector<int>& columns) {
 
 // At every path instant: the joint cones (cosine >= cos limit), the pose
 // range (offset from home), the twist and twist-derivative components (over
-// their limit, in [-1, 1]) and the inverse condition number (>= 1 / bound).
+// their limit, in [-1, 1]), the inverse condition number (>= 1 / bound) and
+// the legs' force and force-speed limits.
 void WorstCaseProblem::addPathRows() {
   const JointLimits& lim = model_.joint_limits;
   const MotionLimits& ml = model_.motion_limits;
   const bool legs_move = inputs_.leg_count > 0 && inputs_.motors[0].moving;
   const bool cones = lim.lower_cone_max > 0.0 || lim.upper_cone_max > 0.0;
   rates_limited_ = legs_move && ml.anyRate();
-  if (!legs_move || (!cones && !ml.any())) {
+  bool any_force = false;
+  for (int i = 0; i < inputs_.leg_count; ++i) any_force = any_force || model_.actuator_limits[i].max_force > 0.0;
+  leg_forces_limited_ = leg_forces_limited_ && legs_move && any_force;
+  if (!legs_move || (!cones && !ml.any() && !leg_forces_limited_)) {
     path_times_.clear();
     return;
   }
@@ -241,9 +287,11 @@ void WorstCaseProblem::addPathRows() {
     inputs_.spline.basis(t, sample.first, sample.basis, sample.basis_rate, sample.basis_acceleration);
     sample.pose = model_.home;
     const int s = static_cast<int>(samples_.size());
-    std::vector<int> columns(24, -1);
-    for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 4; ++j) columns[i * 4 + j] = variable_index_(sample.first + j, i);
+    std::vector<int> all_columns(4 * inputs_.motorCount(), -1);
+    for (int m = 0; m < inputs_.motorCount(); ++m)
+      for (int j = 0; j < 4; ++j) all_columns[m * 4 + j] = variable_index_(sample.first + j, m);
+    const std::vector<int> columns(all_columns.begin(), all_columns.begin() + 24);  // the legs'
+
     for (int upper = 0; upper < 2; ++upper) {
       const double limit = upper ? lim.upper_cone_max : lim.lower_cone_max;
       if (limit <= 0.0) continue;
@@ -289,8 +337,21 @@ void WorstCaseProblem::addPathRows() {
       row.sample = s;
       addPathRow(std::move(row), columns);
     }
+    if (leg_forces_limited_)
+      for (int speed = 0; speed < 2; ++speed)
+        for (int i = 0; i < 6; ++i) {
+          const ActuatorLimits& a = model_.actuator_limits[i];
+          if (!(a.max_force > 0.0) || (speed && !(a.max_velocity > 0.0))) continue;
+          Row row;
+          row.type = speed ? RowType::LegForceSpeed : RowType::LegForce;
+          row.lower = -1.0;
+          row.upper = 1.0;
+          row.sample = s;
+          row.leg = i;
+          addPathRow(std::move(row), all_columns);
+        }
     samples_.push_back(sample);
-    sample_columns_.push_back(std::move(columns));
+    sample_columns_.push_back(std::move(all_columns));
   }
 }
 
@@ -337,9 +398,10 @@ bool WorstCaseProblem::updateSamples(const double* x) {
   samples_ok_ = false;
   const Eigen::MatrixXd control = controlPoints(x);
   const MotionLimits& ml = model_.motion_limits;
-  Eigen::VectorXd q(6), qd(6), qdd(6);
+  const int motors = inputs_.motorCount();
+  Eigen::VectorXd q(motors), qd(motors), qdd(motors);
   for (PathSample& s : samples_) {
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0; i < motors; ++i) {
       q[i] = qd[i] = qdd[i] = 0.0;
       for (int j = 0; j < 4; ++j) {
         const double c = control(s.first + j, i);
@@ -360,7 +422,16 @@ bool WorstCaseProblem::updateSamples(const double* x) {
       const Eigen::Matrix<double, 1, 6> by_pose = inverseConditionGradient(model_, s.pose, s.inverse_condition);
       s.inverse_condition_by_length = by_pose * s.pose_by_length;
     }
-    if (rates_limited_) motionAndDerivatives(model_, s.pose, lu, qd, qdd, s.motion, s.motion_by_legs);
+    if (!rates_limited_ && !leg_forces_limited_) continue;
+    const PoseRates rates = poseRates(model_, s.pose, lu, qd, qdd);
+    if (rates_limited_) motionAndDerivatives(rates, s.motion, s.motion_by_legs);
+    if (!leg_forces_limited_) continue;
+    const LegForcesByMotion f =
+        legForcesByMotion(model_, s.pose, rates, q, qd, qdd, inputs_.leg_count, inputs_.axisCount(), gravity_);
+    s.leg_force = f.force;
+    s.leg_rate = qd.head<6>();
+    s.leg_force_by_legs = f.by_legs;
+    s.leg_force_by_axes = f.by_axes;
   }
   samples_ok_ = true;
   return true;
@@ -392,24 +463,9 @@ bool WorstCaseProblem::updatePeak(const double* x) {
     dG = rates.dG;
   }
 
-  Vec6T<AD24> pa, pda, pdda;
-  for (int c = 0; c < 6; ++c) {
-    pa[c] = AD24(p[c], kValueDerivatives, c);
-    pda[c] = AD24(pd[c], kValueDerivatives, 6 + c);
-    pdda[c] = AD24(pdd[c], kValueDerivatives, 12 + c);
-  }
   const int axes = inputs_.axisCount();
-  std::vector<AD24> angle(axes), rate(axes), acceleration(axes);
-  for (int k = 0; k < axes; ++k) {
-    const int m = inputs_.leg_count + k;
-    angle[k] = AD24(q[m], kValueDerivatives, 18 + 3 * k);
-    rate[k] = AD24(qd[m], kValueDerivatives, 19 + 3 * k);
-    acceleration[k] = AD24(qdd[m], kValueDerivatives, 20 + 3 * k);
-  }
-  const ChainPlatformMotion<AD24> platform = chainPlatformMotionFromPoseRates<AD24>(pa, pda, pdda);
-  const SerialChainResult<AD24> chain =
-      serialChainDynamics<AD24>(model_.serial_axes, model_.cabin, platform, angle, rate, acceleration, gravity_);
-  const AD24 v = objectiveValueT(objective_, platform, chain);
+  const ChainInputs in = chainInputs(p, pd, pdd, q, qd, qdd, inputs_.leg_count, axes);
+  const AD24 v = objectiveValueT(objective_, in.platform, chainDynamics(model_, in, gravity_));
   if (!std::isfinite(v.value())) return false;
   peak_value_ = v.value();
 
@@ -466,6 +522,12 @@ double WorstCaseProblem::pathRowValue(const Row& row) const {
       return s.motion[6 + row.coordinate] / ml.max_acceleration[row.coordinate];
     case RowType::Condition:
       return s.inverse_condition;
+    case RowType::LegForce:
+    case RowType::LegForceSpeed: {
+      const ActuatorLimits& a = model_.actuator_limits[row.leg];
+      const double force = s.leg_force[row.leg] / a.max_force;
+      return row.type == RowType::LegForce ? force : force + s.leg_rate[row.leg] / a.max_velocity;
+    }
     case RowType::Linear:
       break;
   }
@@ -502,6 +564,8 @@ bool WorstCaseProblem::constraintJacobian(const double* x, double* values) {
     const PathSample& s = samples_[row.sample];
     // d g / d (q_i, q'_i, q''_i): pose-only rows depend on q alone.
     Eigen::Matrix<double, 1, 18> by_legs = Eigen::Matrix<double, 1, 18>::Zero();
+    Eigen::Matrix<double, 1, 6> by_axes = Eigen::Matrix<double, 1, 6>::Zero();
+    const bool force_row = row.type == RowType::LegForce || row.type == RowType::LegForceSpeed;
     switch (row.type) {
       case RowType::Cone:
         by_legs.head<6>() = s.cos_by_length.row((row.upper_joint ? 6 : 0) + row.leg);
@@ -518,6 +582,14 @@ bool WorstCaseProblem::constraintJacobian(const double* x, double* values) {
       case RowType::Acceleration:
         by_legs = s.motion_by_legs.row(6 + row.coordinate) / ml.max_acceleration[row.coordinate];
         break;
+      case RowType::LegForce:
+      case RowType::LegForceSpeed: {
+        const ActuatorLimits& a = model_.actuator_limits[row.leg];
+        by_legs = s.leg_force_by_legs.row(row.leg) / a.max_force;
+        by_axes = s.leg_force_by_axes.row(row.leg) / a.max_force;
+        if (row.type == RowType::LegForceSpeed) by_legs[6 + row.leg] += 1.0 / a.max_velocity;
+        break;
+      }
       case RowType::Linear:
         break;
     }
@@ -527,6 +599,12 @@ bool WorstCaseProblem::constraintJacobian(const double* x, double* values) {
         if (columns[i * 4 + j] >= 0)
           values[k++] =
               by_legs[i] * s.basis[j] + by_legs[6 + i] * s.basis_rate[j] + by_legs[12 + i] * s.basis_acceleration[j];
+    if (!force_row) continue;
+    for (int a = 0; a < inputs_.axisCount(); ++a)
+      for (int j = 0; j < 4; ++j)
+        if (columns[(6 + a) * 4 + j] >= 0)
+          values[k++] = by_axes[3 * a] * s.basis[j] + by_axes[3 * a + 1] * s.basis_rate[j] +
+                        by_axes[3 * a + 2] * s.basis_acceleration[j];
   }
   return true;
 }

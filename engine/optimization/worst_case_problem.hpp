@@ -1,7 +1,8 @@
 #pragma once
 // Internal to engine/optimization: the nonlinear program of one worst-case
 // solve (one sign, one peak instant t*, one set of path-constraint instants:
-// joint cones and the model's motion limits)
+// joint cones, the model's motion limits and, with limit_leg_forces, the
+// actuators' force and force-speed limits)
 // with exact first derivatives, free of Ipopt so that tests can check it on
 // its own. Minimises f = -sign * value(t*) / scale over the free control
 // points (worst_case.hpp explains the constraints).
@@ -13,40 +14,43 @@
 #include "engine/core/pose.hpp"
 #include "engine/model/model.hpp"
 #include "engine/optimization/motor_inputs.hpp"
+#include "engine/optimization/smooth_program.hpp"
 #include "engine/optimization/worst_case.hpp"
 
 namespace stewart::optimization_detail {
 
-class WorstCaseProblem {
+class WorstCaseProblem : public SmoothProgram {
  public:
   WorstCaseProblem(const Model& model, const MotorInputs& inputs, const WorstCaseObjective& objective, int sign,
-                   double peak_time, double objective_scale, std::vector<double> path_times, const Vec3& gravity);
+                   double peak_time, double objective_scale, std::vector<double> path_times, const Vec3& gravity,
+                   bool limit_leg_forces = false);
 
-  int variableCount() const { return static_cast<int>(variables_.size()); }
-  int constraintCount() const { return static_cast<int>(rows_.size()); }
-  int jacobianNonZeros() const { return static_cast<int>(jacobian_rows_.size()); }
-  void variableBounds(double* lower, double* upper) const;
-  void constraintBounds(double* lower, double* upper) const;
-  void jacobianStructure(int* rows, int* cols) const;
+  int variableCount() const override { return static_cast<int>(variables_.size()); }
+  int constraintCount() const override { return static_cast<int>(rows_.size()); }
+  int jacobianNonZeros() const override { return static_cast<int>(jacobian_rows_.size()); }
+  void variableBounds(double* lower, double* upper) const override;
+  void constraintBounds(double* lower, double* upper) const override;
+  void jacobianStructure(int* rows, int* cols) const override;
 
   // Control points (N x motors) from the variables, fixed points at neutral, and back.
   Eigen::MatrixXd controlPoints(const double* x) const;
   void variables(const Eigen::MatrixXd& control, double* x) const;
 
   // False where the platform pose cannot be found (forward kinematics fails).
-  bool objective(const double* x, double& f);
-  bool objectiveGradient(const double* x, double* gradient);
-  bool constraints(const double* x, double* g);
-  bool constraintJacobian(const double* x, double* values);
+  bool objective(const double* x, double& f) override;
+  bool objectiveGradient(const double* x, double* gradient) override;
+  bool constraints(const double* x, double* g) override;
+  bool constraintJacobian(const double* x, double* values) override;
   // The objective's quantity at t* (no sign, no scale); NaN where FK fails.
-  double value(const double* x);
+  double value(const double* x) override;
   // Largest violation of the constraint values g relative to the limits
   // (velocity, acceleration: of the limit; cone angles: of the angle limit;
-  // pose ranges: of the range; condition number: of the bound).
-  double relativeViolation(const double* g) const;
+  // pose ranges: of the range; condition number: of the bound; leg forces:
+  // of max_force).
+  double relativeViolation(const double* g) const override;
 
-  int sign() const { return sign_; }
-  double scale() const { return scale_; }
+  int sign() const override { return sign_; }
+  double scale() const override { return scale_; }
   double peakTime() const { return peak_time_; }
   const std::vector<double>& pathTimes() const { return path_times_; }
 
@@ -57,14 +61,18 @@ class WorstCaseProblem {
     int variable;  // -1 if the point is fixed
   };
   // What a constraint row bounds. Linear rows are the motors' own limits on
-  // control points; the others are evaluated at one path sample.
-  enum class RowType { Linear, Cone, PoseRange, Velocity, Acceleration, Condition };
+  // control points; the others are evaluated at one path sample. LegForce:
+  // f_i / max_force in [-1, 1]; LegForceSpeed: (f_i + max_force q'_i /
+  // max_velocity) / max_force in [-1, 1], which with LegForce is the linear
+  // derating of engine/control/actuator_model.hpp (the side in the direction
+  // of motion falls to zero at max_velocity).
+  enum class RowType { Linear, Cone, PoseRange, Velocity, Acceleration, Condition, LegForce, LegForceSpeed };
   struct Row {
     RowType type = RowType::Linear;
     double lower = 0.0, upper = 0.0;
     std::vector<Term> terms;  // linear rows
     int sample = -1;          // path rows: sample index
-    int leg = 0;              // cone rows: leg and which joint
+    int leg = 0;              // cone and leg-force rows: leg; cone rows: which joint
     bool upper_joint = false;
     double cone_limit = 0.0;  // rad
     int coordinate = 0;       // pose range and rate rows: pose or twist component
@@ -85,6 +93,12 @@ class WorstCaseProblem {
     // the legs' (q, q', q''); only when a rate is limited.
     Eigen::Matrix<double, 12, 1> motion;
     Eigen::Matrix<double, 12, 18> motion_by_legs;
+    // The legs' forces (the inverse dynamics with the legs' masses) and their
+    // derivatives by the legs' (q, q', q'') and by the axes' (angle, rate,
+    // acceleration); the legs' rates. Only with limit_leg_forces.
+    Eigen::Matrix<double, 6, 1> leg_force, leg_rate;
+    Eigen::Matrix<double, 6, 18> leg_force_by_legs;
+    Eigen::Matrix<double, 6, 6> leg_force_by_axes;
   };
 
   void addLinearRows();
@@ -111,8 +125,10 @@ class WorstCaseProblem {
   std::vector<int> jacobian_rows_, jacobian_cols_;
   std::vector<int> row_jacobian_begin_;
   std::vector<PathSample> samples_;
-  bool rates_limited_ = false;                    // legs move and a motion-limit rate is set
-  std::vector<std::vector<int>> sample_columns_;  // per sample: variable of (leg, j) as leg * 4 + j, -1 if fixed
+  bool rates_limited_ = false;       // legs move and a motion-limit rate is set
+  bool leg_forces_limited_ = false;  // legs move, limit_leg_forces and a max_force is set
+  // Per sample: variable of (motor, j) as motor * 4 + j (legs, then axes), -1 if fixed.
+  std::vector<std::vector<int>> sample_columns_;
 
   std::vector<double> samples_x_, peak_x_;
   bool samples_ok_ = false, peak_ok_ = false;

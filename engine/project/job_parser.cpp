@@ -537,6 +537,7 @@ JobVariant parseOptimizeJob(ObjectReader& job, const JobContext& context) {
     fail(job.at("screening_starts"), "fewer than the starts solved to the end", o.screening_starts,
          "0 (no screening) or at least starts (" + std::to_string(o.starts) + ")");
   o.screening_iterations = job.integer("screening_iterations", o.screening_iterations, 1, 10000);
+  o.limit_leg_forces = job.boolean("limit_leg_forces", o.limit_leg_forces);
   spec.simulate = job.boolean("simulate", spec.simulate);
   return spec;
 }

@@ -167,12 +167,35 @@ TEST(CliOptimize, BadInputExits2AndNamesTheFlagAndValue) {
   EXPECT_FALSE(fs::exists(out / "results.json")) << "bad input must not write results";
 }
 
+// The legs' forces are bounded by default (here by 8 kN actuators, which the
+// unbounded worst case exceeds) and not with --ignore-leg-forces.
+TEST(CliOptimize, IgnoreLegForcesDropsTheActuatorForceBound) {
+  const auto args = [](const fs::path& out) {
+    return std::vector<std::string>{"optimize",    project("dlr_8dof.json").string(),
+                                    "--objective", "axis8",
+                                    "--N",         "10",
+                                    "--t-end",     "3",
+                                    "--sign",      "positive",
+                                    "--set",       "platform.actuators.max_force=8000",
+                                    "--json",      "--out",
+                                    out.string()};
+  };
+  const CliResult bounded = runCli(args(scratchDir() / "bounded"));
+  ASSERT_EQ(bounded.exit_code, 0) << bounded.err;
+  const CliResult ignored = runCli(with(args(scratchDir() / "ignored"), {"--ignore-leg-forces"}));
+  ASSERT_EQ(ignored.exit_code, 0) << ignored.err;
+  const json b = parseOut(bounded)["metrics"], i = parseOut(ignored)["metrics"];
+  EXPECT_LE(std::abs(b["positive_peak_leg_force_N"].get<double>()), 8000.0 * (1 + 1e-6));
+  EXPECT_GT(std::abs(i["positive_peak_leg_force_N"].get<double>()), 8000.0 * 1.05);
+  EXPECT_GT(i["positive_peak_N_m"].get<double>(), b["positive_peak_N_m"].get<double>());
+}
+
 TEST(CliOptimize, HelpListsTheFlagsWithUnitsAndDefaults) {
   const CliResult r = runCli({"optimize", "--help"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* text :
        {"Usage", "--objective", "axis7|axis8|load:NAME", "--N", "--t-end", "[s]", "--starts", "--seed", "--sign",
-        "--move", "--max-iterations", "--out", "--json", "--set", "default 30", "Exit codes"})
+        "--move", "--max-iterations", "--ignore-leg-forces", "--out", "--json", "--set", "default 30", "Exit codes"})
     EXPECT_THAT(r.out, HasSubstr(text));
   const CliResult top = runCli({"--help"});
   EXPECT_THAT(top.out, HasSubstr("optimize"));

@@ -55,7 +55,12 @@ TEST(EnvelopeJob, TheMechanicalEnvelopeSetsTheMotionLimitsAside) {
   EXPECT_NEAR(o.metrics["yaw_max_acceleration_rad_per_s2"].get<double>() * 180.0 / std::numbers::pi, 443.0, 0.5);
   EXPECT_EQ(o.tables["envelope"][5]["max_limited_by"], "leg 2 stroke max");
   EXPECT_THAT(o.message, HasSubstr("mechanical excursions about home"));
-  EXPECT_THAT(o.message, HasSubstr("yaw -24.01..24.01 deg"));
+  EXPECT_THAT(o.message, HasSubstr("yaw -24.01..24.01 deg (combined -26.84..26.84)"));
+  // The combined excursions (the other coordinates free): further than the single ones.
+  EXPECT_NEAR(o.metrics["y_combined_max_m"].get<double>(), 0.7136, 0.00005);
+  EXPECT_GT(o.metrics["y_combined_max_m"].get<double>(), o.metrics["y_max_m"].get<double>());
+  EXPECT_EQ(o.units["roll_combined_min_rad"], "rad");
+  EXPECT_THAT(o.tables["envelope"][1]["combined_max_limited_by"].get<std::string>(), HasSubstr("stroke"));
 }
 
 TEST(EnvelopeJob, TakesOnlyTheMechanicalSetting) {

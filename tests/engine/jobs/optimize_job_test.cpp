@@ -32,6 +32,7 @@ using test::jobNamed;
 
 using nlohmann::json;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -564,37 +565,47 @@ TEST(OptimizeJobExample, Issue14Case12_WorstCasesOfTheExampleMatchTheReadmeFigur
   ASSERT_EQ(axis8.status, "ok") << axis8.message;
   const json& m8 = axis8.metrics;
   const std::string s8 = largerSign(m8);
-  EXPECT_NEAR(std::abs(m8[s8 + "_peak_N_m"].get<double>()), 4.19e3, 0.005e3) << m8.dump();
-  EXPECT_NEAR(m8[s8 + "_ratio_to_static"].get<double>(), 3.28, 0.005);
+  EXPECT_NEAR(std::abs(m8[s8 + "_peak_N_m"].get<double>()), 4.09e3, 0.005e3) << m8.dump();
+  EXPECT_NEAR(m8[s8 + "_ratio_to_static"].get<double>(), 3.21, 0.005);
   EXPECT_NEAR(m8["static_estimate_N_m"].get<double>(), 1275.0, 0.5);
   const double lowest =
       std::min(std::abs(m8["positive_worst_N_m"].get<double>()), std::abs(m8["negative_worst_N_m"].get<double>()));
-  EXPECT_NEAR(lowest, 4.17e3, 0.005e3);  // the three screened starts solved to the end
-  // Followed in the simulation with all eight motors on the example's 20 kN
-  // actuators (the README's figures): axis 7's peak is delivered although the
-  // legs saturate in 584 steps; axis 8's drive delivers 2.75 kN m of 4.17.
-  EXPECT_EQ(m7["positive_simulated_status"], "completed");
-  EXPECT_LT(std::abs(m7["positive_simulated_peak_difference"].get<double>()), 1e-3);
-  EXPECT_NEAR(m7["positive_simulated_saturated_samples"].get<double>(), 584, 5);
-  // The legs need at most 13.9 kN of their 20 kN: the saturation is the force-speed derating.
+  EXPECT_NEAR(lowest, 3.89e3, 0.005e3);  // the three screened starts solved to the end
+  // Issue 16 part 6: each sign's worst case, followed in the simulation with
+  // all eight motors on the example's 20 kN actuators (the legs' forces
+  // bounded in the optimiser), delivers the inverse dynamics' peak within
+  // 2 % (README: 0.04 % for axis 7, 0.2 and 0.4 % for axis 8).
+  for (const json* m : {&m7, &m8})
+    for (const char* sign : {"positive", "negative"}) {
+      SCOPED_TRACE(sign);
+      const std::string k = std::string(sign) + "_simulated_";
+      EXPECT_EQ((*m)[k + "status"], "completed");
+      EXPECT_LT(std::abs((*m)[k + "peak_difference"].get<double>()), 0.02);
+      EXPECT_LT((*m)[k + "rms_difference"].get<double>(), 0.01);
+    }
+  EXPECT_LT(std::abs(m7["negative_simulated_peak_difference"].get<double>()), 1e-3);
+  EXPECT_EQ(m7["negative_simulated_saturated_samples"].get<double>(), 0);
+  EXPECT_NEAR(std::abs(m8["negative_simulated_peak_difference"].get<double>()), 0.0024, 0.0005);
+  EXPECT_NEAR(std::abs(m8["positive_simulated_peak_difference"].get<double>()), 0.0040, 0.0005);
+  EXPECT_LT(m8["negative_simulated_saturated_samples"].get<double>(), 30);  // of 3001
+  // Axis 7's motion needs 13.9 kN of the legs' 20 kN; axis 8's puts two legs
+  // at their 20 kN at the peak and a third at its force-speed limit.
   EXPECT_NEAR(m7["negative_peak_leg_force_N"].get<double>(), 13.9e3, 0.05e3);
-  EXPECT_GT(m7["negative_leg_force_margin"].get<double>(), 0.0);
-  EXPECT_NEAR(m8["positive_simulated_peak_N_m"].get<double>(), 2.75e3, 0.005e3);
-  EXPECT_NEAR(m8["positive_simulated_saturated_samples"].get<double>(), 875, 5);
+  EXPECT_NEAR(std::abs(m8["negative_peak_leg_force_N"].get<double>()), 20.0e3, 1.0);
   EXPECT_THAT(axis8.message, HasSubstr("; simulated with all motors: "));
-  EXPECT_THAT(axis8.message, HasSubstr("actuators at their limit in "));
-  // Axis 8's motion asks a leg for 30.2 kN, above its 20 kN (README).
-  EXPECT_NEAR(std::abs(m8["positive_peak_leg_force_N"].get<double>()), 30.2e3, 0.05e3);
-  EXPECT_THAT(axis8.message, HasSubstr("above its 2e+04 N"));
-  // Axis 8's peak at the edge of the envelope: 0.45 m to the side (y at its limit), 0.29 m below home.
-  EXPECT_NEAR(std::abs(m8[s8 + "_peak_y_offset_m"].get<double>()), 0.45, 0.001);
-  EXPECT_NEAR(m8[s8 + "_peak_z_offset_m"].get<double>(), -0.29, 0.005);
+  EXPECT_THAT(axis8.message, Not(HasSubstr("above its")));
+  // Axis 8's peak near the edge of the envelope: 0.44 m to the side (the y
+  // limit is 0.45 m), 0.37 m back, 0.20 m below home.
+  EXPECT_NEAR(std::abs(m8[s8 + "_peak_y_offset_m"].get<double>()), 0.44, 0.005);
+  EXPECT_NEAR(m8[s8 + "_peak_x_offset_m"].get<double>(), -0.37, 0.005);
+  EXPECT_NEAR(m8[s8 + "_peak_z_offset_m"].get<double>(), -0.20, 0.005);
 }
 
 // Global-optimum evidence (issue 16 part 7): with the example's screening, two
 // further seeds find the same axis-8 worst case, both signs, within 0.1 %
 // (the example's own seed 1 is the test above). Without screening, the 3
-// starts of seed 1 reach 4.17 and -3.90 kN m.
+// starts of seed 1 reach 4.09 and -3.90 kN m; with 16 screened starts seed 3
+// reached only 3.90 for the positive sign.
 TEST(OptimizeJobExample, Issue16Case7_Axis8WorstCaseIsFoundWithEverySeed) {
   const Project p = loadProject(test::sourceDir() / "projects" / "dlr_8dof.json");
   for (int seed : {2, 3}) {
@@ -604,8 +615,8 @@ TEST(OptimizeJobExample, Issue16Case7_Axis8WorstCaseIsFoundWithEverySeed) {
     test::TempDir dir;
     const JobOutcome outcome = runJob(p, job, dir.path());
     ASSERT_EQ(outcome.status, "ok") << outcome.message;
-    EXPECT_NEAR(outcome.metrics["positive_peak_N_m"].get<double>(), 4187.0, 4.0) << outcome.message;
-    EXPECT_NEAR(outcome.metrics["negative_peak_N_m"].get<double>(), -4187.0, 4.0) << outcome.message;
+    EXPECT_NEAR(outcome.metrics["positive_peak_N_m"].get<double>(), 4089.0, 4.0) << outcome.message;
+    EXPECT_NEAR(outcome.metrics["negative_peak_N_m"].get<double>(), -4089.0, 4.0) << outcome.message;
   }
 }
 

@@ -2,9 +2,10 @@
 // all eight motors. With actuators strong enough to follow it, the axis
 // torque the simulated drive delivers equals the optimiser's inverse dynamics
 // (an independent multibody integration against the Newton-Euler of the
-// serial chain) within 2 %; with the example's 20 kN actuators, whose force
-// is also derated to zero at their 0.6 m/s limit, the legs saturate and the
-// check shows the motion cannot be delivered.
+// serial chain) within 2 %. On the example's 20 kN actuators, whose force is
+// also derated to zero at their 0.6 m/s limit, paper 000's worst case (legs'
+// forces not bounded) saturates the legs and cannot be delivered; the worst
+// case with the legs' forces bounded (limit_leg_forces) is delivered.
 
 #include "engine/jobs/worst_case_simulation.hpp"
 
@@ -25,12 +26,13 @@ struct Solved {
   WorstCaseResult result;
 };
 
-Solved solveAxis(Model model, int axis, double t_end) {
+Solved solveAxis(Model model, int axis, double t_end, bool limit_leg_forces = true) {
   Solved s{std::move(model), {}, {}, {}};
   s.objective.axis = axis;
   s.options.control_points = 30;
   s.options.t_end = t_end;
   s.options.signs = {1};
+  s.options.limit_leg_forces = limit_leg_forces;
   s.result = solveWorstCase(s.model, s.objective, s.options);
   return s;
 }
@@ -75,14 +77,35 @@ TEST(WorstCaseSimulation, DeliveredAxisTorquesMatchTheInverseDynamicsWhenTheLegs
   }
 }
 
-TEST(WorstCaseSimulation, TheExamplesActuatorsCannotDeliverTheAxis8WorstCase) {
-  const Solved s = solveAxis(exampleModel(), 1, 3.0);
-  ASSERT_TRUE(s.result.ok) << s.result.message;
-  const WorstCaseSimulation sim = simulateBest(s);
-  ASSERT_TRUE(sim.completed()) << sim.simulation.message;
-  EXPECT_GT(sim.saturated_samples, 100);  // of 3001: the legs reach their (speed-derated) 20 kN
-  EXPECT_GT(sim.max_leg_error, 0.01);     // m
-  EXPECT_GT(std::abs(sim.peak_difference), 0.05) << sim.delivered_peak << " N m against " << sim.id_peak;
+TEST(WorstCaseSimulation, TheExamplesActuatorsDeliverTheAxis8WorstCaseOnlyWithTheLegForcesBounded) {
+  const Model model = exampleModel();
+  const Solved paper = solveAxis(model, 1, 3.0, false);
+  ASSERT_TRUE(paper.result.ok) << paper.result.message;
+  const WorstCaseSimulation beyond = simulateBest(paper);
+  ASSERT_TRUE(beyond.completed()) << beyond.simulation.message;
+  EXPECT_GT(beyond.saturated_samples, 100);  // of 3001: the legs reach their (speed-derated) 20 kN
+  EXPECT_GT(beyond.max_leg_error, 0.01);     // m
+  // Saturated legs do not follow the motion: the axis torque departs from
+  // the inverse dynamics' by a tenth of the peak or more somewhere.
+  EXPECT_GT(beyond.largest_difference, 0.1) << "at " << beyond.largest_difference_time << " s";
+  // One start asks a leg for 21.7 kN of its 20 kN (the example job's 3 screened: 30.2 kN).
+  EXPECT_GT(std::abs(peakLegForce(paper.result.signs[0].motion).force), 1.05 * model.actuator_limits[0].max_force);
+
+  const Solved bounded = solveAxis(model, 1, 3.0);
+  ASSERT_TRUE(bounded.result.ok) << bounded.result.message;
+  const WorstCaseRun& run = bounded.result.runs[bounded.result.signs[0].best_run];
+  EXPECT_LE(run.limits.max_relative_violation, 1e-6) << run.limits.worst;
+  EXPECT_LE(std::abs(peakLegForce(bounded.result.signs[0].motion).force),
+            model.actuator_limits[0].max_force * (1 + 1e-6));
+  const WorstCaseSimulation delivered = simulateBest(bounded);
+  ASSERT_TRUE(delivered.completed()) << delivered.simulation.message;
+  EXPECT_LE(std::abs(delivered.peak_difference), 0.02)
+      << delivered.delivered_peak << " N m against " << delivered.id_peak;
+  EXPECT_LT(delivered.max_leg_error, 1e-3);  // m
+  // A leg at its limit has no headroom for the PID's corrections: a few steps
+  // saturate (the example's job: 16 of 3001), not a tenth of the motion.
+  EXPECT_LT(delivered.saturated_samples, 100);
+  EXPECT_LT(run.peak_value, paper.result.runs[paper.result.signs[0].best_run].peak_value);
 }
 
 TEST(WorstCaseSimulation, ALoadCaseObjectiveIsRefused) {

@@ -155,5 +155,48 @@ TEST(WorstCaseProblem, MotionLimitRowsAreTheIndependentlyEvaluatedPoseTwistAndCo
   expectJacobianMatchesDifferences(limited, x);
 }
 
+TEST(WorstCaseProblem, LegForceRowsAreTheInverseDynamicsForcesAndTheirDerating) {
+  // With limit_leg_forces, each path instant gets 6 force rows f_i / max_force
+  // and 6 force-speed rows f_i / max_force + q'_i / max_velocity after the
+  // others. Their values must be the double-precision inverse dynamics'
+  // actuator efforts (sampleMotion: legs' masses, the serial chain's
+  // reaction) and the legs' rates at that instant; the derivatives (through
+  // the pose rates and the axes' motion) must match finite differences.
+  const Model model = dlr();
+  const MotorInputs inputs = motorInputs(model, 9, 2.0);
+  const double t = 0.71;
+  const Vec3 g(0, 0, -9.81);
+  WorstCaseProblem plain(model, inputs, WorstCaseObjective{}, 1, 1.0, 1.0, {t}, g);
+  WorstCaseProblem limited(model, inputs, WorstCaseObjective{}, 1, 1.0, 1.0, {t}, g, true);
+  ASSERT_EQ(limited.constraintCount(), plain.constraintCount() + 12);
+  const std::vector<double> x = randomPoint(limited, inputs, 9);
+  std::vector<double> gv(limited.constraintCount());
+  ASSERT_TRUE(limited.constraints(x.data(), gv.data()));
+  const MotionSamples s = sampleMotion(model, inputs, limited.controlPoints(x.data()), WorstCaseObjective{}, {t}, g);
+  ASSERT_TRUE(s.failed_samples.empty());
+  const int first = plain.constraintCount();
+  for (int i = 0; i < 6; ++i) {
+    const ActuatorLimits& a = model.actuator_limits[i];
+    const double force = s.leg_forces(0, i) / a.max_force;
+    EXPECT_NEAR(gv[first + i], force, 1e-9) << "leg " << i + 1;
+    EXPECT_NEAR(gv[first + 6 + i], force + s.velocity(0, i) / a.max_velocity, 1e-9) << "leg " << i + 1;
+  }
+  EXPECT_GT(s.velocity.row(0).head(6).cwiseAbs().maxCoeff(), 1e-2);  // the derating term is not trivially zero
+  expectJacobianMatchesDifferences(limited, x);
+  // Axes 7 and 8 load the legs: all eight motors' free control points of the
+  // instant's span are in each force row.
+  int first_point = 0;
+  double N[4], dN[4], ddN[4];
+  inputs.spline.basis(t, first_point, N, dN, ddN);
+  int free_points = 0;
+  for (int j = 0; j < 4; ++j) {
+    const int k = first_point + j;
+    free_points += k >= CubicBSpline::kRestControlPoints &&
+                   k < inputs.spline.controlPointCount() - CubicBSpline::kRestControlPoints;
+  }
+  ASSERT_GT(free_points, 0);
+  EXPECT_EQ(limited.jacobianNonZeros() - plain.jacobianNonZeros(), 12 * 8 * free_points);
+}
+
 }  // namespace
 }  // namespace stewart

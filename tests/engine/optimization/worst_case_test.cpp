@@ -341,6 +341,7 @@ TEST(WorstCase, AConditionBoundHoldsTheWorstCaseOffAYawSingularity) {
   Project steep = test::steepHexapodExample();
   WorstCaseOptions o;
   o.signs = {1};
+  o.limit_leg_forces = false;  // they hold it off the singularity too; the condition bound alone here
   const WorstCaseResult free = solveWorstCase(steep.model, axisObjective(0), o);
   ASSERT_TRUE(free.ok) << free.message;
   const MotionSamples& unbounded = free.signs[0].motion;
@@ -399,8 +400,9 @@ TEST(WorstCase, UnconvergedSolveReturnsTheBestFeasibleIterate) {
 }
 
 // The axial turntable-bearing load on the example's earlier, steeper
-// hexapod with N = 12 and seed 3: start 1 converges (32 iterations,
-// 15.3 kN) and start 2 needs 269 (19.3 kN).
+// hexapod with N = 12 and seed 3, paper 000's problem (legs' forces not
+// bounded): start 1 converges (32 iterations, 15.3 kN) and start 2 needs
+// 269 (19.3 kN).
 struct AxialLoad {
   Project project = test::steepHexapodExample();
   WorstCaseObjective objective =
@@ -412,6 +414,7 @@ struct AxialLoad {
     o.starts = 2;
     o.signs = {1};
     o.seed = 3;
+    o.limit_leg_forces = false;
     return o;
   }
 };

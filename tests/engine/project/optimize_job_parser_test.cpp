@@ -64,7 +64,7 @@ TEST(OptimizeJobParser, EverySetting) {
     "control_points": 20, "t_end": 3.0, "starts": 3, "seed": 12345678901234, "signs": "negative",
     "peak_times": [1.5, 2.0], "move": ["axis8", "hexapod"], "constraint_samples_per_span": 6,
     "max_iterations": 250, "tolerance": 1e-6, "max_wall_time_s": 60, "screening_starts": 12,
-    "screening_iterations": 20, "workers": 3, "note": "paper 000, axis 8"}])");
+    "screening_iterations": 20, "workers": 3, "limit_leg_forces": false, "note": "paper 000, axis 8"}])");
   const auto& spec = std::get<OptimizeJobSpec>(p.jobs[0].spec);
   EXPECT_EQ(spec.resolved.axis, 1);
   const WorstCaseOptions& o = spec.options;
@@ -83,6 +83,7 @@ TEST(OptimizeJobParser, EverySetting) {
   EXPECT_EQ(o.screening_starts, 12);
   EXPECT_EQ(o.screening_iterations, 20);
   EXPECT_EQ(o.workers, 3);
+  EXPECT_FALSE(o.limit_leg_forces);
 }
 
 TEST(OptimizeJobParser, SignsAndMoveSubsets) {
@@ -90,6 +91,7 @@ TEST(OptimizeJobParser, SignsAndMoveSubsets) {
     {"name": "a", "kind": "optimize", "objective": "axis7", "signs": "positive", "move": ["axis7"]},
     {"name": "b", "kind": "optimize", "objective": "axis7", "signs": "both", "move": ["hexapod"]}])");
   const auto& a = std::get<OptimizeJobSpec>(p.jobs[0].spec).options;
+  EXPECT_TRUE(a.limit_leg_forces);  // the default: the actuators' force limits hold
   EXPECT_EQ(a.signs, std::vector<int>{1});
   EXPECT_FALSE(a.move_hexapod);
   EXPECT_EQ(a.move_axes, (std::vector<bool>{true, false}));
