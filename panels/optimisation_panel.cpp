@@ -49,6 +49,7 @@ void applyOptimiseDefaults(const Project& project, const std::string& objective,
   panel.seed = static_cast<int>(std::min<std::uint64_t>(o.seed, std::numeric_limits<int>::max()));
   panel.maximise_plus = std::find(o.signs.begin(), o.signs.end(), 1) != o.signs.end();
   panel.maximise_minus = std::find(o.signs.begin(), o.signs.end(), -1) != o.signs.end();
+  panel.limit_leg_forces = o.limit_leg_forces;
 }
 
 WorstCaseOptions optimisationOptions(const OptimisationPanelState& panel) {
@@ -60,6 +61,7 @@ WorstCaseOptions optimisationOptions(const OptimisationPanelState& panel) {
   o.signs.clear();
   if (panel.maximise_plus) o.signs.push_back(1);
   if (panel.maximise_minus) o.signs.push_back(-1);
+  o.limit_leg_forces = panel.limit_leg_forces;
   std::vector<double> peaks;
   for (double t : o.peak_times)
     if (t > 0.0 && t < o.t_end && static_cast<int>(peaks.size()) < o.starts) peaks.push_back(t);
@@ -144,6 +146,11 @@ void drawSettings(workbench::AppState& state, OptimisationPanelState& panel,
   ImGui::SameLine();
   checkbox("maximise -", &panel.maximise_minus);
   if (!panel.maximise_plus && !panel.maximise_minus) panel.maximise_plus = true;
+  checkbox("limit leg forces", &panel.limit_leg_forces);
+  helpMarker(
+      "Bound each leg's force (the inverse dynamics with the legs' masses) by its max_force, derated in the "
+      "direction of motion to zero at max_velocity, as the simulation's actuator model does: the worst case is "
+      "then one the actuators can deliver. Off: paper 000's problem (stroke, velocity, acceleration only).");
 
   const std::string objective = objectives[panel.objective];
   const std::string name = jobName(objective);

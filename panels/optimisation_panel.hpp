@@ -30,11 +30,12 @@ struct OptimisationPanelState {
   int starts = 1;
   int seed = 1;
   bool maximise_plus = true, maximise_minus = true;
-  std::string defaults_from;  // optimize job the settings came from, empty if none
-  WorstCaseOptions base;      // that job's other options (moving motors, tolerances, peak instants)
-  std::string error;          // last failure to start, shown in the panel
-  int result_sign = 0;        // sign shown in the plots and the active limits
-  int running_solves = 0;     // starts x signs of the run in progress (its progress moves once per solve)
+  bool limit_leg_forces = true;  // WorstCaseOptions::limit_leg_forces
+  std::string defaults_from;     // optimize job the settings came from, empty if none
+  WorstCaseOptions base;         // that job's other options (moving motors, tolerances, peak instants)
+  std::string error;             // last failure to start, shown in the panel
+  int result_sign = 0;           // sign shown in the plots and the active limits
+  int running_solves = 0;        // starts x signs of the run in progress (its progress moves once per solve)
   std::chrono::steady_clock::time_point started{};
   int motion_plot = 0;  // 0: legs, 1: serial axes
   PlotView value_view, motion_view;

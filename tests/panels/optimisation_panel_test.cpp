@@ -50,6 +50,7 @@ TEST(OptimisationHelpers, DefaultsComeFromTheOptimizeJobOfTheObjective) {
   EXPECT_EQ(panel.starts, 3);
   EXPECT_TRUE(panel.maximise_plus);
   EXPECT_TRUE(panel.maximise_minus);
+  EXPECT_TRUE(panel.limit_leg_forces);  // the job's (default) setting
   applyOptimiseDefaults(dlr, "load:roll_bearing_tilt", panel);
   EXPECT_EQ(panel.defaults_from, "load_roll_bearing_tilt");
   EXPECT_DOUBLE_EQ(panel.t_end, 5.0);
@@ -73,7 +74,9 @@ TEST(OptimisationHelpers, OptionsTakeThePanelsSettings) {
   panel.seed = 7;
   panel.maximise_plus = false;
   panel.maximise_minus = true;
+  panel.limit_leg_forces = false;
   const WorstCaseOptions o = optimisationOptions(panel);
+  EXPECT_FALSE(o.limit_leg_forces);
   EXPECT_EQ(o.control_points, 12);
   EXPECT_DOUBLE_EQ(o.t_end, 2.0);
   EXPECT_EQ(o.starts, 2);
