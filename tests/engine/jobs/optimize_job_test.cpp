@@ -620,6 +620,30 @@ TEST(OptimizeJobExample, Issue16Case7_Axis8WorstCaseIsFoundWithEverySeed) {
   }
 }
 
+// Issue 16 part 3, the brake-holding worst case (README): each axis held at 0
+// while the hexapod moves within every limit; the brake must hold 4.60 kN m
+// on axis 7 and 2.26 kN m on axis 8, at the motor shaft that divided by the
+// gear ratio (the motor does not turn).
+TEST(OptimizeJobExample, Issue16Case3_BrakeHoldingWorstCasesMatchTheReadme) {
+  const Project p = loadProject(test::sourceDir() / "projects" / "dlr_8dof.json");
+  test::TempDir dir;
+  const std::pair<const char*, double> cases[] = {{"brake_axis7", 4604.0}, {"brake_axis8", 2265.0}};
+  for (const auto& [name, expected] : cases) {
+    SCOPED_TRACE(name);
+    const JobOutcome o = runJob(p, jobNamed(p, name), dir.path());
+    ASSERT_EQ(o.status, "ok") << o.message;
+    const int axis = std::string(name) == "brake_axis7" ? 0 : 1;
+    const double ratio = p.model.serial_axes[axis].gear_ratio;
+    for (const char* sign : {"positive", "negative"}) {
+      const std::string k = sign;
+      const double peak = std::abs(o.metrics[k + "_peak_N_m"].get<double>());
+      EXPECT_NEAR(peak, expected, 5.0) << o.message;
+      EXPECT_EQ(o.metrics[k + "_motor_peak_speed_rpm"].get<double>(), 0.0);  // held
+      EXPECT_NEAR(o.metrics[k + "_motor_peak_torque_N_m"].get<double>(), peak / ratio, 1e-6 * peak);
+    }
+  }
+}
+
 TEST(OptimizeJobReport, RoundOffAtRestGivesNoRatio) {
   // A moment that vanishes at rest by symmetry comes out as round-off.
   const WorstCaseResult r = handMadeResult(-3e-14);

@@ -123,14 +123,16 @@ TEST(Project, HexapodExampleCompilesWithSerialAxes) {
   EXPECT_NEAR(m.cabin.mass, 500.0, 0);
 
   // ik, workspace, three trajectory jobs, a render job, a simulation, then paper 000's worst cases: axes 7 and 8
-  // and one job per load case; the simulation on a realistic plant; last the motion envelope.
-  ASSERT_EQ(p.jobs.size(), 15u);
-  EXPECT_EQ(p.jobs.back().kind, "envelope");
+  // and one job per load case; the simulation on a realistic plant; the motion envelope; last the
+  // brake-holding worst cases of axes 7 and 8.
+  ASSERT_EQ(p.jobs.size(), 17u);
+  EXPECT_EQ(p.jobs[14].kind, "envelope");
+  EXPECT_EQ(p.jobs.back().name, "brake_axis8");
   EXPECT_EQ(p.jobs[0].kind, "ik");
   EXPECT_EQ(p.jobs[2].kind, "trajectory");
   ASSERT_EQ(p.load_cases.size(), 4u);
-  for (std::size_t k = 7; k + 2 < p.jobs.size(); ++k) EXPECT_EQ(p.jobs[k].kind, "optimize") << p.jobs[k].name;
-  EXPECT_EQ(p.jobs[p.jobs.size() - 2].kind, "simulate");
+  for (std::size_t k : {7, 8, 9, 10, 11, 12, 15, 16}) EXPECT_EQ(p.jobs[k].kind, "optimize") << p.jobs[k].name;
+  EXPECT_EQ(p.jobs[13].kind, "simulate");
   const auto& axis7 = std::get<OptimizeJobSpec>(p.jobs[7].spec);
   EXPECT_EQ(axis7.resolved.kind, WorstCaseObjective::Kind::AxisTorque);
   EXPECT_EQ(axis7.resolved.axis, 0);
