@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "engine/core/error.hpp"
 
@@ -272,6 +273,41 @@ CylinderOutput electricCylinderForce(const ElectricCylinderParams& p, double cur
   const double ideal_force = 2.0 * kPi * out.motor_torque_nm / p.lead_m;
   out.force_n = out.back_driven ? ideal_force / p.backdrive_efficiency : p.efficiency * ideal_force;
   return out;
+}
+
+CylinderDuty cylinderDuty(const ElectricCylinderParams& p, std::span<const double> time,
+                          std::span<const double> leg_rate, std::span<const double> leg_acceleration,
+                          std::span<const double> force) {
+  const std::size_t n = time.size();
+  if (n < 2 || leg_rate.size() != n || leg_acceleration.size() != n || force.size() != n)
+    throw InputError("cylinder duty: " + std::to_string(n) + " times, " + std::to_string(leg_rate.size()) + " rates, " +
+                     std::to_string(leg_acceleration.size()) + " accelerations and " + std::to_string(force.size()) +
+                     " forces; expected as many of each, at least 2");
+  const double radians_per_metre = 2.0 * kPi / p.lead_m;
+  const double inertia = p.rotor_inertia_kgm2 + p.screw_inertia_kgm2;
+  CylinderDuty d;
+  std::vector<double> torque(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double f = force[k], rate = leg_rate[k];
+    const double through_screw =
+        f * rate >= 0.0 ? f / (radians_per_metre * p.efficiency) : f * p.backdrive_efficiency / radians_per_metre;
+    torque[k] = inertia * radians_per_metre * leg_acceleration[k] + through_screw;
+    const double speed = std::abs(radians_per_metre * rate);
+    d.peak_speed = std::max(d.peak_speed, speed);
+    if (std::abs(torque[k]) > d.peak_torque) {
+      d.peak_torque = std::abs(torque[k]);
+      d.peak_torque_time = time[k];
+      d.peak_torque_speed = speed;
+    }
+  }
+  double integral = 0.0;
+  for (std::size_t k = 1; k < n; ++k)
+    integral += 0.5 * (torque[k - 1] * torque[k - 1] + torque[k] * torque[k]) * (time[k] - time[k - 1]);
+  const double duration = time[n - 1] - time[0];
+  d.rms_torque = duration > 0.0 ? std::sqrt(integral / duration) : d.peak_torque;
+  d.torque_margin = 1.0 - d.peak_torque / (p.torque_constant_nm_per_a * p.max_current_a);
+  d.speed_margin = 1.0 - d.peak_speed / p.max_motor_speed_rad_s;
+  return d;
 }
 
 }  // namespace stewart

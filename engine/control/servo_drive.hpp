@@ -47,6 +47,7 @@
 // braking current is never cut. The rotor and screw inertia is not in the
 // force: the caller adds the reflected mass J (2 pi / L)^2 to the leg.
 
+#include <span>
 #include <string_view>
 
 namespace stewart {
@@ -168,5 +169,29 @@ struct CylinderOutput {
 // `leg_rate_m_s` (no reflected inertia; see cylinderReflectedMass).
 CylinderOutput electricCylinderForce(const ElectricCylinderParams& params, double current_command_a,
                                      double leg_rate_m_s);
+
+// What the cylinder's motor must deliver for a leg motion (sizing, as
+// motorDuty does for a serial axis): at each sample the motor speed
+// omega = 2 pi q' / L and torque
+//   tau = J 2 pi q'' / L + f L / (2 pi eta)    driving (f q' >= 0)
+//   tau = J 2 pi q'' / L + f L eta_b / (2 pi)  back-driven (f q' < 0)
+// with J the rotor and screw inertia and f the force the leg's actuator
+// exerts (the inverse dynamics' actuator effort, the rotating parts not in
+// it). Checked against the drive's peak torque k_t i_max and its speed limit;
+// the margins are 1 - needed / available (negative: exceeded).
+struct CylinderDuty {
+  double peak_torque = 0.0;        // max |tau|, N m
+  double peak_torque_time = 0.0;   // s
+  double peak_torque_speed = 0.0;  // rad/s there
+  double rms_torque = 0.0;         // sqrt(integral tau^2 dt / T)
+  double peak_speed = 0.0;         // max |omega|, rad/s
+  double torque_margin = 0.0;      // 1 - peak torque / (k_t i_max)
+  double speed_margin = 0.0;       // 1 - peak speed / max_motor_speed
+};
+// time increasing, at least 2 samples, all spans the same size; throws
+// InputError otherwise.
+CylinderDuty cylinderDuty(const ElectricCylinderParams& params, std::span<const double> time,
+                          std::span<const double> leg_rate, std::span<const double> leg_acceleration,
+                          std::span<const double> force);
 
 }  // namespace stewart

@@ -9,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "engine/control/servo_drive.hpp"
 #include "engine/core/pose.hpp"
 #include "engine/kinematics/workspace.hpp"
 #include "engine/model/model.hpp"
@@ -114,6 +115,9 @@ struct OptimizeJobSpec {
   // An axis objective: each sign's best motion followed in the Bullet
   // simulation with all eight motors (tables.simulation).
   bool simulate = true;
+  // The legs' electric cylinders, for the motor side of each sign's best
+  // motion (cylinderDuty of engine/control/servo_drive.hpp); none: not sized.
+  std::optional<ElectricCylinderParams> leg_drive;
 };
 
 struct JobSpec {

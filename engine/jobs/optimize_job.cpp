@@ -74,6 +74,12 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
   outcome.tables = {{"runs", worstCaseRunsTable(result)}, {"active_limits", worstCaseActiveLimits(result)}};
   if (!duties.empty()) outcome.tables["motor_duty"] = motorDutyTable(duties);
   if (!result.screening.empty()) outcome.tables["screening"] = worstCaseScreeningTable(result);
+  std::string legs_driven;  // the legs' cylinders, when the job names them
+  if (spec.leg_drive) {
+    const std::vector<SignLegDrive> legs = legDriveDuties(*spec.leg_drive, result);
+    legDriveMetrics(legs, outcome.metrics, outcome.units);
+    legs_driven = legDriveVerdict(*spec.leg_drive, legs);
+  }
   std::string simulated;  // the simulation's verdict for the message
   if (spec.simulate && !load_case) {
     const std::vector<SignSimulation> simulations =
@@ -90,7 +96,8 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
     outcome.figures.push_back(motorDutyFigure(model.serial_axes[spec.resolved.axis], traces, stem));
   }
   for (const Figure& figure : outcome.figures) context.outputFile(figure.file);
-  outcome.message = worstCaseSummary(result) + motorVerdict(duties) + legForceVerdict(model, result) + simulated;
+  outcome.message =
+      worstCaseSummary(result) + motorVerdict(duties) + legForceVerdict(model, result) + legs_driven + simulated;
   if (!result.ok) outcome.status = "failed";
   context.report(1.0);
 }

@@ -712,4 +712,67 @@ std::string simulationVerdict(const std::vector<SignSimulation>& simulations) {
   return text.str();
 }
 
+std::vector<SignLegDrive> legDriveDuties(const ElectricCylinderParams& drive, const WorstCaseResult& result) {
+  std::vector<SignLegDrive> duties;
+  for (const WorstCaseSign& sign : result.signs) {
+    const MotionSamples& m = sign.motion;
+    if (sign.best_run < 0 || m.time.size() < 2 || m.leg_forces.cols() < 6) continue;
+    SignLegDrive out;
+    out.sign = sign.sign;
+    out.speed_margin = HUGE_VAL;
+    for (int leg = 0; leg < 6; ++leg) {
+      // Samples where the inverse dynamics has a force (forward kinematics converged).
+      std::vector<double> time, rate, acceleration, force;
+      for (Eigen::Index k = 0; k < m.leg_forces.rows(); ++k) {
+        if (!std::isfinite(m.leg_forces(k, leg))) continue;
+        time.push_back(m.time[k]);
+        rate.push_back(m.velocity(k, leg));
+        acceleration.push_back(m.acceleration(k, leg));
+        force.push_back(m.leg_forces(k, leg));
+      }
+      if (time.size() < 2) continue;
+      const CylinderDuty d = cylinderDuty(drive, time, rate, acceleration, force);
+      if (out.leg < 0 || d.torque_margin < out.duty.torque_margin) {
+        out.leg = leg;
+        out.duty = d;
+      }
+      out.rms_torque = std::max(out.rms_torque, d.rms_torque);
+      out.peak_speed = std::max(out.peak_speed, d.peak_speed);
+      out.speed_margin = std::min(out.speed_margin, d.speed_margin);
+    }
+    if (out.leg >= 0) duties.push_back(out);
+  }
+  return duties;
+}
+
+void legDriveMetrics(const std::vector<SignLegDrive>& duties, nlohmann::json& metrics, nlohmann::json& units) {
+  constexpr double kRpm = 60.0 / (2.0 * std::numbers::pi);
+  for (const SignLegDrive& d : duties) {
+    const std::string s = std::string(signWord(d.sign)) + "_leg_";
+    put(metrics, units, s + "motor_peak_torque_N_m", d.duty.peak_torque, "N m");
+    metrics[s + "motor_peak_torque_leg"] = d.leg + 1;
+    put(metrics, units, s + "motor_peak_torque_time_s", d.duty.peak_torque_time, "s");
+    put(metrics, units, s + "motor_rms_torque_N_m", d.rms_torque, "N m");
+    put(metrics, units, s + "motor_peak_speed_rpm", d.peak_speed * kRpm, "rpm");
+    put(metrics, units, s + "drive_torque_margin", d.duty.torque_margin, "");
+    put(metrics, units, s + "drive_speed_margin", d.speed_margin, "");
+  }
+}
+
+std::string legDriveVerdict(const ElectricCylinderParams& drive, const std::vector<SignLegDrive>& duties) {
+  const SignLegDrive* worst = nullptr;
+  for (const SignLegDrive& d : duties)
+    if (!worst || d.duty.torque_margin < worst->duty.torque_margin) worst = &d;
+  if (!worst) return "";
+  constexpr double kRpm = 60.0 / (2.0 * std::numbers::pi);
+  const double peak = drive.torque_constant_nm_per_a * drive.max_current_a;
+  std::ostringstream s;
+  s.precision(4);
+  s << "; leg drives: " << signWord(worst->sign) << " " << worst->duty.peak_torque << " N m (leg " << worst->leg + 1
+    << ")" << (worst->duty.torque_margin < 0.0 ? " above" : " of") << " their " << peak << " N m, "
+    << worst->peak_speed * kRpm << " rpm" << (worst->speed_margin < 0.0 ? " above " : " of ")
+    << drive.max_motor_speed_rad_s * kRpm << " rpm";
+  return s.str();
+}
+
 }  // namespace stewart

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "engine/control/servo_drive.hpp"
 #include "engine/dynamics/motor_duty.hpp"
 #include "engine/jobs/worst_case_simulation.hpp"
 #include "engine/model/model.hpp"
@@ -60,6 +61,24 @@ void legForceMetrics(const Model& model, const PeakLegForce& peak, const std::st
 // "; positive: leg 3 needs 3.12e+04 N at 1.85 s, above its 2e+04 N (...)" per sign whose
 // best motion asks a leg for more than its max_force; "" if none does.
 std::string legForceVerdict(const Model& model, const WorstCaseResult& result);
+
+// The legs' electric cylinders over each sign's best motion (cylinderDuty):
+// per sign the leg with the least torque margin, and the largest RMS torque
+// and speed over the legs.
+struct SignLegDrive {
+  int sign = 1;
+  int leg = -1;                                                   // 0-based: the least torque margin
+  CylinderDuty duty;                                              // of that leg
+  double rms_torque = 0.0, peak_speed = 0.0, speed_margin = 0.0;  // worst over the legs
+};
+std::vector<SignLegDrive> legDriveDuties(const ElectricCylinderParams& drive, const WorstCaseResult& result);
+// <sign>_leg_motor_peak_torque_N_m, _leg_motor_peak_torque_leg (1-based),
+// _leg_motor_peak_torque_time_s, _leg_motor_rms_torque_N_m,
+// _leg_motor_peak_speed_rpm, _leg_drive_torque_margin, _leg_drive_speed_margin.
+void legDriveMetrics(const std::vector<SignLegDrive>& duties, nlohmann::json& metrics, nlohmann::json& units);
+// "; leg drives: negative 84.1 N m (leg 3) of their 100.8 N m, 1790 rpm of 2190 rpm" for the sign
+// with the least torque margin ("above" where a margin is negative); "" without duties.
+std::string legDriveVerdict(const ElectricCylinderParams& drive, const std::vector<SignLegDrive>& duties);
 
 // One row per screening solve (WorstCaseOptions::screening_starts): start
 // (1-based), sign, peak_instant_s, value_at_instant_<u> (the value at t* it

@@ -287,6 +287,22 @@ SimulationOptions parseSimulationOptions(ObjectReader& job, const Model& model) 
 // "plant": how the simulated machine differs from the platform the
 // controller's model describes (engine/simulation/plant.hpp). Position units
 // are the actuators' (m or rad), efforts N or N m.
+// An electric cylinder ({"model": "rexroth_emc100"} and single values to
+// change), as a simulation plant's drive or an optimize job's leg_drive.
+ElectricCylinderParams parseCylinder(ObjectReader& cylinder) {
+  static constexpr std::array<std::string_view, 1> kCylinders{"rexroth_emc100"};
+  cylinder.choice("model", kCylinders);
+  ElectricCylinderParams params = rexrothEmc100Params();
+  params.lead_m = cylinder.number("lead", params.lead_m, closedRange(1e-4, 1.0, "m"));
+  params.torque_constant_nm_per_a =
+      cylinder.number("torque_constant", params.torque_constant_nm_per_a, positive("N m/A"));
+  params.max_current_a = cylinder.number("max_current", params.max_current_a, positive("A"));
+  params.rotor_inertia_kgm2 = cylinder.number("rotor_inertia", params.rotor_inertia_kgm2, nonNegative("kg m^2"));
+  params.screw_inertia_kgm2 = cylinder.number("screw_inertia", params.screw_inertia_kgm2, nonNegative("kg m^2"));
+  cylinder.finish();
+  return params;
+}
+
 Plant parsePlant(ObjectReader p, const Model& model, double step_s, bool servo_loop) {
   const std::string position = model.isRotary() ? "rad" : "m";
   const std::string effort = model.isRotary() ? "N m" : "N";
@@ -336,19 +352,7 @@ Plant parsePlant(ObjectReader p, const Model& model, double step_s, bool servo_l
     servo->finish();
     plant.servo = params;
   }
-  if (auto cylinder = p.optionalObject("cylinder")) {
-    static constexpr std::array<std::string_view, 1> kCylinders{"rexroth_emc100"};
-    cylinder->choice("model", kCylinders);
-    ElectricCylinderParams params = rexrothEmc100Params();
-    params.lead_m = cylinder->number("lead", params.lead_m, closedRange(1e-4, 1.0, "m"));
-    params.torque_constant_nm_per_a =
-        cylinder->number("torque_constant", params.torque_constant_nm_per_a, positive("N m/A"));
-    params.max_current_a = cylinder->number("max_current", params.max_current_a, positive("A"));
-    params.rotor_inertia_kgm2 = cylinder->number("rotor_inertia", params.rotor_inertia_kgm2, nonNegative("kg m^2"));
-    params.screw_inertia_kgm2 = cylinder->number("screw_inertia", params.screw_inertia_kgm2, nonNegative("kg m^2"));
-    cylinder->finish();
-    plant.cylinder = params;
-  }
+  if (auto cylinder = p.optionalObject("cylinder")) plant.cylinder = parseCylinder(*cylinder);
   plant.seed = static_cast<std::uint64_t>(p.integer("seed", 1, 0, std::numeric_limits<int>::max()));
   p.finish();
   try {
@@ -539,6 +543,7 @@ JobVariant parseOptimizeJob(ObjectReader& job, const JobContext& context) {
   o.screening_iterations = job.integer("screening_iterations", o.screening_iterations, 1, 10000);
   o.limit_leg_forces = job.boolean("limit_leg_forces", o.limit_leg_forces);
   spec.simulate = job.boolean("simulate", spec.simulate);
+  if (auto drive = job.optionalObject("leg_drive")) spec.leg_drive = parseCylinder(*drive);
   return spec;
 }
 

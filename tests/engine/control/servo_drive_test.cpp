@@ -7,6 +7,8 @@
 #include <functional>
 #include <numbers>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "engine/core/error.hpp"
 
@@ -452,6 +454,31 @@ TEST(ElectricCylinder, ValidationNamesTheParameterItsValueAndTheExpectation) {
   check([](ElectricCylinderParams& p) { p.rotor_inertia_kgm2 = -1e-3; }, "rotor_inertia_kgm2", "-0.001");
   check([](ElectricCylinderParams& p) { p.max_motor_speed_rad_s = INFINITY; }, "max_motor_speed_rad_s", "inf");
   check([](ElectricCylinderParams& p) { p.speed_limit_band_rad_s = 500.0; }, "speed_limit_band_rad_s", "500");
+}
+
+// The sizing duty inverts the drive model: the motor torque it asks for a
+// force at a leg rate, fed to electricCylinderForce as a current, gives that
+// force back, driving and back-driven; the rotating parts add J 2 pi a / L.
+TEST(CylinderDuty, TorqueIsWhatTheDriveModelNeedsForTheForce) {
+  const ElectricCylinderParams p = rexrothEmc100Params();
+  const double kt = p.torque_constant_nm_per_a;
+  for (const auto& [force, rate] : {std::pair{9000.0, 0.4}, std::pair{9000.0, -0.4}, std::pair{-5000.0, 0.2}}) {
+    const std::vector<double> t{0.0, 1.0}, v{rate, rate}, a{0.0, 0.0}, f{force, force};
+    const CylinderDuty d = cylinderDuty(p, t, v, a, f);
+    const double torque = std::copysign(d.peak_torque, force);  // the force's sign, through the screw
+    const CylinderOutput out = electricCylinderForce(p, torque / kt, rate);
+    EXPECT_NEAR(out.force_n, force, 1e-6 * std::abs(force)) << force << " N at " << rate << " m/s";
+    EXPECT_EQ(out.back_driven, force * rate < 0.0);
+    EXPECT_NEAR(d.rms_torque, d.peak_torque, 1e-12);  // constant over the motion
+    EXPECT_NEAR(d.peak_speed, 2.0 * kPi * std::abs(rate) / p.lead_m, 1e-9);
+    EXPECT_NEAR(d.torque_margin, 1.0 - d.peak_torque / (kt * p.max_current_a), 1e-12);
+  }
+  // No force: the rotor and screw alone, J (2 pi / L) a.
+  const std::vector<double> t{0.0, 0.5, 1.0}, v{0.0, 0.0, 0.0}, a{0.0, 6.0, 0.0}, f{0.0, 0.0, 0.0};
+  const CylinderDuty d = cylinderDuty(p, t, v, a, f);
+  EXPECT_NEAR(d.peak_torque, (p.rotor_inertia_kgm2 + p.screw_inertia_kgm2) * 2.0 * kPi / p.lead_m * 6.0, 1e-9);
+  EXPECT_DOUBLE_EQ(d.peak_torque_time, 0.5);
+  EXPECT_THROW(cylinderDuty(p, std::vector<double>{0.0}, v, a, f), InputError);
 }
 
 }  // namespace

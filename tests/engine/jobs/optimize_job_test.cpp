@@ -594,6 +594,15 @@ TEST(OptimizeJobExample, Issue14Case12_WorstCasesOfTheExampleMatchTheReadmeFigur
   EXPECT_NEAR(std::abs(m8["negative_peak_leg_force_N"].get<double>()), 20.0e3, 1.0);
   EXPECT_THAT(axis8.message, HasSubstr("; simulated with all motors: "));
   EXPECT_THAT(axis8.message, Not(HasSubstr("above its")));
+  // The legs' motor side on the EMC-100 cylinders (README): axis 7's worst case
+  // asks 62.0 N m of a leg motor (leg 3), axis 8's 78.7 N m (leg 2), of their
+  // 100.8 N m; up to 1738 and 1586 rpm of 2190.
+  EXPECT_NEAR(m7["negative_leg_motor_peak_torque_N_m"].get<double>(), 62.0, 0.05);
+  EXPECT_EQ(m7["negative_leg_motor_peak_torque_leg"], 3);
+  EXPECT_NEAR(m7["negative_leg_motor_peak_speed_rpm"].get<double>(), 1738.0, 1.0);
+  EXPECT_NEAR(m8["positive_leg_motor_peak_torque_N_m"].get<double>(), 78.7, 0.05);
+  EXPECT_NEAR(m8["positive_leg_motor_peak_speed_rpm"].get<double>(), 1586.0, 1.0);
+  EXPECT_THAT(axis8.message, HasSubstr("; leg drives: positive 78.66 N m (leg 2) of their 100.8 N m"));
   // Axis 8's peak near the edge of the envelope: 0.44 m to the side (the y
   // limit is 0.45 m), 0.37 m back, 0.20 m below home.
   EXPECT_NEAR(std::abs(m8[s8 + "_peak_y_offset_m"].get<double>()), 0.44, 0.005);

@@ -64,7 +64,8 @@ TEST(OptimizeJobParser, EverySetting) {
     "control_points": 20, "t_end": 3.0, "starts": 3, "seed": 12345678901234, "signs": "negative",
     "peak_times": [1.5, 2.0], "move": ["axis8", "hexapod"], "constraint_samples_per_span": 6,
     "max_iterations": 250, "tolerance": 1e-6, "max_wall_time_s": 60, "screening_starts": 12,
-    "screening_iterations": 20, "workers": 3, "limit_leg_forces": false, "note": "paper 000, axis 8"}])");
+    "screening_iterations": 20, "workers": 3, "limit_leg_forces": false,
+    "leg_drive": {"model": "rexroth_emc100", "lead": 0.025}, "note": "paper 000, axis 8"}])");
   const auto& spec = std::get<OptimizeJobSpec>(p.jobs[0].spec);
   EXPECT_EQ(spec.resolved.axis, 1);
   const WorstCaseOptions& o = spec.options;
@@ -84,6 +85,9 @@ TEST(OptimizeJobParser, EverySetting) {
   EXPECT_EQ(o.screening_iterations, 20);
   EXPECT_EQ(o.workers, 3);
   EXPECT_FALSE(o.limit_leg_forces);
+  ASSERT_TRUE(spec.leg_drive.has_value());
+  EXPECT_DOUBLE_EQ(spec.leg_drive->lead_m, 0.025);
+  EXPECT_DOUBLE_EQ(spec.leg_drive->efficiency, rexrothEmc100Params().efficiency);
 }
 
 TEST(OptimizeJobParser, SignsAndMoveSubsets) {
@@ -167,6 +171,9 @@ TEST(OptimizeJobParser, SettingMistakesNameTheirField) {
   EXPECT_THAT(error(R"(, "workers": -1)"),
               HasSubstr("/jobs/0/workers: out of range: got -1, expected an integer in [0, 256]"));
   EXPECT_THAT(error(R"(, "iterations": 10)"), HasSubstr("/jobs/0/iterations: unknown key \"iterations\""));
+  EXPECT_THAT(error(R"(, "leg_drive": {"model": "linear_motor"})"), HasSubstr("/jobs/0/leg_drive/model"));
+  EXPECT_THAT(error(R"(, "leg_drive": {"model": "rexroth_emc100", "lead": 0})"),
+              HasSubstr("/jobs/0/leg_drive/lead: out of range: got 0"));
 }
 
 }  // namespace
