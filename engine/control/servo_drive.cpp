@@ -286,13 +286,17 @@ CylinderDuty cylinderDuty(const ElectricCylinderParams& p, std::span<const doubl
   const double radians_per_metre = 2.0 * kPi / p.lead_m;
   const double inertia = p.rotor_inertia_kgm2 + p.screw_inertia_kgm2;
   CylinderDuty d;
-  std::vector<double> torque(n);
+  d.time.assign(time.begin(), time.end());
+  d.speed.resize(n);
+  d.torque.resize(n);
+  std::vector<double>& torque = d.torque;
   for (std::size_t k = 0; k < n; ++k) {
     const double f = force[k], rate = leg_rate[k];
     const double through_screw =
         f * rate >= 0.0 ? f / (radians_per_metre * p.efficiency) : f * p.backdrive_efficiency / radians_per_metre;
     torque[k] = inertia * radians_per_metre * leg_acceleration[k] + through_screw;
-    const double speed = std::abs(radians_per_metre * rate);
+    d.speed[k] = radians_per_metre * rate;
+    const double speed = std::abs(d.speed[k]);
     d.peak_speed = std::max(d.peak_speed, speed);
     if (std::abs(torque[k]) > d.peak_torque) {
       d.peak_torque = std::abs(torque[k]);

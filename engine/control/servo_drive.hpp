@@ -49,6 +49,7 @@
 
 #include <span>
 #include <string_view>
+#include <vector>
 
 namespace stewart {
 
@@ -180,13 +181,14 @@ CylinderOutput electricCylinderForce(const ElectricCylinderParams& params, doubl
 // it). Checked against the drive's peak torque k_t i_max and its speed limit;
 // the margins are 1 - needed / available (negative: exceeded).
 struct CylinderDuty {
-  double peak_torque = 0.0;        // max |tau|, N m
-  double peak_torque_time = 0.0;   // s
-  double peak_torque_speed = 0.0;  // rad/s there
-  double rms_torque = 0.0;         // sqrt(integral tau^2 dt / T)
-  double peak_speed = 0.0;         // max |omega|, rad/s
-  double torque_margin = 0.0;      // 1 - peak torque / (k_t i_max)
-  double speed_margin = 0.0;       // 1 - peak speed / max_motor_speed
+  double peak_torque = 0.0;                 // max |tau|, N m
+  double peak_torque_time = 0.0;            // s
+  double peak_torque_speed = 0.0;           // rad/s there
+  double rms_torque = 0.0;                  // sqrt(integral tau^2 dt / T)
+  double peak_speed = 0.0;                  // max |omega|, rad/s
+  double torque_margin = 0.0;               // 1 - peak torque / (k_t i_max)
+  double speed_margin = 0.0;                // 1 - peak speed / max_motor_speed
+  std::vector<double> time, speed, torque;  // s, rad/s, N m per sample (signed)
 };
 // time increasing, at least 2 samples, all spans the same size; throws
 // InputError otherwise.

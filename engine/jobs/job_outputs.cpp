@@ -59,6 +59,7 @@ std::vector<std::string> optimizeFiles(const std::string& stem, const OptimizeJo
       files.push_back(stem + "_motion_" + word(sign) + d);
   addAll(files, stem, {"_history.png", "_starts.png"});
   if (spec.resolved.kind == WorstCaseObjective::Kind::AxisTorque) files.push_back(stem + "_motor.png");
+  if (spec.leg_drive) files.push_back(stem + "_leg_motor.png");
   return files;
 }
 

@@ -75,8 +75,9 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
   if (!duties.empty()) outcome.tables["motor_duty"] = motorDutyTable(duties);
   if (!result.screening.empty()) outcome.tables["screening"] = worstCaseScreeningTable(result);
   std::string legs_driven;  // the legs' cylinders, when the job names them
+  std::vector<SignLegDrive> legs;
   if (spec.leg_drive) {
-    const std::vector<SignLegDrive> legs = legDriveDuties(*spec.leg_drive, result);
+    legs = legDriveDuties(*spec.leg_drive, result);
     legDriveMetrics(legs, outcome.metrics, outcome.units);
     legs_driven = legDriveVerdict(*spec.leg_drive, legs);
   }
@@ -94,6 +95,12 @@ void runOptimizeJob(const JobContext& context, const OptimizeJobSpec& spec, JobO
     std::vector<DutyTrace> traces;
     for (const SignDuty& d : duties) traces.push_back({std::string("maximising ") + signWord(d.sign), &d.duty});
     outcome.figures.push_back(motorDutyFigure(model.serial_axes[spec.resolved.axis], traces, stem));
+  }
+  if (!legs.empty()) {
+    std::vector<CylinderTrace> traces;
+    for (const SignLegDrive& d : legs)
+      traces.push_back({std::string("maximising ") + signWord(d.sign) + ": leg " + std::to_string(d.leg + 1), &d.duty});
+    outcome.figures.push_back(legDriveFigure(*spec.leg_drive, "rexroth_emc100", traces, stem));
   }
   for (const Figure& figure : outcome.figures) context.outputFile(figure.file);
   outcome.message =

@@ -189,6 +189,34 @@ Figure motorDutyFigure(const SerialAxis& axis, const std::vector<DutyTrace>& tra
   return {file_stem + "_motor.png", chart};
 }
 
+Figure legDriveFigure(const ElectricCylinderParams& drive, const std::string& drive_name,
+                      const std::vector<CylinderTrace>& traces, const std::string& file_stem) {
+  constexpr double kRpm = 60.0 / (2.0 * std::numbers::pi);
+  Chart chart;
+  chart.title = "leg motors: torque against speed (" + drive_name + ")";
+  chart.x_label = "|motor speed|";
+  chart.x_unit = "rpm";
+  chart.y_label = "|motor torque|";
+  chart.y_unit = "N m";
+  for (std::size_t i = 0; i < traces.size(); ++i) {
+    const CylinderDuty& d = *traces[i].duty;
+    ChartSeries s{traces[i].name, {}, {}, seriesColour(static_cast<int>(i))};
+    for (std::size_t k = 0; k < d.time.size(); ++k) {
+      s.x.push_back(std::abs(d.speed[k]) * kRpm);
+      s.y.push_back(std::abs(d.torque[k]));
+    }
+    chart.series.push_back(std::move(s));
+  }
+  const double peak = drive.torque_constant_nm_per_a * drive.max_current_a, top = drive.max_motor_speed_rad_s * kRpm;
+  ChartSeries limit{
+      "drive peak torque and speed limit", {0.0, top, top}, {peak, peak, 0.0}, Rgba{0.8f, 0.1f, 0.1f, 1.0f}};
+  limit.width_px = 2.5f;
+  chart.series.push_back(std::move(limit));
+  chart.x_min = 0.0;
+  chart.y_min = 0.0;
+  return {file_stem + "_leg_motor.png", chart};
+}
+
 std::vector<Figure> worstCaseFigures(const MotorInputs& inputs, const WorstCaseResult& result,
                                      const std::string& file_stem, int max_points_per_series) {
   std::vector<Figure> figures{{file_stem + "_value.png", valueChart(result, max_points_per_series)}};

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/control/servo_drive.hpp"
 #include "engine/dynamics/motor_duty.hpp"
 #include "engine/optimization/motor_inputs.hpp"
 #include "engine/optimization/worst_case.hpp"
@@ -34,5 +35,15 @@ struct DutyTrace {
   const MotorDuty* duty;
 };
 Figure motorDutyFigure(const SerialAxis& axis, const std::vector<DutyTrace>& traces, const std::string& file_stem);
+
+// "<file_stem>_leg_motor.png": for each entry (legend name, duty of one
+// leg's cylinder) the motor's |torque| against |speed| over the motion, under
+// the drive's peak torque k_t i_max up to its speed limit.
+struct CylinderTrace {
+  std::string name;
+  const CylinderDuty* duty;
+};
+Figure legDriveFigure(const ElectricCylinderParams& drive, const std::string& drive_name,
+                      const std::vector<CylinderTrace>& traces, const std::string& file_stem);
 
 }  // namespace stewart
