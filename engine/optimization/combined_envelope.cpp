@@ -16,9 +16,8 @@ namespace {
 
 using optimization_detail::IpoptOutcome;
 using optimization_detail::IpoptSettings;
+using optimization_detail::kNoBound;
 using optimization_detail::SmoothProgram;
-
-constexpr double kInfinity = 1e19;  // Ipopt's default nlp_upper_bound_inf
 
 // max sign * (p_c - home_c) over the six pose coordinates p within the leg
 // strokes, the joint cones and the condition bound (rows), and the motion
@@ -35,10 +34,10 @@ class ExcursionProgram : public SmoothProgram {
       const double limit = upper ? j.upper_cone_max : j.lower_cone_max;
       if (!(limit > 0.0)) continue;
       for (int i = 0; i < 6; ++i)
-        rows_.push_back({upper ? Row::Kind::UpperCone : Row::Kind::LowerCone, i, std::cos(limit), kInfinity, limit});
+        rows_.push_back({upper ? Row::Kind::UpperCone : Row::Kind::LowerCone, i, std::cos(limit), kNoBound, limit});
     }
     const double bound = model.motion_limits.max_condition_number;
-    if (bound > 0.0) rows_.push_back({Row::Kind::Condition, 0, 1.0 / bound, kInfinity, bound});
+    if (bound > 0.0) rows_.push_back({Row::Kind::Condition, 0, 1.0 / bound, kNoBound, bound});
   }
 
   int variableCount() const override { return 6; }
@@ -128,13 +127,13 @@ class ExcursionProgram : public SmoothProgram {
     }
     double lower[6], upper[6];
     variableBounds(lower, upper);
-    const double size[6] = {scale(), scale(), scale(), 1.0, 1.0, 1.0};
     for (int c = 0; c < 6; ++c) {
       const MotionLimits& ml = model_.motion_limits;
+      const double size = c >= 3 ? 1.0 : model_.characteristic_length;  // rad, or the platform's size in m
       const std::string name = poseCoordinateName(c);
-      if (std::isfinite(ml.max[c]) && (upper[c] - pose[c]) / size[c] < tolerance)
+      if (std::isfinite(ml.max[c]) && (upper[c] - pose[c]) / size < tolerance)
         names.push_back(name + " motion limit max");
-      if (std::isfinite(ml.min[c]) && (pose[c] - lower[c]) / size[c] < tolerance)
+      if (std::isfinite(ml.min[c]) && (pose[c] - lower[c]) / size < tolerance)
         names.push_back(name + " motion limit min");
     }
     return names;

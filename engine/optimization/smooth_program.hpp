@@ -8,6 +8,9 @@
 
 namespace stewart::optimization_detail {
 
+// A bound Ipopt takes as none (its default nlp_lower/upper_bound_inf).
+constexpr double kNoBound = 1e19;
+
 class SmoothProgram {
  public:
   virtual ~SmoothProgram() = default;

@@ -15,7 +15,6 @@
 namespace stewart::optimization_detail {
 namespace {
 
-constexpr double kInfinity = 1e19;  // Ipopt's default nlp_upper_bound_inf
 using AD18 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 18, 1>>;
 // Pose coordinates, their rates and accelerations (18), then angle, rate and
 // acceleration of up to two serial axes.
@@ -299,7 +298,7 @@ void WorstCaseProblem::addPathRows() {
         Row row;
         row.type = RowType::Cone;
         row.lower = std::cos(limit);
-        row.upper = kInfinity;
+        row.upper = kNoBound;
         row.sample = s;
         row.leg = i;
         row.upper_joint = upper == 1;
@@ -311,29 +310,33 @@ void WorstCaseProblem::addPathRows() {
       if (!ml.rangeLimited(c)) continue;
       Row row;
       row.type = RowType::PoseRange;
-      row.lower = std::isfinite(ml.min[c]) ? ml.min[c] : -kInfinity;
-      row.upper = std::isfinite(ml.max[c]) ? ml.max[c] : kInfinity;
+      row.lower = std::isfinite(ml.min[c]) ? ml.min[c] : -kNoBound;
+      row.upper = std::isfinite(ml.max[c]) ? ml.max[c] : kNoBound;
       row.sample = s;
       row.coordinate = c;
       row.scale = ml.rangeScale(c);
       addPathRow(std::move(row), columns);
     }
+    // A row whose value is a quantity over its limit, in [-1, 1].
+    const auto addUnitRow = [&](RowType type, int coordinate, int leg, const std::vector<int>& row_columns) {
+      Row row;
+      row.type = type;
+      row.lower = -1.0;
+      row.upper = 1.0;
+      row.sample = s;
+      row.coordinate = coordinate;
+      row.leg = leg;
+      addPathRow(std::move(row), row_columns);
+    };
     for (int acceleration = 0; acceleration < 2; ++acceleration)
-      for (int c = 0; c < 6; ++c) {
-        if (!((acceleration ? ml.max_acceleration[c] : ml.max_velocity[c]) > 0.0)) continue;
-        Row row;
-        row.type = acceleration ? RowType::Acceleration : RowType::Velocity;
-        row.lower = -1.0;
-        row.upper = 1.0;
-        row.sample = s;
-        row.coordinate = c;
-        addPathRow(std::move(row), columns);
-      }
+      for (int c = 0; c < 6; ++c)
+        if ((acceleration ? ml.max_acceleration[c] : ml.max_velocity[c]) > 0.0)
+          addUnitRow(acceleration ? RowType::Acceleration : RowType::Velocity, c, 0, columns);
     if (ml.max_condition_number > 0.0) {
       Row row;
       row.type = RowType::Condition;
       row.lower = 1.0 / ml.max_condition_number;
-      row.upper = kInfinity;
+      row.upper = kNoBound;
       row.sample = s;
       addPathRow(std::move(row), columns);
     }
@@ -341,14 +344,8 @@ void WorstCaseProblem::addPathRows() {
       for (int speed = 0; speed < 2; ++speed)
         for (int i = 0; i < 6; ++i) {
           const ActuatorLimits& a = model_.actuator_limits[i];
-          if (!(a.max_force > 0.0) || (speed && !(a.max_velocity > 0.0))) continue;
-          Row row;
-          row.type = speed ? RowType::LegForceSpeed : RowType::LegForce;
-          row.lower = -1.0;
-          row.upper = 1.0;
-          row.sample = s;
-          row.leg = i;
-          addPathRow(std::move(row), all_columns);
+          if (a.max_force > 0.0 && (!speed || a.max_velocity > 0.0))
+            addUnitRow(speed ? RowType::LegForceSpeed : RowType::LegForce, 0, i, all_columns);
         }
     samples_.push_back(sample);
     sample_columns_.push_back(std::move(all_columns));
@@ -358,8 +355,8 @@ void WorstCaseProblem::addPathRows() {
 void WorstCaseProblem::variableBounds(double* lower, double* upper) const {
   for (std::size_t v = 0; v < variables_.size(); ++v) {
     const MotorInput& motor = inputs_.motors[variables_[v].first];
-    lower[v] = motor.bounded ? motor.min : -kInfinity;
-    upper[v] = motor.bounded ? motor.max : kInfinity;
+    lower[v] = motor.bounded ? motor.min : -kNoBound;
+    upper[v] = motor.bounded ? motor.max : kNoBound;
   }
 }
 

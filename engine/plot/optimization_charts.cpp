@@ -154,24 +154,40 @@ ChartSeries curveSeries(const std::string& name, const std::vector<MotorCurvePoi
   return s;
 }
 
-}  // namespace
-
-Figure motorDutyFigure(const SerialAxis& axis, const std::vector<DutyTrace>& traces, const std::string& file_stem) {
-  constexpr double kRpm = 60.0 / (2.0 * std::numbers::pi);
+// A chart of |motor torque| against |motor speed| (rpm) from 0, 0.
+Chart operatingChart(const std::string& title) {
   Chart chart;
-  chart.title = axis.name + ": motor torque against speed" + (axis.motor ? " (" + axis.motor->name + ")" : "");
+  chart.title = title;
   chart.x_label = "|motor speed|";
   chart.x_unit = "rpm";
   chart.y_label = "|motor torque|";
   chart.y_unit = "N m";
+  chart.x_min = 0.0;
+  chart.y_min = 0.0;
+  return chart;
+}
+
+// One motor's operating points over time: (|speed| in rpm, |torque|).
+ChartSeries operatingPoints(const std::string& name, const std::vector<double>& speed,
+                            const std::vector<double>& torque, int index) {
+  constexpr double kRpm = 60.0 / (2.0 * std::numbers::pi);
+  ChartSeries s{name, {}, {}, seriesColour(index)};
+  for (std::size_t k = 0; k < speed.size(); ++k) {
+    s.x.push_back(std::abs(speed[k]) * kRpm);
+    s.y.push_back(std::abs(torque[k]));
+  }
+  return s;
+}
+
+}  // namespace
+
+Figure motorDutyFigure(const SerialAxis& axis, const std::vector<DutyTrace>& traces, const std::string& file_stem) {
+  constexpr double kRpm = 60.0 / (2.0 * std::numbers::pi);
+  Chart chart =
+      operatingChart(axis.name + ": motor torque against speed" + (axis.motor ? " (" + axis.motor->name + ")" : ""));
   for (std::size_t i = 0; i < traces.size(); ++i) {
     const MotorDuty& d = *traces[i].duty;
-    ChartSeries s{traces[i].name, {}, {}, seriesColour(static_cast<int>(i))};
-    for (std::size_t k = 0; k < d.time.size(); ++k) {
-      s.x.push_back(std::abs(d.speed[k]) * kRpm);
-      s.y.push_back(std::abs(d.torque[k]));
-    }
-    chart.series.push_back(std::move(s));
+    chart.series.push_back(operatingPoints(traces[i].name, d.speed, d.torque, static_cast<int>(i)));
     // RMS at the mean speed: a short mark across it.
     ChartSeries rms{traces[i].name + " RMS at mean speed", {}, {}, seriesColour(static_cast<int>(i))};
     rms.width_px = 4.0f;
@@ -184,36 +200,21 @@ Figure motorDutyFigure(const SerialAxis& axis, const std::vector<DutyTrace>& tra
     chart.series.push_back(curveSeries("intermittent (S3)", axis.motor->intermittent, Rgba{0.8f, 0.1f, 0.1f, 1.0f}));
     chart.series.push_back(curveSeries("continuous (S1)", axis.motor->continuous, Rgba{0.35f, 0.35f, 0.35f, 1.0f}));
   }
-  chart.x_min = 0.0;
-  chart.y_min = 0.0;
   return {file_stem + "_motor.png", chart};
 }
 
 Figure legDriveFigure(const ElectricCylinderParams& drive, const std::string& drive_name,
                       const std::vector<CylinderTrace>& traces, const std::string& file_stem) {
   constexpr double kRpm = 60.0 / (2.0 * std::numbers::pi);
-  Chart chart;
-  chart.title = "leg motors: torque against speed (" + drive_name + ")";
-  chart.x_label = "|motor speed|";
-  chart.x_unit = "rpm";
-  chart.y_label = "|motor torque|";
-  chart.y_unit = "N m";
-  for (std::size_t i = 0; i < traces.size(); ++i) {
-    const CylinderDuty& d = *traces[i].duty;
-    ChartSeries s{traces[i].name, {}, {}, seriesColour(static_cast<int>(i))};
-    for (std::size_t k = 0; k < d.time.size(); ++k) {
-      s.x.push_back(std::abs(d.speed[k]) * kRpm);
-      s.y.push_back(std::abs(d.torque[k]));
-    }
-    chart.series.push_back(std::move(s));
-  }
+  Chart chart = operatingChart("leg motors: torque against speed (" + drive_name + ")");
+  for (std::size_t i = 0; i < traces.size(); ++i)
+    chart.series.push_back(
+        operatingPoints(traces[i].name, traces[i].duty->speed, traces[i].duty->torque, static_cast<int>(i)));
   const double peak = drive.torque_constant_nm_per_a * drive.max_current_a, top = drive.max_motor_speed_rad_s * kRpm;
   ChartSeries limit{
       "drive peak torque and speed limit", {0.0, top, top}, {peak, peak, 0.0}, Rgba{0.8f, 0.1f, 0.1f, 1.0f}};
   limit.width_px = 2.5f;
   chart.series.push_back(std::move(limit));
-  chart.x_min = 0.0;
-  chart.y_min = 0.0;
   return {file_stem + "_leg_motor.png", chart};
 }
 
